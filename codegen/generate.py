@@ -50,7 +50,7 @@ def pinned_sympy_version() -> str:
 # Symbols. Inputs of the emitted function, then its intermediates.
 L0, r, xi = sp.symbols("L0 r xi", positive=True)
 l1, l2, l3 = sp.symbols("l1 l2 l3", real=True)
-k, a, c, w, s0, s1 = sp.symbols("k a c w s0 s1", real=True)
+k, a, c, w, s0, s1 = sp.symbols("k a c w arc0 arc1", real=True)   # arc0 + arc1 = s
 SQRT3 = sp.sqrt(3)
 
 

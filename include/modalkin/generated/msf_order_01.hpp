@@ -16,8 +16,8 @@ inline void msf_order_01(const Scalar& L0, const Scalar& r, const Scalar& xi,
   const Scalar k = xi / (Scalar(3) * r);
   const Scalar a = k * (Scalar(-2) * l1 + l2 + l3);
   const Scalar c = k * (-l2 + l3);
-  const Scalar s0 = L0 * xi;
-  const Scalar s1 = Scalar(0.3333333333333333) * xi * (l1 + l2 + l3);
+  const Scalar arc0 = L0 * xi;
+  const Scalar arc1 = Scalar(0.3333333333333333) * xi * (l1 + l2 + l3);
   const Scalar g0 = Scalar(0.5);
   const Scalar s0 = Scalar(1);
   e[0] = Scalar(1);  // R11
@@ -26,9 +26,9 @@ inline void msf_order_01(const Scalar& L0, const Scalar& r, const Scalar& xi,
   e[3] = Scalar(1);  // R22
   e[4] = s0 * c * Scalar(1.7320508075688772);  // R23
   e[5] = Scalar(1);  // R33
-  e[6] = g0 * a * s0;  // px
-  e[7] = g0 * c * s0 * Scalar(1.7320508075688772);  // py
-  e[8] = s0 * (s0 + s1);  // pz
+  e[6] = g0 * a * arc0;  // px
+  e[7] = g0 * arc0 * c * Scalar(1.7320508075688772);  // py
+  e[8] = s0 * (arc0 + arc1);  // pz
   if (de == nullptr) return;
   auto& d = *de;
   d(0, 0) = Scalar(0);  // dR11/dl1
@@ -37,7 +37,7 @@ inline void msf_order_01(const Scalar& L0, const Scalar& r, const Scalar& xi,
   d(3, 0) = Scalar(0);  // dR22/dl1
   d(4, 0) = Scalar(0);  // dR23/dl1
   d(5, 0) = Scalar(0);  // dR33/dl1
-  d(6, 0) = Scalar(-2) * g0 * k * s0;  // dpx/dl1
+  d(6, 0) = Scalar(-2) * g0 * arc0 * k;  // dpx/dl1
   d(7, 0) = Scalar(0);  // dpy/dl1
   d(8, 0) = Scalar(0.3333333333333333) * s0 * xi;  // dpz/dl1
   d(0, 1) = Scalar(0);  // dR11/dl2
@@ -46,8 +46,8 @@ inline void msf_order_01(const Scalar& L0, const Scalar& r, const Scalar& xi,
   d(3, 1) = Scalar(0);  // dR22/dl2
   d(4, 1) = -s0 * k * Scalar(1.7320508075688772);  // dR23/dl2
   d(5, 1) = Scalar(0);  // dR33/dl2
-  d(6, 1) = g0 * k * s0;  // dpx/dl2
-  d(7, 1) = -g0 * k * s0 * Scalar(1.7320508075688772);  // dpy/dl2
+  d(6, 1) = g0 * arc0 * k;  // dpx/dl2
+  d(7, 1) = -g0 * arc0 * k * Scalar(1.7320508075688772);  // dpy/dl2
   d(8, 1) = Scalar(0.3333333333333333) * s0 * xi;  // dpz/dl2
   d(0, 2) = Scalar(0);  // dR11/dl3
   d(1, 2) = Scalar(0);  // dR12/dl3
@@ -55,8 +55,8 @@ inline void msf_order_01(const Scalar& L0, const Scalar& r, const Scalar& xi,
   d(3, 2) = Scalar(0);  // dR22/dl3
   d(4, 2) = s0 * k * Scalar(1.7320508075688772);  // dR23/dl3
   d(5, 2) = Scalar(0);  // dR33/dl3
-  d(6, 2) = g0 * k * s0;  // dpx/dl3
-  d(7, 2) = g0 * k * s0 * Scalar(1.7320508075688772);  // dpy/dl3
+  d(6, 2) = g0 * arc0 * k;  // dpx/dl3
+  d(7, 2) = g0 * arc0 * k * Scalar(1.7320508075688772);  // dpy/dl3
   d(8, 2) = Scalar(0.3333333333333333) * s0 * xi;  // dpz/dl3
 }
 

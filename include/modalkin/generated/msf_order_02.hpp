@@ -17,8 +17,8 @@ inline void msf_order_02(const Scalar& L0, const Scalar& r, const Scalar& xi,
   const Scalar a = k * (Scalar(-2) * l1 + l2 + l3);
   const Scalar c = k * (-l2 + l3);
   const Scalar w = a * a + Scalar(3) * c * c;
-  const Scalar s0 = L0 * xi;
-  const Scalar s1 = Scalar(0.3333333333333333) * xi * (l1 + l2 + l3);
+  const Scalar arc0 = L0 * xi;
+  const Scalar arc1 = Scalar(0.3333333333333333) * xi * (l1 + l2 + l3);
   const Scalar g0 = Scalar(0.5);
   const Scalar s0 = Scalar(1);
   const Scalar s1 = Scalar(1) + w * Scalar(-0.16666666666666666);
@@ -28,9 +28,9 @@ inline void msf_order_02(const Scalar& L0, const Scalar& r, const Scalar& xi,
   e[3] = Scalar(1) - Scalar(3) * g0 * c * c;  // R22
   e[4] = s0 * c * Scalar(1.7320508075688772);  // R23
   e[5] = Scalar(1) - g0 * w;  // R33
-  e[6] = g0 * a * (s0 + s1);  // px
-  e[7] = g0 * c * Scalar(1.7320508075688772) * (s0 + s1);  // py
-  e[8] = s0 * s1 + s1 * s0;  // pz
+  e[6] = g0 * a * (arc0 + arc1);  // px
+  e[7] = g0 * c * Scalar(1.7320508075688772) * (arc0 + arc1);  // py
+  e[8] = s1 * arc0 + s0 * arc1;  // pz
   if (de == nullptr) return;
   auto& d = *de;
   const Scalar ds1 = Scalar(-0.16666666666666666);
@@ -43,27 +43,27 @@ inline void msf_order_02(const Scalar& L0, const Scalar& r, const Scalar& xi,
   d(3, 0) = Scalar(0);  // dR22/dl1
   d(4, 0) = Scalar(0);  // dR23/dl1
   d(5, 0) = -dw0 * g0;  // dR33/dl1
-  d(6, 0) = g0 * (Scalar(0.3333333333333333) * a * xi - Scalar(2) * k * (s0 + s1));  // dpx/dl1
+  d(6, 0) = g0 * (Scalar(0.3333333333333333) * a * xi - Scalar(2) * k * (arc0 + arc1));  // dpx/dl1
   d(7, 0) = Scalar(0.3333333333333333) * g0 * c * xi * Scalar(1.7320508075688772);  // dpy/dl1
-  d(8, 0) = Scalar(0.3333333333333333) * s0 * xi + ds1 * dw0 * s0;  // dpz/dl1
+  d(8, 0) = Scalar(0.3333333333333333) * s0 * xi + ds1 * dw0 * arc0;  // dpz/dl1
   d(0, 1) = Scalar(-2) * g0 * a * k;  // dR11/dl2
   d(1, 1) = g0 * k * Scalar(1.7320508075688772) * (a - c);  // dR12/dl2
   d(2, 1) = s0 * k;  // dR13/dl2
   d(3, 1) = Scalar(6) * g0 * c * k;  // dR22/dl2
   d(4, 1) = -s0 * k * Scalar(1.7320508075688772);  // dR23/dl2
   d(5, 1) = -dw1 * g0;  // dR33/dl2
-  d(6, 1) = g0 * (Scalar(0.3333333333333333) * a * xi + k * (s0 + s1));  // dpx/dl2
-  d(7, 1) = g0 * Scalar(1.7320508075688772) * (Scalar(0.3333333333333333) * c * xi - k * (s0 + s1));  // dpy/dl2
-  d(8, 1) = Scalar(0.3333333333333333) * s0 * xi + ds1 * dw1 * s0;  // dpz/dl2
+  d(6, 1) = g0 * (Scalar(0.3333333333333333) * a * xi + k * (arc0 + arc1));  // dpx/dl2
+  d(7, 1) = g0 * Scalar(1.7320508075688772) * (Scalar(0.3333333333333333) * c * xi - k * (arc0 + arc1));  // dpy/dl2
+  d(8, 1) = Scalar(0.3333333333333333) * s0 * xi + ds1 * dw1 * arc0;  // dpz/dl2
   d(0, 2) = Scalar(-2) * g0 * a * k;  // dR11/dl3
   d(1, 2) = -g0 * k * Scalar(1.7320508075688772) * (a + c);  // dR12/dl3
   d(2, 2) = s0 * k;  // dR13/dl3
   d(3, 2) = Scalar(-6) * g0 * c * k;  // dR22/dl3
   d(4, 2) = s0 * k * Scalar(1.7320508075688772);  // dR23/dl3
   d(5, 2) = -dw2 * g0;  // dR33/dl3
-  d(6, 2) = g0 * (Scalar(0.3333333333333333) * a * xi + k * (s0 + s1));  // dpx/dl3
-  d(7, 2) = g0 * Scalar(1.7320508075688772) * (Scalar(0.3333333333333333) * c * xi + k * (s0 + s1));  // dpy/dl3
-  d(8, 2) = Scalar(0.3333333333333333) * s0 * xi + ds1 * dw2 * s0;  // dpz/dl3
+  d(6, 2) = g0 * (Scalar(0.3333333333333333) * a * xi + k * (arc0 + arc1));  // dpx/dl3
+  d(7, 2) = g0 * Scalar(1.7320508075688772) * (Scalar(0.3333333333333333) * c * xi + k * (arc0 + arc1));  // dpy/dl3
+  d(8, 2) = Scalar(0.3333333333333333) * s0 * xi + ds1 * dw2 * arc0;  // dpz/dl3
 }
 
 }  // namespace modalkin::generated

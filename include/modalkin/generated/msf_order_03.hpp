@@ -17,8 +17,8 @@ inline void msf_order_03(const Scalar& L0, const Scalar& r, const Scalar& xi,
   const Scalar a = k * (Scalar(-2) * l1 + l2 + l3);
   const Scalar c = k * (-l2 + l3);
   const Scalar w = a * a + Scalar(3) * c * c;
-  const Scalar s0 = L0 * xi;
-  const Scalar s1 = Scalar(0.3333333333333333) * xi * (l1 + l2 + l3);
+  const Scalar arc0 = L0 * xi;
+  const Scalar arc1 = Scalar(0.3333333333333333) * xi * (l1 + l2 + l3);
   const Scalar g0 = Scalar(0.5);
   const Scalar g1 = Scalar(0.5) + w * Scalar(-0.041666666666666664);
   const Scalar s1 = Scalar(1) + w * Scalar(-0.16666666666666666);
@@ -28,9 +28,9 @@ inline void msf_order_03(const Scalar& L0, const Scalar& r, const Scalar& xi,
   e[3] = Scalar(1) - Scalar(3) * g0 * c * c;  // R22
   e[4] = s1 * c * Scalar(1.7320508075688772);  // R23
   e[5] = Scalar(1) - g0 * w;  // R33
-  e[6] = a * (g0 * s1 + g1 * s0);  // px
-  e[7] = c * Scalar(1.7320508075688772) * (g0 * s1 + g1 * s0);  // py
-  e[8] = s1 * (s0 + s1);  // pz
+  e[6] = a * (g1 * arc0 + g0 * arc1);  // px
+  e[7] = c * Scalar(1.7320508075688772) * (g1 * arc0 + g0 * arc1);  // py
+  e[8] = s1 * (arc0 + arc1);  // pz
   if (de == nullptr) return;
   auto& d = *de;
   const Scalar dg1 = Scalar(-0.041666666666666664);
@@ -44,27 +44,27 @@ inline void msf_order_03(const Scalar& L0, const Scalar& r, const Scalar& xi,
   d(3, 0) = Scalar(0);  // dR22/dl1
   d(4, 0) = ds1 * dw0 * c * Scalar(1.7320508075688772);  // dR23/dl1
   d(5, 0) = -dw0 * g0;  // dR33/dl1
-  d(6, 0) = Scalar(-2) * k * (g0 * s1 + g1 * s0) + Scalar(0.3333333333333333) * g0 * a * xi + dg1 * dw0 * a * s0;  // dpx/dl1
-  d(7, 0) = c * Scalar(1.7320508075688772) * (Scalar(0.3333333333333333) * g0 * xi + dg1 * dw0 * s0);  // dpy/dl1
-  d(8, 0) = Scalar(0.3333333333333333) * s1 * xi + ds1 * dw0 * (s0 + s1);  // dpz/dl1
+  d(6, 0) = Scalar(-2) * k * (g1 * arc0 + g0 * arc1) + Scalar(0.3333333333333333) * g0 * a * xi + dg1 * dw0 * a * arc0;  // dpx/dl1
+  d(7, 0) = c * Scalar(1.7320508075688772) * (Scalar(0.3333333333333333) * g0 * xi + dg1 * dw0 * arc0);  // dpy/dl1
+  d(8, 0) = Scalar(0.3333333333333333) * s1 * xi + ds1 * dw0 * (arc0 + arc1);  // dpz/dl1
   d(0, 1) = Scalar(-2) * g0 * a * k;  // dR11/dl2
   d(1, 1) = g0 * k * Scalar(1.7320508075688772) * (a - c);  // dR12/dl2
   d(2, 1) = s1 * k + ds1 * dw1 * a;  // dR13/dl2
   d(3, 1) = Scalar(6) * g0 * c * k;  // dR22/dl2
   d(4, 1) = Scalar(1.7320508075688772) * (-s1 * k + ds1 * dw1 * c);  // dR23/dl2
   d(5, 1) = -dw1 * g0;  // dR33/dl2
-  d(6, 1) = k * (g0 * s1 + g1 * s0) + Scalar(0.3333333333333333) * g0 * a * xi + dg1 * dw1 * a * s0;  // dpx/dl2
-  d(7, 1) = Scalar(1.7320508075688772) * (-k * (g0 * s1 + g1 * s0) + Scalar(0.3333333333333333) * g0 * c * xi + dg1 * dw1 * c * s0);  // dpy/dl2
-  d(8, 1) = Scalar(0.3333333333333333) * s1 * xi + ds1 * dw1 * (s0 + s1);  // dpz/dl2
+  d(6, 1) = k * (g1 * arc0 + g0 * arc1) + Scalar(0.3333333333333333) * g0 * a * xi + dg1 * dw1 * a * arc0;  // dpx/dl2
+  d(7, 1) = Scalar(1.7320508075688772) * (-k * (g1 * arc0 + g0 * arc1) + Scalar(0.3333333333333333) * g0 * c * xi + dg1 * dw1 * arc0 * c);  // dpy/dl2
+  d(8, 1) = Scalar(0.3333333333333333) * s1 * xi + ds1 * dw1 * (arc0 + arc1);  // dpz/dl2
   d(0, 2) = Scalar(-2) * g0 * a * k;  // dR11/dl3
   d(1, 2) = -g0 * k * Scalar(1.7320508075688772) * (a + c);  // dR12/dl3
   d(2, 2) = s1 * k + ds1 * dw2 * a;  // dR13/dl3
   d(3, 2) = Scalar(-6) * g0 * c * k;  // dR22/dl3
   d(4, 2) = Scalar(1.7320508075688772) * (s1 * k + ds1 * dw2 * c);  // dR23/dl3
   d(5, 2) = -dw2 * g0;  // dR33/dl3
-  d(6, 2) = k * (g0 * s1 + g1 * s0) + Scalar(0.3333333333333333) * g0 * a * xi + dg1 * dw2 * a * s0;  // dpx/dl3
-  d(7, 2) = Scalar(1.7320508075688772) * (k * (g0 * s1 + g1 * s0) + Scalar(0.3333333333333333) * g0 * c * xi + dg1 * dw2 * c * s0);  // dpy/dl3
-  d(8, 2) = Scalar(0.3333333333333333) * s1 * xi + ds1 * dw2 * (s0 + s1);  // dpz/dl3
+  d(6, 2) = k * (g1 * arc0 + g0 * arc1) + Scalar(0.3333333333333333) * g0 * a * xi + dg1 * dw2 * a * arc0;  // dpx/dl3
+  d(7, 2) = Scalar(1.7320508075688772) * (k * (g1 * arc0 + g0 * arc1) + Scalar(0.3333333333333333) * g0 * c * xi + dg1 * dw2 * arc0 * c);  // dpy/dl3
+  d(8, 2) = Scalar(0.3333333333333333) * s1 * xi + ds1 * dw2 * (arc0 + arc1);  // dpz/dl3
 }
 
 }  // namespace modalkin::generated

@@ -17,8 +17,8 @@ inline void msf_order_12(const Scalar& L0, const Scalar& r, const Scalar& xi,
   const Scalar a = k * (Scalar(-2) * l1 + l2 + l3);
   const Scalar c = k * (-l2 + l3);
   const Scalar w = a * a + Scalar(3) * c * c;
-  const Scalar s0 = L0 * xi;
-  const Scalar s1 = Scalar(0.3333333333333333) * xi * (l1 + l2 + l3);
+  const Scalar arc0 = L0 * xi;
+  const Scalar arc1 = Scalar(0.3333333333333333) * xi * (l1 + l2 + l3);
   const Scalar g5 = Scalar(0.5) + w * (Scalar(-0.041666666666666664) + w * (Scalar(0.001388888888888889) + w * (Scalar(-2.48015873015873e-05) + w * (Scalar(2.755731922398589e-07) + w * Scalar(-2.08767569878681e-09)))));
   const Scalar s5 = Scalar(1) + w * (Scalar(-0.16666666666666666) + w * (Scalar(0.008333333333333333) + w * (Scalar(-0.0001984126984126984) + w * (Scalar(2.7557319223985893e-06) + w * Scalar(-2.505210838544172e-08)))));
   const Scalar s6 = Scalar(1) + w * (Scalar(-0.16666666666666666) + w * (Scalar(0.008333333333333333) + w * (Scalar(-0.0001984126984126984) + w * (Scalar(2.7557319223985893e-06) + w * (Scalar(-2.505210838544172e-08) + w * Scalar(1.6059043836821613e-10))))));
@@ -28,9 +28,9 @@ inline void msf_order_12(const Scalar& L0, const Scalar& r, const Scalar& xi,
   e[3] = Scalar(1) - Scalar(3) * g5 * c * c;  // R22
   e[4] = s5 * c * Scalar(1.7320508075688772);  // R23
   e[5] = Scalar(1) - g5 * w;  // R33
-  e[6] = g5 * a * (s0 + s1);  // px
-  e[7] = g5 * c * Scalar(1.7320508075688772) * (s0 + s1);  // py
-  e[8] = s6 * s0 + s5 * s1;  // pz
+  e[6] = g5 * a * (arc0 + arc1);  // px
+  e[7] = g5 * c * Scalar(1.7320508075688772) * (arc0 + arc1);  // py
+  e[8] = s6 * arc0 + s5 * arc1;  // pz
   if (de == nullptr) return;
   auto& d = *de;
   const Scalar dg5 = Scalar(-0.041666666666666664) + w * (Scalar(0.002777777777777778) + w * (Scalar(-7.440476190476191e-05) + w * (Scalar(1.1022927689594355e-06) + w * Scalar(-1.043837849393405e-08))));
@@ -45,27 +45,27 @@ inline void msf_order_12(const Scalar& L0, const Scalar& r, const Scalar& xi,
   d(3, 0) = Scalar(-3) * dg5 * dw0 * c * c;  // dR22/dl1
   d(4, 0) = ds5 * dw0 * c * Scalar(1.7320508075688772);  // dR23/dl1
   d(5, 0) = -dw0 * (g5 + dg5 * w);  // dR33/dl1
-  d(6, 0) = Scalar(0.3333333333333333) * g5 * a * xi - Scalar(2) * g5 * k * (s0 + s1) + dg5 * dw0 * a * (s0 + s1);  // dpx/dl1
-  d(7, 0) = c * Scalar(1.7320508075688772) * (Scalar(0.3333333333333333) * g5 * xi + dg5 * dw0 * (s0 + s1));  // dpy/dl1
-  d(8, 0) = Scalar(0.3333333333333333) * s5 * xi + ds5 * dw0 * s1 + ds6 * dw0 * s0;  // dpz/dl1
+  d(6, 0) = Scalar(0.3333333333333333) * g5 * a * xi - Scalar(2) * g5 * k * (arc0 + arc1) + dg5 * dw0 * a * (arc0 + arc1);  // dpx/dl1
+  d(7, 0) = c * Scalar(1.7320508075688772) * (Scalar(0.3333333333333333) * g5 * xi + dg5 * dw0 * (arc0 + arc1));  // dpy/dl1
+  d(8, 0) = Scalar(0.3333333333333333) * s5 * xi + ds6 * dw0 * arc0 + ds5 * dw0 * arc1;  // dpz/dl1
   d(0, 1) = -a * (Scalar(2) * g5 * k + dg5 * dw1 * a);  // dR11/dl2
   d(1, 1) = Scalar(1.7320508075688772) * (g5 * a * k - g5 * c * k - dg5 * dw1 * a * c);  // dR12/dl2
   d(2, 1) = s5 * k + ds5 * dw1 * a;  // dR13/dl2
   d(3, 1) = Scalar(3) * c * (Scalar(2) * g5 * k - dg5 * dw1 * c);  // dR22/dl2
   d(4, 1) = Scalar(1.7320508075688772) * (-s5 * k + ds5 * dw1 * c);  // dR23/dl2
   d(5, 1) = -dw1 * (g5 + dg5 * w);  // dR33/dl2
-  d(6, 1) = Scalar(0.3333333333333333) * g5 * a * xi + g5 * k * (s0 + s1) + dg5 * dw1 * a * (s0 + s1);  // dpx/dl2
-  d(7, 1) = Scalar(1.7320508075688772) * (Scalar(0.3333333333333333) * g5 * c * xi - g5 * k * (s0 + s1) + dg5 * dw1 * c * (s0 + s1));  // dpy/dl2
-  d(8, 1) = Scalar(0.3333333333333333) * s5 * xi + ds5 * dw1 * s1 + ds6 * dw1 * s0;  // dpz/dl2
+  d(6, 1) = Scalar(0.3333333333333333) * g5 * a * xi + g5 * k * (arc0 + arc1) + dg5 * dw1 * a * (arc0 + arc1);  // dpx/dl2
+  d(7, 1) = Scalar(1.7320508075688772) * (Scalar(0.3333333333333333) * g5 * c * xi - g5 * k * (arc0 + arc1) + dg5 * dw1 * c * (arc0 + arc1));  // dpy/dl2
+  d(8, 1) = Scalar(0.3333333333333333) * s5 * xi + ds6 * dw1 * arc0 + ds5 * dw1 * arc1;  // dpz/dl2
   d(0, 2) = -a * (Scalar(2) * g5 * k + dg5 * dw2 * a);  // dR11/dl3
   d(1, 2) = -Scalar(1.7320508075688772) * (g5 * a * k + g5 * c * k + dg5 * dw2 * a * c);  // dR12/dl3
   d(2, 2) = s5 * k + ds5 * dw2 * a;  // dR13/dl3
   d(3, 2) = Scalar(-3) * c * (Scalar(2) * g5 * k + dg5 * dw2 * c);  // dR22/dl3
   d(4, 2) = Scalar(1.7320508075688772) * (s5 * k + ds5 * dw2 * c);  // dR23/dl3
   d(5, 2) = -dw2 * (g5 + dg5 * w);  // dR33/dl3
-  d(6, 2) = Scalar(0.3333333333333333) * g5 * a * xi + g5 * k * (s0 + s1) + dg5 * dw2 * a * (s0 + s1);  // dpx/dl3
-  d(7, 2) = Scalar(1.7320508075688772) * (Scalar(0.3333333333333333) * g5 * c * xi + g5 * k * (s0 + s1) + dg5 * dw2 * c * (s0 + s1));  // dpy/dl3
-  d(8, 2) = Scalar(0.3333333333333333) * s5 * xi + ds5 * dw2 * s1 + ds6 * dw2 * s0;  // dpz/dl3
+  d(6, 2) = Scalar(0.3333333333333333) * g5 * a * xi + g5 * k * (arc0 + arc1) + dg5 * dw2 * a * (arc0 + arc1);  // dpx/dl3
+  d(7, 2) = Scalar(1.7320508075688772) * (Scalar(0.3333333333333333) * g5 * c * xi + g5 * k * (arc0 + arc1) + dg5 * dw2 * c * (arc0 + arc1));  // dpy/dl3
+  d(8, 2) = Scalar(0.3333333333333333) * s5 * xi + ds6 * dw2 * arc0 + ds5 * dw2 * arc1;  // dpz/dl3
 }
 
 }  // namespace modalkin::generated

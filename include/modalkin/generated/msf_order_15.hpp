@@ -17,8 +17,8 @@ inline void msf_order_15(const Scalar& L0, const Scalar& r, const Scalar& xi,
   const Scalar a = k * (Scalar(-2) * l1 + l2 + l3);
   const Scalar c = k * (-l2 + l3);
   const Scalar w = a * a + Scalar(3) * c * c;
-  const Scalar s0 = L0 * xi;
-  const Scalar s1 = Scalar(0.3333333333333333) * xi * (l1 + l2 + l3);
+  const Scalar arc0 = L0 * xi;
+  const Scalar arc1 = Scalar(0.3333333333333333) * xi * (l1 + l2 + l3);
   const Scalar g6 = Scalar(0.5) + w * (Scalar(-0.041666666666666664) + w * (Scalar(0.001388888888888889) + w * (Scalar(-2.48015873015873e-05) + w * (Scalar(2.755731922398589e-07) + w * (Scalar(-2.08767569878681e-09) + w * Scalar(1.1470745597729725e-11))))));
   const Scalar g7 = Scalar(0.5) + w * (Scalar(-0.041666666666666664) + w * (Scalar(0.001388888888888889) + w * (Scalar(-2.48015873015873e-05) + w * (Scalar(2.755731922398589e-07) + w * (Scalar(-2.08767569878681e-09) + w * (Scalar(1.1470745597729725e-11) + w * Scalar(-4.779477332387385e-14)))))));
   const Scalar s7 = Scalar(1) + w * (Scalar(-0.16666666666666666) + w * (Scalar(0.008333333333333333) + w * (Scalar(-0.0001984126984126984) + w * (Scalar(2.7557319223985893e-06) + w * (Scalar(-2.505210838544172e-08) + w * (Scalar(1.6059043836821613e-10) + w * Scalar(-7.647163731819816e-13)))))));
@@ -28,9 +28,9 @@ inline void msf_order_15(const Scalar& L0, const Scalar& r, const Scalar& xi,
   e[3] = Scalar(1) - Scalar(3) * g6 * c * c;  // R22
   e[4] = s7 * c * Scalar(1.7320508075688772);  // R23
   e[5] = Scalar(1) - g6 * w;  // R33
-  e[6] = a * (g6 * s1 + g7 * s0);  // px
-  e[7] = c * Scalar(1.7320508075688772) * (g6 * s1 + g7 * s0);  // py
-  e[8] = s7 * (s0 + s1);  // pz
+  e[6] = a * (g7 * arc0 + g6 * arc1);  // px
+  e[7] = c * Scalar(1.7320508075688772) * (g7 * arc0 + g6 * arc1);  // py
+  e[8] = s7 * (arc0 + arc1);  // pz
   if (de == nullptr) return;
   auto& d = *de;
   const Scalar dg6 = Scalar(-0.041666666666666664) + w * (Scalar(0.002777777777777778) + w * (Scalar(-7.440476190476191e-05) + w * (Scalar(1.1022927689594355e-06) + w * (Scalar(-1.043837849393405e-08) + w * Scalar(6.882447358637835e-11)))));
@@ -45,27 +45,27 @@ inline void msf_order_15(const Scalar& L0, const Scalar& r, const Scalar& xi,
   d(3, 0) = Scalar(-3) * dg6 * dw0 * c * c;  // dR22/dl1
   d(4, 0) = ds7 * dw0 * c * Scalar(1.7320508075688772);  // dR23/dl1
   d(5, 0) = -dw0 * (g6 + dg6 * w);  // dR33/dl1
-  d(6, 0) = Scalar(-2) * k * (g6 * s1 + g7 * s0) + Scalar(0.3333333333333333) * g6 * a * xi + dg6 * dw0 * a * s1 + dg7 * dw0 * a * s0;  // dpx/dl1
-  d(7, 0) = c * Scalar(1.7320508075688772) * (Scalar(0.3333333333333333) * g6 * xi + dg6 * dw0 * s1 + dg7 * dw0 * s0);  // dpy/dl1
-  d(8, 0) = Scalar(0.3333333333333333) * s7 * xi + ds7 * dw0 * (s0 + s1);  // dpz/dl1
+  d(6, 0) = Scalar(-2) * k * (g7 * arc0 + g6 * arc1) + Scalar(0.3333333333333333) * g6 * a * xi + dg7 * dw0 * a * arc0 + dg6 * dw0 * a * arc1;  // dpx/dl1
+  d(7, 0) = c * Scalar(1.7320508075688772) * (Scalar(0.3333333333333333) * g6 * xi + dg7 * dw0 * arc0 + dg6 * dw0 * arc1);  // dpy/dl1
+  d(8, 0) = Scalar(0.3333333333333333) * s7 * xi + ds7 * dw0 * (arc0 + arc1);  // dpz/dl1
   d(0, 1) = -a * (Scalar(2) * g6 * k + dg6 * dw1 * a);  // dR11/dl2
   d(1, 1) = Scalar(1.7320508075688772) * (g6 * a * k - g6 * c * k - dg6 * dw1 * a * c);  // dR12/dl2
   d(2, 1) = s7 * k + ds7 * dw1 * a;  // dR13/dl2
   d(3, 1) = Scalar(3) * c * (Scalar(2) * g6 * k - dg6 * dw1 * c);  // dR22/dl2
   d(4, 1) = Scalar(1.7320508075688772) * (-s7 * k + ds7 * dw1 * c);  // dR23/dl2
   d(5, 1) = -dw1 * (g6 + dg6 * w);  // dR33/dl2
-  d(6, 1) = k * (g6 * s1 + g7 * s0) + Scalar(0.3333333333333333) * g6 * a * xi + dg6 * dw1 * a * s1 + dg7 * dw1 * a * s0;  // dpx/dl2
-  d(7, 1) = Scalar(1.7320508075688772) * (-k * (g6 * s1 + g7 * s0) + Scalar(0.3333333333333333) * g6 * c * xi + dg6 * dw1 * c * s1 + dg7 * dw1 * c * s0);  // dpy/dl2
-  d(8, 1) = Scalar(0.3333333333333333) * s7 * xi + ds7 * dw1 * (s0 + s1);  // dpz/dl2
+  d(6, 1) = k * (g7 * arc0 + g6 * arc1) + Scalar(0.3333333333333333) * g6 * a * xi + dg7 * dw1 * a * arc0 + dg6 * dw1 * a * arc1;  // dpx/dl2
+  d(7, 1) = Scalar(1.7320508075688772) * (-k * (g7 * arc0 + g6 * arc1) + Scalar(0.3333333333333333) * g6 * c * xi + dg7 * dw1 * arc0 * c + dg6 * dw1 * arc1 * c);  // dpy/dl2
+  d(8, 1) = Scalar(0.3333333333333333) * s7 * xi + ds7 * dw1 * (arc0 + arc1);  // dpz/dl2
   d(0, 2) = -a * (Scalar(2) * g6 * k + dg6 * dw2 * a);  // dR11/dl3
   d(1, 2) = -Scalar(1.7320508075688772) * (g6 * a * k + g6 * c * k + dg6 * dw2 * a * c);  // dR12/dl3
   d(2, 2) = s7 * k + ds7 * dw2 * a;  // dR13/dl3
   d(3, 2) = Scalar(-3) * c * (Scalar(2) * g6 * k + dg6 * dw2 * c);  // dR22/dl3
   d(4, 2) = Scalar(1.7320508075688772) * (s7 * k + ds7 * dw2 * c);  // dR23/dl3
   d(5, 2) = -dw2 * (g6 + dg6 * w);  // dR33/dl3
-  d(6, 2) = k * (g6 * s1 + g7 * s0) + Scalar(0.3333333333333333) * g6 * a * xi + dg6 * dw2 * a * s1 + dg7 * dw2 * a * s0;  // dpx/dl3
-  d(7, 2) = Scalar(1.7320508075688772) * (k * (g6 * s1 + g7 * s0) + Scalar(0.3333333333333333) * g6 * c * xi + dg6 * dw2 * c * s1 + dg7 * dw2 * c * s0);  // dpy/dl3
-  d(8, 2) = Scalar(0.3333333333333333) * s7 * xi + ds7 * dw2 * (s0 + s1);  // dpz/dl3
+  d(6, 2) = k * (g7 * arc0 + g6 * arc1) + Scalar(0.3333333333333333) * g6 * a * xi + dg7 * dw2 * a * arc0 + dg6 * dw2 * a * arc1;  // dpx/dl3
+  d(7, 2) = Scalar(1.7320508075688772) * (k * (g7 * arc0 + g6 * arc1) + Scalar(0.3333333333333333) * g6 * c * xi + dg7 * dw2 * arc0 * c + dg6 * dw2 * arc1 * c);  // dpy/dl3
+  d(8, 2) = Scalar(0.3333333333333333) * s7 * xi + ds7 * dw2 * (arc0 + arc1);  // dpz/dl3
 }
 
 }  // namespace modalkin::generated

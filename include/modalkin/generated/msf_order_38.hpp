@@ -17,8 +17,8 @@ inline void msf_order_38(const Scalar& L0, const Scalar& r, const Scalar& xi,
   const Scalar a = k * (Scalar(-2) * l1 + l2 + l3);
   const Scalar c = k * (-l2 + l3);
   const Scalar w = a * a + Scalar(3) * c * c;
-  const Scalar s0 = L0 * xi;
-  const Scalar s1 = Scalar(0.3333333333333333) * xi * (l1 + l2 + l3);
+  const Scalar arc0 = L0 * xi;
+  const Scalar arc1 = Scalar(0.3333333333333333) * xi * (l1 + l2 + l3);
   const Scalar g18 = Scalar(0.5) + w * (Scalar(-0.041666666666666664) + w * (Scalar(0.001388888888888889) + w * (Scalar(-2.48015873015873e-05) + w * (Scalar(2.755731922398589e-07) + w * (Scalar(-2.08767569878681e-09) + w * (Scalar(1.1470745597729725e-11) + w * (Scalar(-4.779477332387385e-14) + w * (Scalar(1.5619206968586225e-16) + w * (Scalar(-4.110317623312165e-19) + w * (Scalar(8.896791392450574e-22) + w * (Scalar(-1.6117375710961184e-24) + w * (Scalar(2.4795962632247976e-27) + w * (Scalar(-3.279889237069838e-30) + w * (Scalar(3.7699876288159054e-33) + w * (Scalar(-3.8003907548547434e-36) + w * (Scalar(3.387157535521162e-39) + w * (Scalar(-2.6882202662866363e-42) + w * Scalar(1.911963205040282e-45))))))))))))))))));
   const Scalar s18 = Scalar(1) + w * (Scalar(-0.16666666666666666) + w * (Scalar(0.008333333333333333) + w * (Scalar(-0.0001984126984126984) + w * (Scalar(2.7557319223985893e-06) + w * (Scalar(-2.505210838544172e-08) + w * (Scalar(1.6059043836821613e-10) + w * (Scalar(-7.647163731819816e-13) + w * (Scalar(2.8114572543455206e-15) + w * (Scalar(-8.22063524662433e-18) + w * (Scalar(1.9572941063391263e-20) + w * (Scalar(-3.868170170630684e-23) + w * (Scalar(6.446950284384474e-26) + w * (Scalar(-9.183689863795546e-29) + w * (Scalar(1.1309962886447716e-31) + w * (Scalar(-1.216125041553518e-34) + w * (Scalar(1.151633562077195e-37) + w * (Scalar(-9.67759295863189e-41) + w * Scalar(7.265460179153071e-44))))))))))))))))));
   const Scalar s19 = Scalar(1) + w * (Scalar(-0.16666666666666666) + w * (Scalar(0.008333333333333333) + w * (Scalar(-0.0001984126984126984) + w * (Scalar(2.7557319223985893e-06) + w * (Scalar(-2.505210838544172e-08) + w * (Scalar(1.6059043836821613e-10) + w * (Scalar(-7.647163731819816e-13) + w * (Scalar(2.8114572543455206e-15) + w * (Scalar(-8.22063524662433e-18) + w * (Scalar(1.9572941063391263e-20) + w * (Scalar(-3.868170170630684e-23) + w * (Scalar(6.446950284384474e-26) + w * (Scalar(-9.183689863795546e-29) + w * (Scalar(1.1309962886447716e-31) + w * (Scalar(-1.216125041553518e-34) + w * (Scalar(1.151633562077195e-37) + w * (Scalar(-9.67759295863189e-41) + w * (Scalar(7.265460179153071e-44) + w * Scalar(-4.902469756513544e-47)))))))))))))))))));
@@ -28,9 +28,9 @@ inline void msf_order_38(const Scalar& L0, const Scalar& r, const Scalar& xi,
   e[3] = Scalar(1) - Scalar(3) * g18 * c * c;  // R22
   e[4] = s18 * c * Scalar(1.7320508075688772);  // R23
   e[5] = Scalar(1) - g18 * w;  // R33
-  e[6] = g18 * a * (s0 + s1);  // px
-  e[7] = g18 * c * Scalar(1.7320508075688772) * (s0 + s1);  // py
-  e[8] = s19 * s0 + s18 * s1;  // pz
+  e[6] = g18 * a * (arc0 + arc1);  // px
+  e[7] = g18 * c * Scalar(1.7320508075688772) * (arc0 + arc1);  // py
+  e[8] = s19 * arc0 + s18 * arc1;  // pz
   if (de == nullptr) return;
   auto& d = *de;
   const Scalar dg18 = Scalar(-0.041666666666666664) + w * (Scalar(0.002777777777777778) + w * (Scalar(-7.440476190476191e-05) + w * (Scalar(1.1022927689594355e-06) + w * (Scalar(-1.043837849393405e-08) + w * (Scalar(6.882447358637835e-11) + w * (Scalar(-3.3456341326711696e-13) + w * (Scalar(1.249536557486898e-15) + w * (Scalar(-3.6992858609809485e-18) + w * (Scalar(8.896791392450573e-21) + w * (Scalar(-1.77291132820573e-23) + w * (Scalar(2.975515515869757e-26) + w * (Scalar(-4.263856008190789e-29) + w * (Scalar(5.277982680342268e-32) + w * (Scalar(-5.700586132282115e-35) + w * (Scalar(5.419452056833859e-38) + w * (Scalar(-4.569974452687282e-41) + w * Scalar(3.4415337690725073e-44)))))))))))))))));
@@ -45,27 +45,27 @@ inline void msf_order_38(const Scalar& L0, const Scalar& r, const Scalar& xi,
   d(3, 0) = Scalar(-3) * dg18 * dw0 * c * c;  // dR22/dl1
   d(4, 0) = ds18 * dw0 * c * Scalar(1.7320508075688772);  // dR23/dl1
   d(5, 0) = -dw0 * (g18 + dg18 * w);  // dR33/dl1
-  d(6, 0) = Scalar(0.3333333333333333) * g18 * a * xi - Scalar(2) * g18 * k * (s0 + s1) + dg18 * dw0 * a * (s0 + s1);  // dpx/dl1
-  d(7, 0) = c * Scalar(1.7320508075688772) * (Scalar(0.3333333333333333) * g18 * xi + dg18 * dw0 * (s0 + s1));  // dpy/dl1
-  d(8, 0) = Scalar(0.3333333333333333) * s18 * xi + ds18 * dw0 * s1 + ds19 * dw0 * s0;  // dpz/dl1
+  d(6, 0) = Scalar(0.3333333333333333) * g18 * a * xi - Scalar(2) * g18 * k * (arc0 + arc1) + dg18 * dw0 * a * (arc0 + arc1);  // dpx/dl1
+  d(7, 0) = c * Scalar(1.7320508075688772) * (Scalar(0.3333333333333333) * g18 * xi + dg18 * dw0 * (arc0 + arc1));  // dpy/dl1
+  d(8, 0) = Scalar(0.3333333333333333) * s18 * xi + ds19 * dw0 * arc0 + ds18 * dw0 * arc1;  // dpz/dl1
   d(0, 1) = -a * (Scalar(2) * g18 * k + dg18 * dw1 * a);  // dR11/dl2
   d(1, 1) = Scalar(1.7320508075688772) * (g18 * a * k - g18 * c * k - dg18 * dw1 * a * c);  // dR12/dl2
   d(2, 1) = s18 * k + ds18 * dw1 * a;  // dR13/dl2
   d(3, 1) = Scalar(3) * c * (Scalar(2) * g18 * k - dg18 * dw1 * c);  // dR22/dl2
   d(4, 1) = Scalar(1.7320508075688772) * (-s18 * k + ds18 * dw1 * c);  // dR23/dl2
   d(5, 1) = -dw1 * (g18 + dg18 * w);  // dR33/dl2
-  d(6, 1) = Scalar(0.3333333333333333) * g18 * a * xi + g18 * k * (s0 + s1) + dg18 * dw1 * a * (s0 + s1);  // dpx/dl2
-  d(7, 1) = Scalar(1.7320508075688772) * (Scalar(0.3333333333333333) * g18 * c * xi - g18 * k * (s0 + s1) + dg18 * dw1 * c * (s0 + s1));  // dpy/dl2
-  d(8, 1) = Scalar(0.3333333333333333) * s18 * xi + ds18 * dw1 * s1 + ds19 * dw1 * s0;  // dpz/dl2
+  d(6, 1) = Scalar(0.3333333333333333) * g18 * a * xi + g18 * k * (arc0 + arc1) + dg18 * dw1 * a * (arc0 + arc1);  // dpx/dl2
+  d(7, 1) = Scalar(1.7320508075688772) * (Scalar(0.3333333333333333) * g18 * c * xi - g18 * k * (arc0 + arc1) + dg18 * dw1 * c * (arc0 + arc1));  // dpy/dl2
+  d(8, 1) = Scalar(0.3333333333333333) * s18 * xi + ds19 * dw1 * arc0 + ds18 * dw1 * arc1;  // dpz/dl2
   d(0, 2) = -a * (Scalar(2) * g18 * k + dg18 * dw2 * a);  // dR11/dl3
   d(1, 2) = -Scalar(1.7320508075688772) * (g18 * a * k + g18 * c * k + dg18 * dw2 * a * c);  // dR12/dl3
   d(2, 2) = s18 * k + ds18 * dw2 * a;  // dR13/dl3
   d(3, 2) = Scalar(-3) * c * (Scalar(2) * g18 * k + dg18 * dw2 * c);  // dR22/dl3
   d(4, 2) = Scalar(1.7320508075688772) * (s18 * k + ds18 * dw2 * c);  // dR23/dl3
   d(5, 2) = -dw2 * (g18 + dg18 * w);  // dR33/dl3
-  d(6, 2) = Scalar(0.3333333333333333) * g18 * a * xi + g18 * k * (s0 + s1) + dg18 * dw2 * a * (s0 + s1);  // dpx/dl3
-  d(7, 2) = Scalar(1.7320508075688772) * (Scalar(0.3333333333333333) * g18 * c * xi + g18 * k * (s0 + s1) + dg18 * dw2 * c * (s0 + s1));  // dpy/dl3
-  d(8, 2) = Scalar(0.3333333333333333) * s18 * xi + ds18 * dw2 * s1 + ds19 * dw2 * s0;  // dpz/dl3
+  d(6, 2) = Scalar(0.3333333333333333) * g18 * a * xi + g18 * k * (arc0 + arc1) + dg18 * dw2 * a * (arc0 + arc1);  // dpx/dl3
+  d(7, 2) = Scalar(1.7320508075688772) * (Scalar(0.3333333333333333) * g18 * c * xi + g18 * k * (arc0 + arc1) + dg18 * dw2 * c * (arc0 + arc1));  // dpy/dl3
+  d(8, 2) = Scalar(0.3333333333333333) * s18 * xi + ds19 * dw2 * arc0 + ds18 * dw2 * arc1;  // dpz/dl3
 }
 
 }  // namespace modalkin::generated

@@ -1,0 +1,66 @@
+cmake_minimum_required(VERSION 3.25)
+project(modalkin VERSION 0.1.0 DESCRIPTION "Modal kinematics for multisection continuum arms" LANGUAGES CXX)
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+option(MODALKIN_BUILD_TESTS "Build the GoogleTest suite" ${PROJECT_IS_TOP_LEVEL})
+option(MODALKIN_BUILD_BENCHMARKS "Build the Google Benchmark suite" ${PROJECT_IS_TOP_LEVEL})
+option(MODALKIN_BUILD_EXAMPLES "Build the example programs" ${PROJECT_IS_TOP_LEVEL})
+option(MODALKIN_WERROR "Treat warnings as errors (CI)" OFF)
+option(MODALKIN_WITH_NLOPT "Provide modalkin::nlopt, the NLopt pose solver" ON)
+
+if(PROJECT_IS_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+
+# The library: headers only, Eigen only.
+add_library(modalkin INTERFACE)
+add_library(modalkin::modalkin ALIAS modalkin)
+target_include_directories(modalkin INTERFACE
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(modalkin INTERFACE Eigen3::Eigen)
+target_compile_features(modalkin INTERFACE cxx_std_17)
+
+# The pose solver needs NLopt. Its C API is used: it reports roundoff-limited and the other stops as
+# return codes, where the C++ wrapper throws, and the solver must stay noexcept.
+if(MODALKIN_WITH_NLOPT)
+  include(cmake/FindNLoptC.cmake)
+  add_library(modalkin_nlopt INTERFACE)
+  add_library(modalkin::nlopt ALIAS modalkin_nlopt)
+  set_target_properties(modalkin_nlopt PROPERTIES EXPORT_NAME nlopt)
+  target_link_libraries(modalkin_nlopt INTERFACE modalkin modalkin::NLoptC)
+endif()
+
+# Warnings for everything built here (not part of the exported targets).
+add_library(modalkin_warnings INTERFACE)
+target_compile_options(modalkin_warnings INTERFACE -Wall -Wextra -Wpedantic $<$<BOOL:${MODALKIN_WERROR}>:-Werror>)
+
+install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+set(modalkin_targets modalkin)
+if(MODALKIN_WITH_NLOPT)
+  list(APPEND modalkin_targets modalkin_nlopt)
+endif()
+install(TARGETS ${modalkin_targets} EXPORT modalkinTargets)
+set(config_dir ${CMAKE_INSTALL_DATADIR}/modalkin/cmake)  # arch-independent, like the headers
+install(EXPORT modalkinTargets NAMESPACE modalkin:: DESTINATION ${config_dir})
+configure_package_config_file(cmake/modalkinConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/modalkinConfig.cmake
+  INSTALL_DESTINATION ${config_dir})
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/modalkinConfigVersion.cmake
+  COMPATIBILITY SameMajorVersion ARCH_INDEPENDENT)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/modalkinConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/modalkinConfigVersion.cmake
+  cmake/FindNLoptC.cmake DESTINATION ${config_dir})
+
+if(MODALKIN_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(MODALKIN_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()
+if(MODALKIN_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()

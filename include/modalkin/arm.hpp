@@ -1,0 +1,292 @@
+#pragma once
+// A multisection continuum arm (section 4): N sections of one model, each followed by a constant joint
+// offset T_k^J (eq. 9), with the pose and the Jacobian at any xi in [0, N] along the arm.
+//
+// Sections is the section count at compile time (fixed-size Eigen types, no heap allocation in any
+// noexcept function) or Eigen::Dynamic for a count chosen at start-up.
+
+#include <array>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+#include <type_traits>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Geometry>
+#include <Eigen/StdVector>
+
+#include "modalkin/section_elements.hpp"
+#include "modalkin/section_parameters.hpp"
+#include "modalkin/status.hpp"
+#include "modalkin/xi.hpp"
+
+namespace modalkin {
+
+template <class Scalar_, int Sections, class Model_>
+class Arm {
+  static_assert(Sections == Eigen::Dynamic || Sections >= 1, "Arm: at least one section");
+
+ public:
+  using Scalar = Scalar_;
+  using Model = Model_;
+  static constexpr int kSections = Sections;
+  static constexpr int kJoints = Sections == Eigen::Dynamic ? Eigen::Dynamic : 3 * Sections;
+
+  using Section = SectionParameters<Scalar>;
+  using Transform = Eigen::Transform<Scalar, 3, Eigen::Isometry>;
+  using Joints = Eigen::Matrix<Scalar, kJoints, 1>;
+  using Jacobian = Eigen::Matrix<Scalar, 6, kJoints>;  // linear velocity on top, angular below
+  using Frames = std::vector<Transform, Eigen::aligned_allocator<Transform>>;
+  using SectionList = std::conditional_t<Sections == Eigen::Dynamic, std::vector<Section>,
+                                         std::array<Section, (Sections > 0 ? Sections : 1)>>;
+  using OffsetList = std::conditional_t<Sections == Eigen::Dynamic, Frames,
+                                        std::array<Transform, (Sections > 0 ? Sections : 1)>>;
+
+ private:
+  using FlagList = std::conditional_t<Sections == Eigen::Dynamic, std::vector<char>,
+                                      std::array<char, (Sections > 0 ? Sections : 1)>>;
+
+ public:
+
+  // Throws std::invalid_argument when a section's parameters are invalid (naming section and field),
+  // when the counts disagree, or when an offset is not a finite rigid transform.
+  Arm(const SectionList& sections, const OffsetList& joint_offsets)
+      : sections_(sections), offsets_(joint_offsets) {
+    if (num_sections() < 1) throw std::invalid_argument("modalkin: an arm needs at least one section");
+    if (static_cast<int>(offsets_.size()) != num_sections()) {
+      throw std::invalid_argument("modalkin: " + std::to_string(offsets_.size()) + " joint offsets for " +
+                                  std::to_string(num_sections()) + " sections");
+    }
+    for (int i = 0; i < num_sections(); ++i) {
+      validate(sections_[i], i);
+      const auto& T = offsets_[i].matrix();
+      const bool rigid = T.allFinite() &&
+                         (offsets_[i].linear().transpose() * offsets_[i].linear() - Matrix3<Scalar>::Identity())
+                                 .cwiseAbs()
+                                 .maxCoeff() < Scalar(1e-5) &&
+                         offsets_[i].linear().determinant() > Scalar(0);
+      if (!rigid) {
+        throw std::invalid_argument("modalkin: joint offset " + std::to_string(i) +
+                                    " is not a finite rigid transform");
+      }
+    }
+    if constexpr (Sections == Eigen::Dynamic) offset_identity_.resize(offsets_.size());
+    for (int i = 0; i < num_sections(); ++i) offset_identity_[i] = offsets_[i].matrix().isIdentity(Scalar(0));
+  }
+
+  // All offsets the identity.
+  explicit Arm(const SectionList& sections) : Arm(sections, identity_offsets(sections)) {}
+
+  int num_sections() const noexcept { return static_cast<int>(sections_.size()); }
+  int num_joints() const noexcept { return 3 * num_sections(); }
+  const Section& section(int i) const { return sections_.at(static_cast<std::size_t>(i)); }
+  const Transform& joint_offset(int i) const { return offsets_.at(static_cast<std::size_t>(i)); }
+  const SectionList& sections() const noexcept { return sections_; }
+  const OffsetList& joint_offsets() const noexcept { return offsets_; }
+
+  Joints lower_limits() const { return limits(true); }
+  Joints upper_limits() const { return limits(false); }
+  Joints zero_joints() const { return Joints::Zero(num_joints()); }
+
+  // True when q has the arm's size, is finite and within every actuator's limits.
+  bool within_limits(const Joints& q) const noexcept {
+    if (q.size() != num_joints() || !q.allFinite()) return false;
+    for (int j = 0; j < num_joints(); ++j) {
+      const Section& s = sections_[static_cast<std::size_t>(j / 3)];
+      if (q[j] < s.l_min || q[j] > s.l_max) return false;
+    }
+    return true;
+  }
+
+  // q projected onto the actuator limits, in place (q must have the arm's size).
+  void clamp_to_limits(Joints& q) const noexcept {
+    for (int j = 0; j < num_joints(); ++j) {
+      const Section& s = sections_[static_cast<std::size_t>(j / 3)];
+      q[j] = q[j] < s.l_min ? s.l_min : (q[j] > s.l_max ? s.l_max : q[j]);
+    }
+  }
+
+  // ---- hot path: noexcept, no allocation for a compile-time section count -------------------------
+  // The models are evaluated for any finite q, inside the limits or not (the model is defined there;
+  // realizability is the solvers' business).
+
+  Status try_pose(const Joints& q, const Scalar& xi, Transform& out) const noexcept {
+    XiLocation<Scalar> at;
+    if (!valid(q) || !locate_xi(xi, num_sections(), at)) return Status::invalid_input;
+    Matrix3<Scalar> Theta = Matrix3<Scalar>::Identity();
+    Vector3<Scalar> Psi = Vector3<Scalar>::Zero();
+    ElementVector<Scalar> e;
+    for (int k = 0; k <= at.section; ++k) {
+      const Scalar local = k < at.section ? Scalar(1) : at.local;
+      Model::evaluate(sections_[k], joints_of(q, k), local, e);
+      Psi += Theta * translation_from_elements(e);  // eq. (13)
+      Theta = Theta * rotation_from_elements(e);     // eq. (11)
+      if (local == Scalar(1)) apply_offset(k, Theta, Psi);
+    }
+    out.linear() = Theta;
+    out.translation() = Psi;
+    out.makeAffine();
+    return Status::ok;
+  }
+
+  // J (6 x 3N) at xi, base frame, by the recursion of eq. (18) and (21); columns of sections beyond
+  // xi are zero. Optionally the pose at xi too (it comes for free).
+  Status try_jacobian(const Joints& q, const Scalar& xi, Jacobian& J, Transform* pose = nullptr) const noexcept {
+    XiLocation<Scalar> at;
+    if (!valid(q) || !locate_xi(xi, num_sections(), at)) return Status::invalid_input;
+    if (J.cols() != num_joints()) {
+      if constexpr (kJoints == Eigen::Dynamic) {
+        J.resize(6, num_joints());  // the one allocation, for a runtime section count only
+      }
+    }
+    J.setZero();
+    Matrix3<Scalar> Theta = Matrix3<Scalar>::Identity();
+    Vector3<Scalar> Psi = Vector3<Scalar>::Zero();
+    ElementVector<Scalar> e;
+    ElementPartials<Scalar> de;
+    for (int k = 0; k <= at.section; ++k) {
+      const Scalar local = k < at.section ? Scalar(1) : at.local;
+      Model::evaluate(sections_[k], joints_of(q, k), local, e, &de);
+      const Matrix3<Scalar> R = rotation_from_elements(e);
+      const Vector3<Scalar> step = Theta * translation_from_elements(e);
+      // eq. (21), first case: every earlier column moves with the new position step.
+      add_lever(J, 3 * k, step);
+      for (int m = 0; m < 3; ++m) {
+        const Matrix3<Scalar> dR = rotation_from_elements(de.col(m));
+        // (dR R^T)^vee, read off without forming the product.
+        const Vector3<Scalar> omega_local(dR.row(2).dot(R.row(1)), dR.row(0).dot(R.row(2)),
+                                          dR.row(1).dot(R.row(0)));
+        J.template block<3, 1>(3, 3 * k + m) = Theta * omega_local;                     // eq. (18)
+        J.template block<3, 1>(0, 3 * k + m) = Theta * translation_from_elements(de.col(m));  // eq. (21)
+      }
+      Psi += step;
+      Theta = Theta * R;
+      if (local == Scalar(1) && !offset_is_identity(k)) {
+        const Vector3<Scalar> offset_step = Theta * offsets_[k].translation();
+        add_lever(J, 3 * k + 3, offset_step);  // the section's own columns move with its end plate
+        apply_offset(k, Theta, Psi);
+      }
+    }
+    if (pose != nullptr) {
+      pose->linear() = Theta;
+      pose->translation() = Psi;
+      pose->makeAffine();
+    }
+    return Status::ok;
+  }
+
+  // Frames at `count` points evenly spaced in xi over [0, N] (count >= 2), written to caller storage.
+  Status try_backbone(const Joints& q, Transform* frames, int count) const noexcept {
+    if (!valid(q) || frames == nullptr || count < 2) return Status::invalid_input;
+    Matrix3<Scalar> Theta = Matrix3<Scalar>::Identity();
+    Vector3<Scalar> Psi = Vector3<Scalar>::Zero();
+    ElementVector<Scalar> e;
+    int whole = 0;  // sections folded into (Theta, Psi) so far
+    for (int m = 0; m < count; ++m) {
+      const Scalar xi = Scalar(num_sections()) * Scalar(m) / Scalar(count - 1);
+      XiLocation<Scalar> at{0, Scalar(0)};
+      locate_xi(xi, num_sections(), at);  // always in range here
+      for (; whole < at.section; ++whole) {
+        Model::evaluate(sections_[whole], joints_of(q, whole), Scalar(1), e);
+        Psi += Theta * translation_from_elements(e);
+        Theta = Theta * rotation_from_elements(e);
+        apply_offset(whole, Theta, Psi);
+      }
+      Model::evaluate(sections_[at.section], joints_of(q, at.section), at.local, e);
+      Matrix3<Scalar> R = Theta * rotation_from_elements(e);
+      Vector3<Scalar> p = Psi + Theta * translation_from_elements(e);
+      if (at.local == Scalar(1)) apply_offset(at.section, R, p);
+      frames[m].linear() = R;
+      frames[m].translation() = p;
+      frames[m].makeAffine();
+    }
+    return Status::ok;
+  }
+
+  // ---- convenience: throwing wrappers for set-up code and tools ----------------------------------
+  Transform pose(const Joints& q, const Scalar& xi) const {
+    Transform T;
+    require(try_pose(q, xi, T), "pose");
+    return T;
+  }
+  Transform tip_pose(const Joints& q) const { return pose(q, Scalar(num_sections())); }
+  Jacobian jacobian(const Joints& q, const Scalar& xi) const {
+    Jacobian J(6, num_joints());
+    require(try_jacobian(q, xi, J), "jacobian");
+    return J;
+  }
+  Frames backbone(const Joints& q, int count) const {
+    Frames frames(static_cast<std::size_t>(count < 2 ? 2 : count));
+    require(try_backbone(q, frames.data(), count), "backbone");
+    return frames;
+  }
+
+  // The same arm in another scalar type (float, an autodiff scalar).
+  template <class Other>
+  Arm<Other, Sections, Model> cast() const {
+    typename Arm<Other, Sections, Model>::SectionList s{};
+    typename Arm<Other, Sections, Model>::OffsetList o{};
+    if constexpr (Sections == Eigen::Dynamic) {
+      s.resize(sections_.size());
+      o.resize(offsets_.size());
+    }
+    for (std::size_t i = 0; i < sections_.size(); ++i) {
+      s[i] = sections_[i].template cast<Other>();
+      o[i] = offsets_[i].template cast<Other>();
+    }
+    return Arm<Other, Sections, Model>(s, o);
+  }
+
+ private:
+  static OffsetList identity_offsets(const SectionList& sections) {
+    OffsetList o{};
+    if constexpr (Sections == Eigen::Dynamic) o.resize(sections.size());
+    for (auto& T : o) T.setIdentity();
+    return o;
+  }
+
+  bool valid(const Joints& q) const noexcept { return q.size() == num_joints() && q.allFinite(); }
+
+  static Vector3<Scalar> joints_of(const Joints& q, int k) noexcept {
+    return q.template segment<3>(3 * k);
+  }
+
+  bool offset_is_identity(int k) const noexcept { return offset_identity_[k] != 0; }
+
+  void apply_offset(int k, Matrix3<Scalar>& Theta, Vector3<Scalar>& Psi) const noexcept {
+    if (offset_is_identity(k)) return;
+    Psi += Theta * offsets_[k].translation();
+    Theta = Theta * offsets_[k].linear();
+  }
+
+  // Columns [0, end): v_j += w_j x step (the first case of eq. 21).
+  static void add_lever(Jacobian& J, int end, const Vector3<Scalar>& step) noexcept {
+    for (int j = 0; j < end; ++j) {
+      const Vector3<Scalar> w = J.template block<3, 1>(3, j);
+      J.template block<3, 1>(0, j) += w.cross(step);
+    }
+  }
+
+  Joints limits(bool lower) const {
+    Joints q(num_joints());
+    for (int j = 0; j < num_joints(); ++j) {
+      const Section& s = sections_[static_cast<std::size_t>(j / 3)];
+      q[j] = lower ? s.l_min : s.l_max;
+    }
+    return q;
+  }
+
+  void require(Status s, const char* what) const {
+    if (s == Status::ok) return;
+    throw std::invalid_argument(std::string("modalkin: Arm::") + what +
+                                ": q must be finite with 3 entries per section and xi in [0, " +
+                                std::to_string(num_sections()) + "]");
+  }
+
+  SectionList sections_;
+  OffsetList offsets_;
+  FlagList offset_identity_{};  // skip the multiply where T_k^J = I
+};
+
+}  // namespace modalkin

@@ -1,0 +1,183 @@
+#pragma once
+// Position inverse kinematics (section 4.6): Newton-Raphson on the modal Jacobian with the actuator
+// limits enforced on every iterate, so every returned q is realizable.
+//
+// Two methods:
+//  - pseudo_inverse: the paper's update dq = gain * J^T (J J^T)^-1 e, projected onto the limits;
+//  - damped_least_squares (default): dq = J_f^T (J_f J_f^T + mu I)^-1 e with adaptive damping mu
+//    (Levenberg-Marquardt), a step limit, and the limits handled as an active set (an actuator at a
+//    bound whose gradient pushes outward leaves J_f). It converges from cold starts where the paper's
+//    full steps are clamped away (DESIGN.md), and gives the closest realizable q for unreachable targets.
+// An attempt that stalls is restarted from deterministic, well-spread start points (a Halton sequence),
+// so the solver is deterministic. noexcept; no allocation for a compile-time section count.
+
+#include <cmath>
+#include <cstdint>
+
+#include <Eigen/Core>
+#include <Eigen/LU>
+
+#include "modalkin/ik/result.hpp"
+#include "modalkin/ik/start_points.hpp"
+#include "modalkin/status.hpp"
+
+namespace modalkin {
+
+enum class PositionMethod : std::uint8_t { damped_least_squares, pseudo_inverse };
+
+struct PositionOptions {
+  double tolerance = 1e-9;    // m, on |p(q) - target|
+  int max_iterations = 100;   // per attempt
+  double gain = 1.0;          // scales every step (the paper's solver gain)
+  PositionMethod method = PositionMethod::damped_least_squares;
+  double max_step = 0.01;     // m: largest actuator change in one damped step
+  int restarts = 8;           // further attempts, from Halton start points, after one stalls
+  double xi = -1.0;           // point along the arm; negative means the tip (xi = N)
+};
+
+namespace detail {
+
+enum class AttemptEnd : std::uint8_t { converged, stalled, iteration_limit };
+
+template <class Arm>
+struct PositionProblem {
+  using Scalar = typename Arm::Scalar;
+  using Joints = typename Arm::Joints;
+  const Arm& arm;
+  Eigen::Matrix<Scalar, 3, 1> target;
+  Scalar xi;
+  const PositionOptions& options;
+
+  // Residual e = target - p(q), and J's position rows when asked.
+  bool residual(const Joints& q, Eigen::Matrix<Scalar, 3, 1>& e, typename Arm::Jacobian* J) const noexcept {
+    typename Arm::Transform T;
+    const Status s = J != nullptr ? arm.try_jacobian(q, xi, *J, &T) : arm.try_pose(q, xi, T);
+    if (s != Status::ok) return false;
+    e = target - T.translation();
+    return e.allFinite();
+  }
+
+  // One attempt from q (already within limits); q holds its best point on return.
+  AttemptEnd run(Joints& q, Scalar& error, int& iterations, typename Arm::Jacobian& J) const noexcept {
+    using std::abs;
+    using std::sqrt;
+    const Scalar tolerance(options.tolerance);
+    Eigen::Matrix<Scalar, 3, 1> e, e_try;
+    if (!residual(q, e, &J)) {
+      error = Scalar(INFINITY);
+      return AttemptEnd::stalled;
+    }
+    error = e.norm();
+    Scalar mu(1e-4);  // damping relative to the mean eigenvalue of J J^T
+    Joints q_try = q, dq = q, q_best = q;  // q_best: the undamped iteration does not descend monotonically
+    Scalar error_best = error;
+    for (int it = 0; it < options.max_iterations; ++it) {
+      if (error <= tolerance) return AttemptEnd::converged;
+      ++iterations;
+      auto Jv = J.template topRows<3>();
+      const bool damped = options.method == PositionMethod::damped_least_squares;
+      // Active set: an actuator on a bound whose descent direction points outward is held there.
+      Eigen::Matrix<Scalar, 3, Arm::kJoints> Jf = Jv;
+      if (damped) {
+        const Joints gradient = Jv.transpose() * e;
+        for (int j = 0; j < arm.num_joints(); ++j) {
+          const auto& s = arm.sections()[static_cast<std::size_t>(j / 3)];
+          if ((q[j] <= s.l_min && gradient[j] < Scalar(0)) || (q[j] >= s.l_max && gradient[j] > Scalar(0))) {
+            Jf.col(j).setZero();
+          }
+        }
+      }
+      Eigen::Matrix<Scalar, 3, 3> A = Jf * Jf.transpose();
+      if (damped) A.diagonal().array() += mu * (A.trace() / Scalar(3) + Scalar(1e-12));
+      const Eigen::Matrix<Scalar, 3, 1> y = A.inverse() * e;
+      dq.noalias() = Jf.transpose() * y;
+      dq *= Scalar(options.gain);
+      if (damped) {
+        const Scalar largest = dq.cwiseAbs().maxCoeff();
+        if (largest > Scalar(options.max_step)) dq *= Scalar(options.max_step) / largest;
+      }
+      if (!dq.allFinite()) break;  // the CP model at its singularity: keep the best point
+      q_try = q + dq;
+      arm.clamp_to_limits(q_try);
+      if (!damped) {  // the paper's iteration: take every step, keep the best point seen
+        Eigen::Matrix<Scalar, 3, 1> e_new;
+        if (!residual(q_try, e_new, &J)) break;
+        q = q_try;
+        e = e_new;
+        error = e.norm();
+        if (error < error_best) {
+          error_best = error;
+          q_best = q;
+        }
+        continue;
+      }
+      Scalar error_try(INFINITY);
+      if (residual(q_try, e_try, nullptr)) error_try = e_try.norm();
+      if (error_try < error) {
+        q = q_try;
+        if (!residual(q, e, &J)) return AttemptEnd::stalled;
+        error = e.norm();
+        mu = mu * Scalar(0.3) < Scalar(1e-12) ? Scalar(1e-12) : mu * Scalar(0.3);
+      } else {
+        mu *= Scalar(10);
+        if (mu > Scalar(1e8)) return AttemptEnd::stalled;  // no realizable descent left: local minimum
+      }
+    }
+    if (options.method == PositionMethod::pseudo_inverse) {
+      q = q_best;
+      error = error_best;
+    }
+    return error <= tolerance ? AttemptEnd::converged : AttemptEnd::iteration_limit;
+  }
+};
+
+inline bool valid_options(const PositionOptions& o) noexcept {
+  return o.tolerance > 0 && std::isfinite(o.tolerance) && o.max_iterations >= 1 && o.gain > 0 &&
+         std::isfinite(o.gain) && o.max_step > 0 && o.restarts >= 0 && std::isfinite(o.xi);
+}
+
+}  // namespace detail
+
+template <class Arm>
+SolveResult<typename Arm::Joints, typename Arm::Scalar> solve_position(
+    const Arm& arm, const Eigen::Matrix<typename Arm::Scalar, 3, 1>& target, const typename Arm::Joints& q0,
+    const PositionOptions& options = {}) noexcept {
+  using Scalar = typename Arm::Scalar;
+  using Joints = typename Arm::Joints;
+  SolveResult<Joints, Scalar> result;
+  const bool start_ok = q0.size() == arm.num_joints() && q0.allFinite();
+  result.q = start_ok ? Joints(q0) : Joints(Joints::Zero(arm.num_joints()));
+  arm.clamp_to_limits(result.q);
+  const Scalar xi = options.xi < 0 ? Scalar(arm.num_sections()) : Scalar(options.xi);
+  if (!start_ok || !target.allFinite() || !detail::valid_options(options) || xi > Scalar(arm.num_sections())) {
+    result.status = SolveStatus::invalid_input;
+    return result;
+  }
+  const detail::PositionProblem<Arm> problem{arm, target, xi, options};
+  typename Arm::Jacobian J(6, arm.num_joints());
+  Joints q = result.q;
+  Scalar error(INFINITY);
+  result.position_error = Scalar(INFINITY);
+  detail::AttemptEnd end = detail::AttemptEnd::stalled;
+  for (int attempt = 0; attempt <= options.restarts; ++attempt) {
+    if (attempt > 0) {
+      detail::halton_start(arm, attempt, q);
+      ++result.restarts;
+    }
+    end = problem.run(q, error, result.iterations, J);
+    if (error < result.position_error) {
+      result.position_error = error;
+      result.q = q;
+    }
+    if (end == detail::AttemptEnd::converged) break;
+  }
+  if (result.position_error <= Scalar(options.tolerance)) {
+    result.status = SolveStatus::converged;
+  } else {
+    result.status = end == detail::AttemptEnd::stalled ? SolveStatus::unreachable : SolveStatus::iteration_limit;
+  }
+  if (!(result.position_error < Scalar(INFINITY))) result.position_error = Scalar(INFINITY);
+  return result;
+}
+
+}  // namespace modalkin

@@ -1,0 +1,23 @@
+#pragma once
+// Deterministic, well-spread start points for restarts: a Halton sequence inside the actuator limits.
+
+namespace modalkin::detail {
+
+inline double radical_inverse(int index, int base) noexcept {
+  double result = 0.0, scale = 1.0 / base;
+  for (int i = index; i > 0; i /= base, scale /= base) result += (i % base) * scale;
+  return result;
+}
+
+// Point `index` (>= 1) of the Halton sequence, coordinate j mapped onto [lo_j, hi_j].
+template <class Arm>
+void halton_start(const Arm& arm, int index, typename Arm::Joints& q) noexcept {
+  constexpr int primes[] = {2, 3, 5, 7, 11, 13, 17, 19, 23, 29, 31, 37, 41, 43, 47, 53, 59, 61, 67, 71, 73, 79, 83, 89};
+  for (int j = 0; j < arm.num_joints(); ++j) {
+    const auto& s = arm.sections()[static_cast<std::size_t>(j / 3)];
+    const double u = radical_inverse(index, primes[j % 24]);
+    q[j] = s.l_min + typename Arm::Scalar(u) * (s.l_max - s.l_min);
+  }
+}
+
+}  // namespace modalkin::detail

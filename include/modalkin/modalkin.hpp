@@ -1,0 +1,17 @@
+#pragma once
+// modalkin: modal kinematics for multisection continuum arms (Godage et al. 2015).
+// Everything but the NLopt pose solver, which needs linking: include modalkin/ik/pose.hpp and link
+// modalkin::nlopt for that.
+
+#include "modalkin/arm.hpp"
+#include "modalkin/euler_zxz.hpp"
+#include "modalkin/ik/position.hpp"
+#include "modalkin/models/curve_parametric.hpp"
+#include "modalkin/models/exact.hpp"
+#include "modalkin/models/modal.hpp"
+#include "modalkin/order_selection.hpp"
+#include "modalkin/prototype.hpp"
+#include "modalkin/section_elements.hpp"
+#include "modalkin/section_parameters.hpp"
+#include "modalkin/status.hpp"
+#include "modalkin/xi.hpp"

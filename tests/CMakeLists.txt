@@ -1,0 +1,31 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One binary per concept, each test listed by name in ctest.
+function(modalkin_test name)
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE modalkin::modalkin modalkin_warnings GTest::gtest_main ${ARGN})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+modalkin_test(test_section_models)
+modalkin_test(test_arm)
+modalkin_test(test_msf)
+modalkin_test(test_euler_zxz)
+#modalkin_test(test_jacobian)
+#modalkin_test(test_ik_position)
+#modalkin_test(test_readme_example)
+if(MODALKIN_WITH_NLOPT)
+  #modalkin_test(test_ik_pose modalkin::nlopt)
+endif()
+
+# The generated headers are what the generator writes today.
+# The project's virtual environment (scripts/setup.sh) has the pinned SymPy; else the PATH's python3.
+find_program(MODALKIN_PYTHON NAMES python3 PATHS ${PROJECT_SOURCE_DIR}/.venv/bin NO_DEFAULT_PATH)
+find_program(MODALKIN_PYTHON NAMES python3 REQUIRED)
+add_test(NAME codegen_in_sync COMMAND ${MODALKIN_PYTHON} ${PROJECT_SOURCE_DIR}/codegen/generate.py --check)
+
+# A consumer project builds against the installed package with find_package(modalkin CONFIG REQUIRED).
+add_test(NAME install_and_find_package
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer_check
+          -DGENERATOR=${CMAKE_GENERATOR} -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/check_install.cmake)

@@ -1,0 +1,164 @@
+// The generated mode shape functions: Table 1 reproduced, error against order (Figures 10 and 11),
+// singularity-free at every order, and the full-precision order against the exact model.
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <utility>
+
+#include <gtest/gtest.h>
+
+#include "test_support.hpp"
+
+namespace mk = modalkin;
+
+namespace {
+
+constexpr const char* kNames[9] = {"R11", "R12", "R13", "R22", "R23", "R33", "px", "py", "pz"};
+
+void print_table(const char* title, const std::array<double, 9>& ours, const std::array<double, 9>* paper) {
+  // Laid out as the paper's 3 x 4 table: [R | p] rows; R21, R31, R32 repeat R12, R13, R23.
+  const int layout[3][4] = {{0, 1, 2, 6}, {1, 3, 4, 7}, {2, 4, 5, 8}};
+  std::printf("%s\n", title);
+  for (const auto& row : layout) {
+    for (int e : row) {
+      if (paper != nullptr) {
+        std::printf("  %-4s %.3f (paper %.3f)", kNames[e], ours[e], (*paper)[e]);
+      } else {
+        std::printf("  %-4s %.3f", kNames[e], ours[e]);
+      }
+    }
+    std::printf("\n");
+  }
+}
+
+// Table 1: %Err_max of the prototype section (phi_max ~ 184 deg), grid over [0, 0.06]^3, xi = 1,
+// normalised by each element's range (footnote b). The paper's "order 11" is reproduced to its printed
+// digits when the rotation elements keep total degree <= 10 and the position elements degree <= 9
+// (DESIGN.md): under our uniform rule those are Modal<10> and Modal<9>.
+TEST(Msf, ReproducesTable1) {
+  const std::array<double, 9> paper = {0.114, 0.050, 0.423, 0.088, 0.366, 0.114, 0.092, 0.081, 0.235};
+  const auto section = mk::prototype_section<double>();
+  const auto rotation = mk::element_errors<mk::Modal<10>>(section);
+  const auto position = mk::element_errors<mk::Modal<9>>(section);
+  std::array<double, 9> ours{};
+  for (int e = 0; e < 9; ++e) ours[e] = e < 6 ? rotation[e] : position[e];
+  print_table("Table 1, paper's order 11 = our Modal<10> (R) and Modal<9> (p):", ours, &paper);
+  for (int e = 0; e < 9; ++e) EXPECT_NEAR(ours[e], paper[e], 0.002) << kNames[e];
+  // Our uniform order 11: every element at total degree <= 11; smaller errors than the paper's.
+  const auto uniform = mk::element_errors<mk::Modal<11>>(section);
+  print_table("Uniform order 11 (Modal<11>):", uniform, nullptr);
+  for (int e = 0; e < 9; ++e) EXPECT_LE(uniform[e], ours[e] + 1e-12) << kNames[e];
+  EXPECT_NEAR(uniform[mk::kR13], 0.028, 0.001);
+  EXPECT_NEAR(uniform[mk::kPx], 0.008, 0.001);
+}
+
+// Largest tip position error of one section under the paper's convention (paper: 0.62 mm).
+TEST(Msf, SingleSectionTipErrorUnderThePapersConvention) {
+  const auto section = mk::prototype_section<double>();
+  double worst = 0;
+  for (int i = 0; i <= 30; ++i)
+    for (int j = 0; j <= 30; ++j)
+      for (int k = 0; k <= 30; ++k) {
+        const mk::Vector3<double> q(0.002 * i, 0.002 * j, 0.002 * k);
+        mk::ElementVector<double> exact, modal;
+        mk::Exact::evaluate(section, q, 1.0, exact);
+        mk::Modal<9>::evaluate(section, q, 1.0, modal);
+        worst = std::max(worst, (mk::translation_from_elements(exact) - mk::translation_from_elements(modal)).norm());
+      }
+  std::printf("single-section tip error, paper's order 11 convention: %.3f mm (paper 0.62 mm)\n", worst * 1e3);
+  EXPECT_NEAR(worst * 1e3, 0.56, 0.02);
+}
+
+template <int... Orders>
+std::array<double, sizeof...(Orders)> errors_by_order(const mk::SectionParameters<double>& s, int grid,
+                                                       std::integer_sequence<int, Orders...>) {
+  return {mk::max_element_error<mk::Modal<Orders + 1>>(s, grid)...};
+}
+
+// Figures 10 and 11: worst element error against order for several phi_max. Up to the prototype's
+// 184 deg the error never grows with the order. Beyond it the first terms of the series grow
+// (t^2 > (2j+2)(2j+3) for xi*phi = t), so the error rises over the first floor(phi_max) - 1 orders and
+// falls from there on. The full-precision order's truncation error is bounded below 1e-15 by the
+// generator; what is measured here in double is the rounding of both evaluations, a few ulps.
+TEST(Msf, ErrorAgainstOrderFigures10And11) {
+  std::printf("phi_max  order: worst %%Err_max over the nine elements\n");
+  for (double phi_deg : {45.0, 90.0, 184.0, 270.0, 360.0}) {
+    auto s = mk::prototype_section<double>();
+    s.radius = 2.0 * 0.06 / (3.0 * phi_deg * EIGEN_PI / 180.0);  // phi_max = 2 u_max / (3 r), u_max = 0.06
+    const auto err = errors_by_order(s, 13, std::make_integer_sequence<int, 15>{});
+    const double full = mk::max_element_error<mk::ModalFull>(s, 13);
+    std::printf("%5.0f deg:", phi_deg);
+    for (double e : err) std::printf(" %.1e", e);
+    std::printf(" | order %d: %.1e\n", mk::generated::msf_full_precision_order, full);
+    const double phi = phi_deg * EIGEN_PI / 180.0;
+    const std::size_t first = phi <= 3.3 ? 1 : static_cast<std::size_t>(std::floor(phi)) - 1;
+    for (std::size_t n = first; n < err.size(); ++n) {
+      EXPECT_LE(err[n], err[n - 1] * (1 + 1e-9)) << phi_deg << " deg, order " << n + 1;
+    }
+    EXPECT_LE(full, err.back());
+    EXPECT_LT(full, phi_deg == 184.0 ? 1e-13 : 5e-13);  // percent: 1e-15 (5e-15) of the range
+  }
+}
+
+// Polynomials have no singular points: every order is finite at and next to the straight pose.
+template <class Model>
+bool finite_near_straight() {
+  const auto section = mk::prototype_section<double>();
+  for (double l : {0.0, 0.03, 0.06})
+    for (double h : {0.0, 1e-12, 1e-9, 1e-6}) {
+      const mk::Vector3<double> q(l + h, l, l - h / 2);
+      mk::ElementVector<double> e;
+      mk::ElementPartials<double> de;
+      Model::evaluate(section, q, 1.0, e, &de);
+      if (!e.allFinite() || !de.allFinite()) return false;
+    }
+  return true;
+}
+
+template <int... Orders>
+void expect_finite_near_straight(std::integer_sequence<int, Orders...>) {
+  const bool finite[] = {finite_near_straight<mk::Modal<Orders + 1>>()...};
+  for (std::size_t n = 0; n < sizeof...(Orders); ++n) EXPECT_TRUE(finite[n]) << "order " << n + 1;
+  EXPECT_TRUE(finite_near_straight<mk::ModalFull>());
+}
+
+TEST(Msf, EveryOrderIsFiniteAtAndNearTheStraightPose) {
+  expect_finite_near_straight(std::make_integer_sequence<int, 15>{});
+}
+
+TEST(Msf, FullPrecisionOrderMatchesExactEverywhereInThePrototypeLimits) {
+  const auto section = mk::prototype_section<double>();
+  std::mt19937_64 rng(17);
+  double worst = 0, worst_partial = 0;
+  for (int n = 0; n < 200000; ++n) {
+    const auto q = mk::test::random_section_q<double>(rng);
+    std::uniform_real_distribution<double> uxi(0.0, 1.0);
+    const double xi = n % 4 == 0 ? 1.0 : uxi(rng);
+    mk::ElementVector<double> exact, modal;
+    mk::ElementPartials<double> dexact, dmodal;
+    mk::Exact::evaluate(section, q, xi, exact, &dexact);
+    mk::ModalFull::evaluate(section, q, xi, modal, &dmodal);
+    worst = std::max(worst, (exact - modal).cwiseAbs().maxCoeff());
+    worst_partial = std::max(worst_partial, (dexact - dmodal).cwiseAbs().maxCoeff() / dexact.cwiseAbs().maxCoeff());
+  }
+  std::printf("full-precision order %d vs exact: max |difference| %.2e, partials (relative) %.2e\n",
+              mk::generated::msf_full_precision_order, worst, worst_partial);
+  EXPECT_LT(worst, 1e-13);
+  EXPECT_LT(worst_partial, 1e-13);
+}
+
+TEST(Msf, OrderSelection) {
+  const auto section = mk::prototype_section<double>();
+  EXPECT_NEAR(mk::max_bending_angle(section) * 180 / EIGEN_PI, 183.35, 0.01);
+  const int ours = mk::select_order(section, 1.0);
+  const int paper = mk::paper_order(mk::max_bending_angle(section), 1.0);
+  std::printf("1 %% at phi_max = 184 deg: measured order %d, eq. (8) order %d (paper chose 11)\n", ours, paper);
+  EXPECT_LE(mk::max_element_error<mk::Modal<11>>(section), 1.0);
+  EXPECT_GE(ours, 1);
+  EXPECT_LE(ours, 11);
+  EXPECT_GT(mk::max_element_error<mk::Modal<9>>(section, 21), 1.0 * (ours <= 9 ? 0 : 1));
+  EXPECT_EQ(mk::select_order(section, 1e-30), mk::generated::msf_full_precision_order);
+}
+
+}  // namespace
