@@ -44,6 +44,8 @@ class Arm {
                                         std::array<Transform, (Sections > 0 ? Sections : 1)>>;
 
  private:
+  using RotationPartials = std::conditional_t<kJoints == Eigen::Dynamic, std::vector<Matrix3<Scalar>>,
+                                              std::array<Matrix3<Scalar>, (kJoints > 0 ? kJoints : 1)>>;
   using FlagList = std::conditional_t<Sections == Eigen::Dynamic, std::vector<char>,
                                       std::array<char, (Sections > 0 ? Sections : 1)>>;
 
@@ -130,17 +132,22 @@ class Arm {
     return Status::ok;
   }
 
-  // J (6 x 3N) at xi, base frame, by the recursion of eq. (18) and (21); columns of sections beyond
-  // xi are zero. Optionally the pose at xi too (it comes for free).
+  // J (6 x 3N) at xi in the base frame: linear velocity dPsi/dq on top, angular velocity
+  // vee(skew(dTheta/dq Theta^T)) below (eq. 15-16); columns of sections beyond xi are zero.
+  // Recursive, reusing the section functions and their partials (section 4.5). Eq. (18) and (21)
+  // simplify with R_i R_i^T = I, which the exact model satisfies but a truncated MSF only to its
+  // truncation error, so the recursion is kept in the form before that step (eq. 20 and
+  // Theta_i,q = Theta_(i-1),q R_i): J is the exact derivative of whichever model the arm uses.
+  // Optionally the pose at xi too (it comes for free).
   Status try_jacobian(const Joints& q, const Scalar& xi, Jacobian& J, Transform* pose = nullptr) const noexcept {
     XiLocation<Scalar> at;
     if (!valid(q) || !locate_xi(xi, num_sections(), at)) return Status::invalid_input;
-    if (J.cols() != num_joints()) {
-      if constexpr (kJoints == Eigen::Dynamic) {
-        J.resize(6, num_joints());  // the one allocation, for a runtime section count only
-      }
+    if constexpr (kJoints == Eigen::Dynamic) {
+      if (J.cols() != num_joints()) J.resize(6, num_joints());  // allocates, for a runtime count only
     }
     J.setZero();
+    RotationPartials dTheta{};
+    if constexpr (kJoints == Eigen::Dynamic) dTheta.resize(static_cast<std::size_t>(num_joints()));
     Matrix3<Scalar> Theta = Matrix3<Scalar>::Identity();
     Vector3<Scalar> Psi = Vector3<Scalar>::Zero();
     ElementVector<Scalar> e;
@@ -148,25 +155,39 @@ class Arm {
     for (int k = 0; k <= at.section; ++k) {
       const Scalar local = k < at.section ? Scalar(1) : at.local;
       Model::evaluate(sections_[k], joints_of(q, k), local, e, &de);
-      const Matrix3<Scalar> R = rotation_from_elements(e);
-      const Vector3<Scalar> step = Theta * translation_from_elements(e);
-      // eq. (21), first case: every earlier column moves with the new position step.
-      add_lever(J, 3 * k, step);
-      for (int m = 0; m < 3; ++m) {
+      const bool offset = local == Scalar(1) && !offset_is_identity(k);
+      // Section transform with its joint offset folded in: M = R R_J, p' = p + R t_J.
+      Matrix3<Scalar> M = rotation_from_elements(e);
+      Vector3<Scalar> p = translation_from_elements(e);
+      const Matrix3<Scalar> R = M;
+      if (offset) {
+        p += R * offsets_[k].translation();
+        M = R * offsets_[k].linear();
+      }
+      for (int j = 0; j < 3 * k; ++j) {  // earlier actuators: carried through this section
+        J.template block<3, 1>(0, j) += dTheta[j] * p;
+        dTheta[j] = dTheta[j] * M;
+      }
+      for (int m = 0; m < 3; ++m) {  // this section's actuators
+        const int j = 3 * k + m;
         const Matrix3<Scalar> dR = rotation_from_elements(de.col(m));
-        // (dR R^T)^vee, read off without forming the product.
-        const Vector3<Scalar> omega_local(dR.row(2).dot(R.row(1)), dR.row(0).dot(R.row(2)),
-                                          dR.row(1).dot(R.row(0)));
-        J.template block<3, 1>(3, 3 * k + m) = Theta * omega_local;                     // eq. (18)
-        J.template block<3, 1>(0, 3 * k + m) = Theta * translation_from_elements(de.col(m));  // eq. (21)
+        Vector3<Scalar> dp = translation_from_elements(de.col(m));
+        if (offset) {
+          dp += dR * offsets_[k].translation();
+          dTheta[j] = Theta * (dR * offsets_[k].linear());
+        } else {
+          dTheta[j] = Theta * dR;
+        }
+        J.template block<3, 1>(0, j) = Theta * dp;
       }
-      Psi += step;
-      Theta = Theta * R;
-      if (local == Scalar(1) && !offset_is_identity(k)) {
-        const Vector3<Scalar> offset_step = Theta * offsets_[k].translation();
-        add_lever(J, 3 * k + 3, offset_step);  // the section's own columns move with its end plate
-        apply_offset(k, Theta, Psi);
-      }
+      Psi += Theta * p;  // eq. (13)
+      Theta = Theta * M;  // eq. (11)
+    }
+    for (int j = 0; j < 3 * (at.section + 1); ++j) {  // (dTheta Theta^T)^vee, skew part, entry by entry
+      const Matrix3<Scalar>& D = dTheta[j];
+      J(3, j) = (D.row(2).dot(Theta.row(1)) - D.row(1).dot(Theta.row(2))) / Scalar(2);
+      J(4, j) = (D.row(0).dot(Theta.row(2)) - D.row(2).dot(Theta.row(0))) / Scalar(2);
+      J(5, j) = (D.row(1).dot(Theta.row(0)) - D.row(0).dot(Theta.row(1))) / Scalar(2);
     }
     if (pose != nullptr) {
       pose->linear() = Theta;
@@ -258,14 +279,6 @@ class Arm {
     if (offset_is_identity(k)) return;
     Psi += Theta * offsets_[k].translation();
     Theta = Theta * offsets_[k].linear();
-  }
-
-  // Columns [0, end): v_j += w_j x step (the first case of eq. 21).
-  static void add_lever(Jacobian& J, int end, const Vector3<Scalar>& step) noexcept {
-    for (int j = 0; j < end; ++j) {
-      const Vector3<Scalar> w = J.template block<3, 1>(3, j);
-      J.template block<3, 1>(0, j) += w.cross(step);
-    }
   }
 
   Joints limits(bool lower) const {

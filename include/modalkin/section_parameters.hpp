@@ -2,6 +2,7 @@
 // Geometry and actuator limits of one continuum section (paper, section 2.1).
 
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -25,6 +26,13 @@ using SectionParametersd = SectionParameters<double>;
 using SectionParametersf = SectionParameters<float>;
 
 namespace detail {
+// std::isfinite for any scalar with comparisons (float, double, an autodiff scalar).
+template <class Scalar>
+bool is_finite(const Scalar& x) {
+  const Scalar inf(std::numeric_limits<double>::infinity());
+  return x == x && x < inf && -inf < x;
+}
+
 template <class Scalar>
 [[noreturn]] void reject_section(int index, const char* field, const Scalar& value, const char* rule) {
   std::ostringstream message;
@@ -37,11 +45,11 @@ template <class Scalar>
 // cannot describe a real section. Called wherever an arm is built.
 template <class Scalar>
 void validate(const SectionParameters<Scalar>& p, int index) {
-  using std::isfinite;
-  if (!isfinite(p.rest_length)) detail::reject_section(index, "rest_length", p.rest_length, "must be finite");
-  if (!isfinite(p.radius)) detail::reject_section(index, "radius", p.radius, "must be finite");
-  if (!isfinite(p.l_min)) detail::reject_section(index, "l_min", p.l_min, "must be finite");
-  if (!isfinite(p.l_max)) detail::reject_section(index, "l_max", p.l_max, "must be finite");
+  using detail::is_finite;
+  if (!is_finite(p.rest_length)) detail::reject_section(index, "rest_length", p.rest_length, "must be finite");
+  if (!is_finite(p.radius)) detail::reject_section(index, "radius", p.radius, "must be finite");
+  if (!is_finite(p.l_min)) detail::reject_section(index, "l_min", p.l_min, "must be finite");
+  if (!is_finite(p.l_max)) detail::reject_section(index, "l_max", p.l_max, "must be finite");
   if (!(p.rest_length > 0)) detail::reject_section(index, "rest_length", p.rest_length, "must be > 0");
   if (!(p.radius > 0)) detail::reject_section(index, "radius", p.radius, "must be > 0");
   if (!(p.l_min <= p.l_max)) detail::reject_section(index, "l_min", p.l_min, "must be <= l_max");

@@ -4,8 +4,6 @@
 // sections: sections 1-3 whole and 30 % of section 4. An integer xi = k > 0 is the tip of section k
 // (not the base of section k + 1): both are the same point, and the first keeps xi_k in (0, 1].
 
-#include <cmath>
-
 namespace modalkin {
 
 template <class Scalar>
@@ -17,9 +15,9 @@ struct XiLocation {
 // False when xi is not finite or lies outside [0, sections].
 template <class Scalar>
 bool locate_xi(const Scalar& xi, int sections, XiLocation<Scalar>& out) noexcept {
-  using std::ceil;
   if (!(xi >= Scalar(0) && xi <= Scalar(sections)) || sections < 1) return false;
-  const int index = xi > Scalar(0) ? static_cast<int>(ceil(xi)) - 1 : 0;
+  int index = 0;  // ceil(xi) - 1, by comparisons so that any scalar type works
+  while (index + 1 < sections && xi > Scalar(index + 1)) ++index;
   out.section = index;
   out.local = xi - Scalar(index);
   return true;
