@@ -71,6 +71,7 @@ struct PositionProblem {
     Scalar mu(1e-4);  // damping relative to the mean eigenvalue of J J^T
     Joints q_try = q, dq = q, q_best = q;  // q_best: the undamped iteration does not descend monotonically
     Scalar error_best = error;
+    int slow_steps = 0;  // consecutive accepted steps that gained under 1e-10 of the error
     for (int it = 0; it < options.max_iterations; ++it) {
       if (error <= tolerance) return AttemptEnd::converged;
       ++iterations;
@@ -86,6 +87,10 @@ struct PositionProblem {
             Jf.col(j).setZero();
           }
         }
+      }
+      // Stationary on the realizable set (projected gradient ~ 0) above tolerance: a local minimum.
+      if (damped && (Jf.transpose() * e).norm() <= Scalar(1e-12) * e.norm() * (Scalar(1) + Jf.norm())) {
+        return AttemptEnd::stalled;
       }
       Eigen::Matrix<Scalar, 3, 3> A = Jf * Jf.transpose();
       if (damped) A.diagonal().array() += mu * (A.trace() / Scalar(3) + Scalar(1e-12));
@@ -114,9 +119,11 @@ struct PositionProblem {
       Scalar error_try(INFINITY);
       if (residual(q_try, e_try, nullptr)) error_try = e_try.norm();
       if (error_try < error) {
+        slow_steps = error - error_try < Scalar(1e-10) * error ? slow_steps + 1 : 0;
         q = q_try;
         if (!residual(q, e, &J)) return AttemptEnd::stalled;
         error = e.norm();
+        if (slow_steps >= 5 && error > tolerance) return AttemptEnd::stalled;  // converging to a minimum > 0
         mu = mu * Scalar(0.3) < Scalar(1e-12) ? Scalar(1e-12) : mu * Scalar(0.3);
       } else {
         mu *= Scalar(10);
