@@ -14,9 +14,20 @@ modalkin_test(test_msf)
 modalkin_test(test_euler_zxz)
 modalkin_test(test_jacobian)
 modalkin_test(test_ik_position)
-#modalkin_test(test_readme_example)
+
+# The README's usage example, extracted at configure time, built and run.
+file(READ ${PROJECT_SOURCE_DIR}/README.md readme)
+string(REGEX MATCH "<!-- readme-example:begin -->\n```cpp\n(.*)```\n<!-- readme-example:end -->" _ "${readme}")
+if(NOT CMAKE_MATCH_1)
+  message(FATAL_ERROR "README.md: no usage example between the readme-example markers")
+endif()
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/readme_example.cpp "${CMAKE_MATCH_1}")
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/README.md)
+add_executable(readme_example ${CMAKE_CURRENT_BINARY_DIR}/readme_example.cpp)
+target_link_libraries(readme_example PRIVATE modalkin::modalkin modalkin_warnings)
+add_test(NAME readme_example COMMAND readme_example)
 if(MODALKIN_WITH_NLOPT)
-  #modalkin_test(test_ik_pose modalkin::nlopt)
+  modalkin_test(test_ik_pose modalkin::nlopt)
 endif()
 
 # The generated headers are what the generator writes today.

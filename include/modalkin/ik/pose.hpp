@@ -25,9 +25,12 @@
 
 namespace modalkin {
 
+// Measured on 300 random reachable poses of the prototype, cold-started (bench_ik, README): L-BFGS
+// converged on all with 0.1-0.3 restarts per solve and ~70-110 us; SLSQP on all with ~1.4 restarts and
+// ~320-470 us; MMA on under half within 1000 evaluations. Hence L-BFGS by default.
 enum class PoseAlgorithm : std::uint8_t {
-  slsqp,  // NLOPT_LD_SLSQP: sequential quadratic programming, bounds handled exactly (default)
-  lbfgs,  // NLOPT_LD_LBFGS: limited-memory BFGS with bounds
+  lbfgs,  // NLOPT_LD_LBFGS: limited-memory BFGS with bound constraints (default)
+  slsqp,  // NLOPT_LD_SLSQP: sequential quadratic programming
   mma,    // NLOPT_LD_MMA: method of moving asymptotes
 };
 
@@ -35,8 +38,8 @@ struct PoseOptions {
   double position_tolerance = 1e-7;     // m
   double orientation_tolerance = 1e-6;  // rad
   double orientation_weight = 0.1;      // m per rad: how much one radian of error weighs against a metre
-  PoseAlgorithm algorithm = PoseAlgorithm::slsqp;
-  int max_evaluations = 500;            // per attempt
+  PoseAlgorithm algorithm = PoseAlgorithm::lbfgs;
+  int max_evaluations = 300;            // per attempt
   double max_time = 0.05;               // s, for the whole solve including restarts
   int restarts = 20;                    // further attempts from Halton start points
   double xi = -1.0;                     // point along the arm; negative means the tip
@@ -108,11 +111,11 @@ struct PoseProblem {
 
 inline nlopt_algorithm to_nlopt(PoseAlgorithm a) noexcept {
   switch (a) {
-    case PoseAlgorithm::lbfgs: return NLOPT_LD_LBFGS;
+    case PoseAlgorithm::slsqp: return NLOPT_LD_SLSQP;
     case PoseAlgorithm::mma: return NLOPT_LD_MMA;
-    case PoseAlgorithm::slsqp: break;
+    case PoseAlgorithm::lbfgs: break;
   }
-  return NLOPT_LD_SLSQP;
+  return NLOPT_LD_LBFGS;
 }
 
 inline bool valid_options(const PoseOptions& o) noexcept {
@@ -135,14 +138,18 @@ SolveResult<typename Arm::Joints, typename Arm::Scalar> solve_pose_task(
   result.q = start_ok ? Joints(q0) : Joints(Joints::Zero(arm.num_joints()));
   arm.clamp_to_limits(result.q);
   const Scalar xi = options.xi < 0 ? Scalar(arm.num_sections()) : Scalar(options.xi);
+  // A target a little off SO(3) is taken as it is (a truncated MSF's own rotations are off by their
+  // truncation error, and the arm can meet them exactly); one far off is not a rotation.
   const bool target_ok = position.allFinite() && rotation.allFinite() &&
-                         (rotation.transpose() * rotation - Eigen::Matrix<Scalar, 3, 3>::Identity()).norm() < Scalar(1e-6);
+                         (rotation.transpose() * rotation - Eigen::Matrix<Scalar, 3, 3>::Identity()).norm() < Scalar(1e-2) &&
+                         rotation.determinant() > Scalar(0);
   if (!start_ok || !target_ok || !valid_options(options) || xi > Scalar(arm.num_sections())) {
     result.status = SolveStatus::invalid_input;
     return result;
   }
+  const Eigen::Matrix<Scalar, 3, 3>& target_rotation = rotation;
 
-  PoseProblem<Arm> problem{arm, position, rotation, xi, task,
+  PoseProblem<Arm> problem{arm, position, target_rotation, xi, task,
                            options.orientation_weight * options.orientation_weight, result.q, INFINITY, 0,
                            typename Arm::Jacobian(6, arm.num_joints())};
   const unsigned n = static_cast<unsigned>(arm.num_joints());
@@ -155,7 +162,7 @@ SolveResult<typename Arm::Joints, typename Arm::Scalar> solve_pose_task(
     typename Arm::Transform T;
     arm.try_pose(q, xi, T);
     dp = task == PoseTask::pose ? Scalar((T.translation() - position).norm()) : Scalar(0);
-    dtheta = rotation_angle_between<Scalar>(rotation, T.linear());
+    dtheta = rotation_angle_between<Scalar>(target_rotation, T.linear());
   };
   const auto within_tolerance = [&](Scalar dp, Scalar dtheta) {
     return dp <= Scalar(options.position_tolerance) && dtheta <= Scalar(options.orientation_tolerance);

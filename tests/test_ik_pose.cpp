@@ -1,0 +1,155 @@
+// Pose IK with NLopt: random reachable poses, the position/orientation decoupling problems of
+// section 5.4, orientation alone, unreachable and invalid targets.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+#include <gtest/gtest.h>
+
+#include "modalkin/ik/pose.hpp"
+#include "modalkin/paper_scenarios.hpp"
+#include "test_support.hpp"
+
+namespace mk = modalkin;
+
+namespace {
+
+using ArmM = mk::Arm<double, 3, mk::Modal<11>>;
+
+TEST(PoseIk, RandomReachablePosesColdStarted) {
+  const auto arm = mk::prototype_arm<double, mk::Modal<11>>();
+  std::mt19937_64 rng(2016);
+  mk::PoseOptions options;  // 1e-7 m, 1e-6 rad, L-BFGS, restarts within 50 ms
+  int reached = 0, outside = 0, restarted = 0;
+  double total_seconds = 0, worst_seconds = 0;
+  const int n = 1000;
+  for (int i = 0; i < n; ++i) {
+    const auto target = arm.tip_pose(mk::test::random_joints(arm, rng));
+    const auto started = std::chrono::steady_clock::now();
+    const auto r = mk::solve_pose(arm, target, arm.zero_joints(), options);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    total_seconds += seconds;
+    worst_seconds = std::max(worst_seconds, seconds);
+    reached += r.status == mk::SolveStatus::converged && r.position_error <= 1e-6 && r.orientation_error <= 1e-5 ? 1 : 0;
+    outside += arm.within_limits(r.q) ? 0 : 1;
+    restarted += r.restarts > 0 ? 1 : 0;
+  }
+  std::printf("pose IK, %d random reachable poses from q = 0: %.1f %% within 1e-6 m and 1e-5 rad, "
+              "%d needed restarts, mean %.0f us per solve, worst %.1f ms (budget 50 ms)\n",
+              n, 100.0 * reached / n, restarted, 1e6 * total_seconds / n, 1e3 * worst_seconds);
+  EXPECT_GE(reached, 990);
+  EXPECT_EQ(outside, 0);
+}
+
+// f of the solver's objective, for comparing a result with an independent search.
+double objective(const ArmM& arm, const ArmM::Joints& q, const Eigen::Vector3d& p, const Eigen::Matrix3d& R,
+                 double weight) {
+  const auto T = arm.tip_pose(q);
+  return (T.translation() - p).squaredNorm() + weight * weight * (T.linear() - R).squaredNorm() / 2;
+}
+
+// Independent multistart: seeded uniform starts (not the solver's Halton points), another NLopt
+// algorithm (SLSQP), no restarts. Returns the best objective found.
+double multistart_best(const ArmM& arm, const Eigen::Vector3d& p, const Eigen::Matrix3d& R, int starts) {
+  std::mt19937_64 rng(777);
+  mk::PoseOptions options;
+  options.algorithm = mk::PoseAlgorithm::slsqp;
+  options.restarts = 0;
+  options.max_evaluations = 300;
+  options.max_time = 1.0;
+  double best = INFINITY;
+  for (int s = 0; s < starts; ++s) {
+    const auto r = mk::solve_pose(arm, p, R, mk::test::random_joints(arm, rng), options);
+    best = std::min(best, objective(arm, r.q, p, R, options.orientation_weight));
+  }
+  return best;
+}
+
+// Section 5.4 with our reading of the frames: base frame {O}, tip frame = Theta_3 of eq. (22) with the
+// three Rz(pi/3) offsets, target orientation R = Rz(alpha) Rx(beta) Rz(gamma) (eq. 14). Each point is
+// either reached (1e-6 m, 1e-5 rad) or shown by an independent multistart to be no better reachable.
+TEST(PoseIk, Section54LineWithFixedOrientationsAndOrientationSweep) {
+  const auto arm = mk::prototype_arm<double, mk::Modal<11>>();
+  mk::PoseOptions options;
+  options.max_time = 0.2;
+  const auto orientations = mk::paper::line_orientations();
+  const int points = 20;
+  for (int c = 0; c < 4; ++c) {
+    int reached = 0, proven = 0;
+    ArmM::Joints q = ArmM::Joints::Constant(0.03);
+    for (double t : mk::paper::samples(points)) {
+      const Eigen::Vector3d p = c < 3 ? mk::paper::line_point(t) : mk::paper::sweep_position();
+      const Eigen::Matrix3d R = mk::rotation_from_zxz(c < 3 ? orientations[static_cast<std::size_t>(c)]
+                                                            : mk::paper::sweep_orientation(t));
+      const auto r = mk::solve_pose(arm, p, R, q, options);
+      EXPECT_TRUE(arm.within_limits(r.q));
+      if (r.position_error <= 1e-6 && r.orientation_error <= 1e-5) {
+        ++reached;
+        q = r.q;  // warm start along the path
+        continue;
+      }
+      const double ours = objective(arm, r.q, p, R, options.orientation_weight);
+      const double independent = multistart_best(arm, p, R, 40);
+      EXPECT_GE(independent, ours * (1 - 1e-3) - 1e-12) << "t = " << t;
+      proven += independent >= ours * (1 - 1e-3) - 1e-12 ? 1 : 0;
+      EXPECT_NE(r.status, mk::SolveStatus::converged);
+    }
+    if (c < 3) {
+      const auto& a = orientations[static_cast<std::size_t>(c)];
+      std::printf("line, zxz = (%.3f, %.3f, %.3f): %d/%d points reached, %d/%d others confirmed closest by multistart\n",
+                  a[0], a[1], a[2], reached, points, proven, points - reached);
+    } else {
+      std::printf("orientation sweep at (0, -0.2, 0.3): %d/%d reached, %d/%d others confirmed by multistart\n",
+                  reached, points, proven, points - reached);
+    }
+    if (c == 3) {
+      EXPECT_EQ(reached, points);
+    }
+  }
+}
+
+TEST(PoseIk, OrientationAloneAndTargetForms) {
+  const auto arm = mk::prototype_arm<double, mk::Modal<11>>();
+  std::mt19937_64 rng(61);
+  for (int n = 0; n < 50; ++n) {
+    const auto T = arm.tip_pose(mk::test::random_joints(arm, rng));
+    const auto r = mk::solve_orientation(arm, Eigen::Matrix3d(T.linear()), arm.zero_joints());
+    EXPECT_EQ(r.status, mk::SolveStatus::converged);
+    EXPECT_LE(r.orientation_error, 1e-6);
+    EXPECT_TRUE(arm.within_limits(r.q));
+  }
+  const auto T = arm.tip_pose(mk::test::random_joints(arm, rng));
+  const Eigen::Vector3d p = T.translation();
+  const auto by_matrix = mk::solve_pose(arm, p, Eigen::Matrix3d(T.linear()), arm.zero_joints());
+  const auto by_quaternion = mk::solve_pose(arm, p, Eigen::Quaterniond(T.linear()), arm.zero_joints());
+  const auto by_zxz = mk::solve_pose_zxz(arm, p, mk::zxz_from_rotation(T.linear()), arm.zero_joints());
+  EXPECT_TRUE(by_matrix.ok() && by_quaternion.ok() && by_zxz.ok());
+  EXPECT_LT((by_matrix.q - by_quaternion.q).norm(), 1e-6);
+}
+
+TEST(PoseIk, UnreachableAndInvalidTargets) {
+  const auto arm = mk::prototype_arm<double, mk::Modal<11>>();
+  const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
+  // Straight up is the only way to 0.63 m; tilted by 90 degrees it cannot be had.
+  const Eigen::Matrix3d tilted = Eigen::AngleAxisd(EIGEN_PI / 2, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  const auto r = mk::solve_pose(arm, Eigen::Vector3d(0, 0, 0.63), tilted, arm.zero_joints());
+  EXPECT_NE(r.status, mk::SolveStatus::converged);
+  EXPECT_NE(r.status, mk::SolveStatus::invalid_input);
+  EXPECT_TRUE(arm.within_limits(r.q));
+  EXPECT_GT(r.position_error + r.orientation_error, 1e-3);
+
+  const double nan = std::nan("");
+  EXPECT_EQ(mk::solve_pose(arm, Eigen::Vector3d(nan, 0, 0.3), I, arm.zero_joints()).status,
+            mk::SolveStatus::invalid_input);
+  EXPECT_EQ(mk::solve_pose(arm, Eigen::Vector3d(0, 0, 0.3), Eigen::Matrix3d(2 * I), arm.zero_joints()).status,
+            mk::SolveStatus::invalid_input);
+  EXPECT_EQ(mk::solve_pose(arm, Eigen::Vector3d(0, 0, 0.3), Eigen::Quaterniond(0, 0, 0, 0), arm.zero_joints()).status,
+            mk::SolveStatus::invalid_input);
+  ArmM::Joints bad = ArmM::Joints::Zero();
+  bad[3] = nan;
+  const auto rb = mk::solve_pose(arm, Eigen::Vector3d(0, 0, 0.3), I, bad);
+  EXPECT_EQ(rb.status, mk::SolveStatus::invalid_input);
+  EXPECT_TRUE(arm.within_limits(rb.q));
+}
+
+}  // namespace
