@@ -131,6 +131,25 @@ def horner(coefficients: list, variable: sp.Symbol) -> sp.Expr:
     return expr
 
 
+W2, W4 = sp.symbols("w2 w4", real=True)
+
+
+def series_polynomial(coefficients: list) -> sp.Expr:
+    """sum_j c_j w^j in Horner form. Long series are split into 2 or 4 interleaved Horner chains in
+    w^2 or w^4 (second- and fourth-order Horner): the same nesting, but chains a quarter as long, so
+    the multiply-add latency no longer bounds the high orders."""
+    n = len(coefficients)
+    if n <= 8:
+        return horner(coefficients, w)
+    if n <= 16:
+        even, odd = coefficients[0::2], coefficients[1::2]
+        return sp.Add(horner(even, W2), sp.Mul(w, horner(odd, W2), evaluate=False), evaluate=False)
+    chains = [horner(coefficients[r::4], W4) for r in range(4)]
+    low = sp.Add(chains[0], sp.Mul(w, chains[1], evaluate=False), evaluate=False)
+    high = sp.Add(chains[2], sp.Mul(w, chains[3], evaluate=False), evaluate=False)
+    return sp.Add(low, sp.Mul(W2, high, evaluate=False), evaluate=False)
+
+
 def series_degrees(order: int) -> dict:
     """Highest power j of w kept in each series so that every term has total degree <= order in q.
 
@@ -154,9 +173,9 @@ def order_statements(order: int):
         series_symbol[role] = sp.Symbol(name) if top >= 0 else sp.Integer(0)
         derivative_symbol[role] = sp.Symbol("d" + name) if top >= 1 else sp.Integer(0)
         if top >= 0:
-            series_expr[name] = horner([COEFFICIENT[kind](j) for j in range(top + 1)], w)
+            series_expr[name] = series_polynomial([COEFFICIENT[kind](j) for j in range(top + 1)])
         if top >= 1:
-            derivative_expr["d" + name] = horner([j * COEFFICIENT[kind](j) for j in range(1, top + 1)], w)
+            derivative_expr["d" + name] = series_polynomial([j * COEFFICIENT[kind](j) for j in range(1, top + 1)])
     g_rot, g_len, s_rot, s_len = (series_symbol[k_] for k_ in ("g_rot", "g_len", "s_rot", "s_len"))
 
     hx = s0 * g_len + s1 * g_rot       # p_x = a hx, p_y = b hx
@@ -198,6 +217,8 @@ def order_statements(order: int):
         (w, a * a + 3 * c * c),                  # (xi*phi)^2
         (s0, xi * L0),
         (s1, xi * (l1 + l2 + l3) / 3),           # s0 + s1 = arc length up to xi
+        (W2, w * w),
+        (W4, W2 * W2),
     ]
     intermediates += [(sp.Symbol(n), e) for n, e in sorted(series_expr.items(), key=lambda kv: kv[0])]
     intermediates += [(sp.Symbol(n), e) for n, e in sorted(derivative_expr.items(), key=lambda kv: kv[0])]

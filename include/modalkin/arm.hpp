@@ -16,6 +16,8 @@
 #include <Eigen/Geometry>
 #include <Eigen/StdVector>
 
+#include "modalkin/detail/inline.hpp"
+#include "modalkin/detail/joint_offset.hpp"
 #include "modalkin/section_elements.hpp"
 #include "modalkin/section_parameters.hpp"
 #include "modalkin/status.hpp"
@@ -46,8 +48,9 @@ class Arm {
  private:
   using RotationPartials = std::conditional_t<kJoints == Eigen::Dynamic, std::vector<Matrix3<Scalar>>,
                                               std::array<Matrix3<Scalar>, (kJoints > 0 ? kJoints : 1)>>;
-  using FlagList = std::conditional_t<Sections == Eigen::Dynamic, std::vector<char>,
-                                      std::array<char, (Sections > 0 ? Sections : 1)>>;
+  using PreparedOffsets =
+      std::conditional_t<Sections == Eigen::Dynamic, std::vector<detail::JointOffset<Scalar>>,
+                         std::array<detail::JointOffset<Scalar>, (Sections > 0 ? Sections : 1)>>;
 
  public:
 
@@ -73,8 +76,8 @@ class Arm {
                                     " is not a finite rigid transform");
       }
     }
-    if constexpr (Sections == Eigen::Dynamic) offset_identity_.resize(offsets_.size());
-    for (int i = 0; i < num_sections(); ++i) offset_identity_[i] = offsets_[i].matrix().isIdentity(Scalar(0));
+    if constexpr (Sections == Eigen::Dynamic) prepared_.resize(offsets_.size());
+    for (int i = 0; i < num_sections(); ++i) prepared_[i] = detail::JointOffset<Scalar>(offsets_[i]);
   }
 
   // All offsets the identity.
@@ -113,7 +116,7 @@ class Arm {
   // The models are evaluated for any finite q, inside the limits or not (the model is defined there;
   // realizability is the solvers' business).
 
-  Status try_pose(const Joints& q, const Scalar& xi, Transform& out) const noexcept {
+  MODALKIN_FLATTEN Status try_pose(const Joints& q, const Scalar& xi, Transform& out) const noexcept {
     XiLocation<Scalar> at;
     if (!valid(q) || !locate_xi(xi, num_sections(), at)) return Status::invalid_input;
     Matrix3<Scalar> Theta = Matrix3<Scalar>::Identity();
@@ -139,7 +142,8 @@ class Arm {
   // truncation error, so the recursion is kept in the form before that step (eq. 20 and
   // Theta_i,q = Theta_(i-1),q R_i): J is the exact derivative of whichever model the arm uses.
   // Optionally the pose at xi too (it comes for free).
-  Status try_jacobian(const Joints& q, const Scalar& xi, Jacobian& J, Transform* pose = nullptr) const noexcept {
+  MODALKIN_FLATTEN Status try_jacobian(const Joints& q, const Scalar& xi, Jacobian& J,
+                                        Transform* pose = nullptr) const noexcept {
     XiLocation<Scalar> at;
     if (!valid(q) || !locate_xi(xi, num_sections(), at)) return Status::invalid_input;
     if constexpr (kJoints == Eigen::Dynamic) {
@@ -155,14 +159,14 @@ class Arm {
     for (int k = 0; k <= at.section; ++k) {
       const Scalar local = k < at.section ? Scalar(1) : at.local;
       Model::evaluate(sections_[k], joints_of(q, k), local, e, &de);
-      const bool offset = local == Scalar(1) && !offset_is_identity(k);
+      const detail::JointOffset<Scalar>& offset = prepared_[k];
+      const bool offset_here = local == Scalar(1) && !offset.is_identity();
       // Section transform with its joint offset folded in: M = R R_J, p' = p + R t_J.
       Matrix3<Scalar> M = rotation_from_elements(e);
       Vector3<Scalar> p = translation_from_elements(e);
-      const Matrix3<Scalar> R = M;
-      if (offset) {
-        p += R * offsets_[k].translation();
-        M = R * offsets_[k].linear();
+      if (offset_here) {
+        if (offset.has_translation()) p += M * offset.translation();
+        offset.right_multiply(M);
       }
       for (int j = 0; j < 3 * k; ++j) {  // earlier actuators: carried through this section
         J.template block<3, 1>(0, j) += dTheta[j] * p;
@@ -170,14 +174,13 @@ class Arm {
       }
       for (int m = 0; m < 3; ++m) {  // this section's actuators
         const int j = 3 * k + m;
-        const Matrix3<Scalar> dR = rotation_from_elements(de.col(m));
+        Matrix3<Scalar> dR = rotation_from_elements(de.col(m));
         Vector3<Scalar> dp = translation_from_elements(de.col(m));
-        if (offset) {
-          dp += dR * offsets_[k].translation();
-          dTheta[j] = Theta * (dR * offsets_[k].linear());
-        } else {
-          dTheta[j] = Theta * dR;
+        if (offset_here) {
+          if (offset.has_translation()) dp += dR * offset.translation();
+          offset.right_multiply(dR);
         }
+        dTheta[j] = Theta * dR;
         J.template block<3, 1>(0, j) = Theta * dp;
       }
       Psi += Theta * p;  // eq. (13)
@@ -198,7 +201,7 @@ class Arm {
   }
 
   // Frames at `count` points evenly spaced in xi over [0, N] (count >= 2), written to caller storage.
-  Status try_backbone(const Joints& q, Transform* frames, int count) const noexcept {
+  MODALKIN_FLATTEN Status try_backbone(const Joints& q, Transform* frames, int count) const noexcept {
     if (!valid(q) || frames == nullptr || count < 2) return Status::invalid_input;
     Matrix3<Scalar> Theta = Matrix3<Scalar>::Identity();
     Vector3<Scalar> Psi = Vector3<Scalar>::Zero();
@@ -273,12 +276,8 @@ class Arm {
     return q.template segment<3>(3 * k);
   }
 
-  bool offset_is_identity(int k) const noexcept { return offset_identity_[k] != 0; }
-
   void apply_offset(int k, Matrix3<Scalar>& Theta, Vector3<Scalar>& Psi) const noexcept {
-    if (offset_is_identity(k)) return;
-    Psi += Theta * offsets_[k].translation();
-    Theta = Theta * offsets_[k].linear();
+    prepared_[k].apply(Theta, Psi);
   }
 
   Joints limits(bool lower) const {
@@ -299,7 +298,7 @@ class Arm {
 
   SectionList sections_;
   OffsetList offsets_;
-  FlagList offset_identity_{};  // skip the multiply where T_k^J = I
+  PreparedOffsets prepared_{};  // the offsets in the form the hot path multiplies by
 };
 
 }  // namespace modalkin
