@@ -97,7 +97,9 @@ TEST(Msf, ErrorAgainstOrderFigures10And11) {
       EXPECT_LE(err[n], err[n - 1] * (1 + 1e-9)) << phi_deg << " deg, order " << n + 1;
     }
     EXPECT_LE(full, err.back());
-    EXPECT_LT(full, phi_deg == 184.0 ? 1e-13 : 5e-13);  // percent: 1e-15 (5e-15) of the range
+    // Rounding, not truncation: double evaluation of an alternating series loses about
+    // eps * sum |c_j| w^j = eps * sinh(t) / t, 43 eps at t = 2 pi; up to 184 deg 1e-15 of the range.
+    EXPECT_LT(full, phi_deg <= 184.0 ? 1e-13 : 2e-12);  // percent
   }
 }
 
