@@ -98,8 +98,9 @@ TEST(Msf, ErrorAgainstOrderFigures10And11) {
     }
     EXPECT_LE(full, err.back());
     // Rounding, not truncation: double evaluation of an alternating series loses about
-    // eps * sum |c_j| w^j = eps * sinh(t) / t, 43 eps at t = 2 pi; up to 184 deg 1e-15 of the range.
-    EXPECT_LT(full, phi_deg <= 184.0 ? 1e-13 : 2e-12);  // percent
+    // eps * sum |c_j| w^j = eps * sinh(t) / t, 43 eps at t = 2 pi; up to 184 deg 2e-15 of the range
+    // (the exact model rounds too: this is the difference of two double evaluations).
+    EXPECT_LT(full, phi_deg <= 184.0 ? 2e-13 : 2e-12);  // percent
   }
 }
 
