@@ -9,6 +9,7 @@ option(MODALKIN_BUILD_BENCHMARKS "Build the Google Benchmark suite" ${PROJECT_IS
 option(MODALKIN_BUILD_EXAMPLES "Build the example programs" ${PROJECT_IS_TOP_LEVEL})
 option(MODALKIN_WERROR "Treat warnings as errors (CI)" OFF)
 option(MODALKIN_WITH_NLOPT "Provide modalkin::nlopt, the NLopt pose solver" ON)
+option(MODALKIN_NATIVE "Compile the benchmarks and examples for this machine's CPU (-march=native)" OFF)
 
 if(PROJECT_IS_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -38,6 +39,11 @@ endif()
 # Warnings for everything built here (not part of the exported targets).
 add_library(modalkin_warnings INTERFACE)
 target_compile_options(modalkin_warnings INTERFACE -Wall -Wextra -Wpedantic $<$<BOOL:${MODALKIN_WERROR}>:-Werror>)
+# What a controller build would use on its target; the benchmark report states it.
+add_library(modalkin_native INTERFACE)
+if(MODALKIN_NATIVE)
+  target_compile_options(modalkin_native INTERFACE -march=native)
+endif()
 
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 set(modalkin_targets modalkin)

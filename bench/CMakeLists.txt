@@ -1,7 +1,7 @@
 find_package(benchmark REQUIRED)
 
 add_executable(modalkin_benchmarks bench_kinematics.cpp bench_ik.cpp)
-target_link_libraries(modalkin_benchmarks PRIVATE modalkin::nlopt modalkin_warnings benchmark::benchmark_main)
+target_link_libraries(modalkin_benchmarks PRIVATE modalkin::nlopt modalkin_warnings modalkin_native benchmark::benchmark_main)
 
 add_executable(fig18_spiral_times fig18_spiral_times.cpp)
-target_link_libraries(fig18_spiral_times PRIVATE modalkin::modalkin modalkin_warnings)
+target_link_libraries(fig18_spiral_times PRIVATE modalkin::modalkin modalkin_warnings modalkin_native)

@@ -62,7 +62,8 @@ void backbone(benchmark::State& state) {
 
 // Section 5.2, FK1: every actuator from 0 to l_max and back, straight all the way. FK2: actuator 3 of
 // each section in the ratio 3:4:5 until l_33 = l_max (from the first step, the unbent arm excluded).
-// One benchmark iteration is one step of the motion; "nan_steps" counts the steps that gave NaN.
+// One benchmark iteration is one step of the motion (the tip pose, as the paper times it);
+// "nan_steps" counts the steps whose pose has a NaN.
 constexpr int kSteps = 100;
 
 Eigen::Matrix<double, 9, 1> fk1_joints(int step) {  // 0 -> l_max at step 50 -> 0
@@ -84,19 +85,17 @@ void forward_motion(benchmark::State& state) {
   const auto arm = mk::prototype_arm<double, Model>();
   std::vector<Eigen::Matrix<double, 9, 1>> path(kSteps);
   for (int k = 0; k < kSteps; ++k) path[static_cast<std::size_t>(k)] = Straight ? fk1_joints(k) : fk2_joints(k);
-  Eigen::Isometry3d frames[10];  // the arm drawn at 10 points per step, as the figure shows it
+  Eigen::Isometry3d T;
   int nan_steps = 0;
   for (const auto& q : path) {
-    arm.try_backbone(q, frames, 10);
-    bool finite = true;
-    for (const auto& f : frames) finite = finite && f.matrix().allFinite();
-    nan_steps += finite ? 0 : 1;
+    arm.try_pose(q, 3.0, T);
+    nan_steps += T.matrix().allFinite() ? 0 : 1;
   }
   int i = 0;
   for (auto _ : state) {
-    benchmark::DoNotOptimize(arm.try_backbone(path[static_cast<std::size_t>(i++ % kSteps)], frames, 10));
-    benchmark::DoNotOptimize(frames);
-    benchmark::ClobberMemory();
+    benchmark::DoNotOptimize(arm.try_pose(path[static_cast<std::size_t>(i)], 3.0, T));
+    benchmark::DoNotOptimize(T);
+    i = i + 1 == kSteps ? 0 : i + 1;
   }
   state.counters["nan_steps"] = nan_steps;
 }
