@@ -56,7 +56,11 @@ Scalar rotation_angle_between(const Eigen::Matrix<Scalar, 3, 3>& Ra, const Eigen
 
 namespace detail {
 
-enum class PoseTask : std::uint8_t { pose, orientation };
+enum class PoseTask : std::uint8_t {
+  pose,         // position and rotation
+  orientation,  // rotation only
+  aim,          // position, and the tip's z axis along a direction (rotation about it free)
+};
 
 template <class Arm>
 struct PoseProblem {
@@ -80,20 +84,30 @@ struct PoseProblem {
     for (int j = 0; j < arm.num_joints(); ++j) q[j] = Scalar(x[j]);
     typename Arm::Transform T;
     if (arm.try_jacobian(q, xi, J, &T) != Status::ok) return HUGE_VAL;
-    const Eigen::Matrix<Scalar, 3, 3> M = T.linear() * rotation.transpose();
-    const Eigen::Matrix<Scalar, 3, 1> v(M(2, 1) - M(1, 2), M(0, 2) - M(2, 0), M(1, 0) - M(0, 1));
-    const double rotation_term = double((T.linear() - rotation).squaredNorm()) / 2.0;
-    double f = weight2 * rotation_term;
+    // Orientation term and the vector its gradient is dotted with the angular velocity columns:
+    // rotation: |R - R*|^2 / 2 with v = 2 vee(skew(R R*^T)); aim, z* = column 2 of `rotation`:
+    // |z - z*|^2, and dz/dq_j = w_j x z gives d/dq_j = 2 (w_j x z) . (z - z*) = w_j . v, v = 2 z x (z - z*).
+    double f;
+    Eigen::Matrix<Scalar, 3, 1> v;
+    if (task == PoseTask::aim) {
+      const Eigen::Matrix<Scalar, 3, 1> z = T.linear().col(2), dz = z - rotation.col(2);
+      f = weight2 * double(dz.squaredNorm());
+      v = Scalar(2) * z.cross(dz);  // (w x z) . dz = w . (z x dz)
+    } else {
+      const Eigen::Matrix<Scalar, 3, 3> M = T.linear() * rotation.transpose();
+      v = Eigen::Matrix<Scalar, 3, 1>(M(2, 1) - M(1, 2), M(0, 2) - M(2, 0), M(1, 0) - M(0, 1));
+      f = weight2 * double((T.linear() - rotation).squaredNorm()) / 2.0;
+    }
+    const bool with_position = task != PoseTask::orientation;
     Eigen::Matrix<Scalar, 3, 1> e = Eigen::Matrix<Scalar, 3, 1>::Zero();
-    if (task == PoseTask::pose) {
+    if (with_position) {
       e = T.translation() - position;
       f += double(e.squaredNorm());
     }
     if (gradient != nullptr) {
       for (int j = 0; j < arm.num_joints(); ++j) {
-        const double g = weight2 * double(J.col(j).template tail<3>().dot(v)) +
-                         (task == PoseTask::pose ? 2.0 * double(J.col(j).template head<3>().dot(e)) : 0.0);
-        gradient[j] = g;
+        gradient[j] = weight2 * double(J.col(j).template tail<3>().dot(v)) +
+                      (with_position ? 2.0 * double(J.col(j).template head<3>().dot(e)) : 0.0);
       }
     }
     if (!std::isfinite(f)) return HUGE_VAL;
@@ -161,8 +175,14 @@ SolveResult<typename Arm::Joints, typename Arm::Scalar> solve_pose_task(
   const auto residuals = [&](const Joints& q, Scalar& dp, Scalar& dtheta) {
     typename Arm::Transform T;
     arm.try_pose(q, xi, T);
-    dp = task == PoseTask::pose ? Scalar((T.translation() - position).norm()) : Scalar(0);
-    dtheta = rotation_angle_between<Scalar>(target_rotation, T.linear());
+    dp = task != PoseTask::orientation ? Scalar((T.translation() - position).norm()) : Scalar(0);
+    if (task == PoseTask::aim) {
+      using std::atan2;
+      const Eigen::Matrix<Scalar, 3, 1> z = T.linear().col(2), d = target_rotation.col(2);
+      dtheta = atan2(z.cross(d).norm(), z.dot(d));
+    } else {
+      dtheta = rotation_angle_between<Scalar>(target_rotation, T.linear());
+    }
   };
   const auto within_tolerance = [&](Scalar dp, Scalar dtheta) {
     return dp <= Scalar(options.position_tolerance) && dtheta <= Scalar(options.orientation_tolerance);
@@ -177,7 +197,7 @@ SolveResult<typename Arm::Joints, typename Arm::Scalar> solve_pose_task(
       break;
     }
     if (attempt > 0) {
-      halton_start(arm, attempt, start);
+      halton_start(arm, attempt, start, joints_up_to(arm, double(xi)));
       ++result.restarts;
     }
     nlopt_opt opt = nlopt_create(to_nlopt(options.algorithm), n);
@@ -258,6 +278,24 @@ SolveResult<typename Arm::Joints, typename Arm::Scalar> solve_pose_zxz(
     const PoseOptions& options = {}) noexcept {
   if (!zxz.allFinite()) return solve_pose(arm, position, Eigen::Matrix<typename Arm::Scalar, 3, 3>::Zero().eval(), q0, options);
   return solve_pose(arm, position, rotation_from_zxz(zxz), q0, options);
+}
+
+// Position, and the tip's z axis along `direction` (any length > 0), the rotation about it left free:
+// aiming a camera or a tool (the inspection task of section 5.5).
+template <class Arm>
+SolveResult<typename Arm::Joints, typename Arm::Scalar> solve_aim(
+    const Arm& arm, const Eigen::Matrix<typename Arm::Scalar, 3, 1>& position,
+    const Eigen::Matrix<typename Arm::Scalar, 3, 1>& direction, const typename Arm::Joints& q0,
+    const PoseOptions& options = {}) noexcept {
+  using Scalar = typename Arm::Scalar;
+  Eigen::Matrix<Scalar, 3, 3> frame = Eigen::Matrix<Scalar, 3, 3>::Zero();  // invalid unless direction is
+  const Scalar n = direction.norm();
+  if (n > Scalar(0) && direction.allFinite()) {
+    const Eigen::Matrix<Scalar, 3, 1> z = direction / n;
+    const Eigen::Matrix<Scalar, 3, 1> x = z.unitOrthogonal();
+    frame << x, z.cross(x), z;  // any frame with that z: only column 2 is used
+  }
+  return detail::solve_pose_task(arm, position, frame, detail::PoseTask::aim, q0, options);
 }
 
 // Orientation only, the position left free (the decoupling of section 5.4).

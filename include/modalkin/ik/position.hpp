@@ -168,7 +168,8 @@ SolveResult<typename Arm::Joints, typename Arm::Scalar> solve_position(
   detail::AttemptEnd end = detail::AttemptEnd::stalled;
   for (int attempt = 0; attempt <= options.restarts; ++attempt) {
     if (attempt > 0) {
-      detail::halton_start(arm, attempt, q);
+      q = result.q;  // the clamped start: joints beyond xi keep it
+      detail::halton_start(arm, attempt, q, detail::joints_up_to(arm, double(xi)));
       ++result.restarts;
     }
     end = problem.run(q, error, result.iterations, J);

@@ -9,15 +9,24 @@ inline double radical_inverse(int index, int base) noexcept {
   return result;
 }
 
-// Point `index` (>= 1) of the Halton sequence, coordinate j mapped onto [lo_j, hi_j].
+// Point `index` (>= 1) of the Halton sequence, coordinate j mapped onto [lo_j, hi_j], for the first
+// `active` joints; the others (sections beyond the solved point, which cannot move it) keep their value.
 template <class Arm>
-void halton_start(const Arm& arm, int index, typename Arm::Joints& q) noexcept {
+void halton_start(const Arm& arm, int index, typename Arm::Joints& q, int active) noexcept {
   constexpr int primes[] = {2, 3, 5, 7, 11, 13, 17, 19, 23, 29, 31, 37, 41, 43, 47, 53, 59, 61, 67, 71, 73, 79, 83, 89};
-  for (int j = 0; j < arm.num_joints(); ++j) {
+  for (int j = 0; j < active && j < arm.num_joints(); ++j) {
     const auto& s = arm.sections()[static_cast<std::size_t>(j / 3)];
     const double u = radical_inverse(index, primes[j % 24]);
     q[j] = s.l_min + typename Arm::Scalar(u) * (s.l_max - s.l_min);
   }
+}
+
+// Joints that can move the frame at xi: those of the sections up to the one xi lies on.
+template <class Arm>
+int joints_up_to(const Arm& arm, double xi) noexcept {
+  int section = 0;
+  while (section + 1 < arm.num_sections() && xi > section + 1) ++section;
+  return 3 * (section + 1);
 }
 
 }  // namespace modalkin::detail
