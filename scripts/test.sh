@@ -10,3 +10,9 @@ jobs=$(nproc)
 cmake --preset ci >/dev/null
 cmake --build --preset ci -j "$jobs"
 ctest --preset ci -j "$jobs"
+
+# The same suite under AddressSanitizer and UndefinedBehaviorSanitizer (the generator, install and
+# figure checks, which run no project C++, are left out there).
+cmake --preset asan >/dev/null
+cmake --build --preset asan -j "$jobs"
+ctest --preset asan -j "$jobs"

@@ -14,6 +14,8 @@ modalkin_test(test_msf)
 modalkin_test(test_euler_zxz)
 modalkin_test(test_jacobian)
 modalkin_test(test_ik_position)
+modalkin_test(test_continuity)
+modalkin_test(test_no_allocation)
 
 # The README's usage example, extracted at configure time, built and run.
 file(READ ${PROJECT_SOURCE_DIR}/README.md readme)
@@ -28,6 +30,10 @@ target_link_libraries(readme_example PRIVATE modalkin::modalkin modalkin_warning
 add_test(NAME readme_example COMMAND readme_example)
 if(MODALKIN_WITH_NLOPT)
   modalkin_test(test_ik_pose modalkin::nlopt)
+  modalkin_test(test_contract modalkin::nlopt)
+  modalkin_test(test_property modalkin::nlopt)
+  find_package(Threads REQUIRED)
+  modalkin_test(test_threads modalkin::nlopt Threads::Threads)
 endif()
 
 # The generated headers are what the generator writes today.

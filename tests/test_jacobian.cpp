@@ -47,11 +47,12 @@ typename Arm::Jacobian central_differences(const Arm& arm, const typename Arm::J
 
 template <class Arm>
 typename Arm::Jacobian autodiff_jacobian(const Arm& arm, const typename Arm::Joints& q, double xi) {
-  // Fixed-size derivatives: constants then carry zero derivatives of the right size.
-  using AD = Eigen::AutoDiffScalar<Eigen::Matrix<double, Arm::kJoints, 1>>;
+  // Fixed-size derivatives, so that constants carry zero derivatives of the right size; one size (12,
+  // the largest arm here) for every arm, so that each model's code is instantiated once.
+  using AD = Eigen::AutoDiffScalar<Eigen::Matrix<double, 12, 1>>;
   const auto arm_ad = arm.template cast<AD>();
   typename decltype(arm_ad)::Joints q_ad(arm.num_joints());
-  for (int j = 0; j < arm.num_joints(); ++j) q_ad[j] = AD(q[j], arm.num_joints(), j);
+  for (int j = 0; j < arm.num_joints(); ++j) q_ad[j] = AD(q[j], 12, j);
   const auto T = arm_ad.pose(q_ad, AD(xi));
   typename Arm::Jacobian J(6, arm.num_joints());
   Eigen::Matrix3d R, dR;
@@ -76,12 +77,14 @@ void check_model_and_size() {
     for (double xi : {double(Sections), Sections - 0.5, 0.7}) {
       const auto J = arm.jacobian(q, xi);
       const auto J_fd = central_differences(arm, q, xi, 1e-6);
-      const auto J_ad = autodiff_jacobian(arm, q, xi);
       const double scale = J.cwiseAbs().maxCoeff();
       EXPECT_LT((J - J_fd).cwiseAbs().maxCoeff(), 1e-6 * scale) << Model::name() << " N=" << Sections << " xi=" << xi
                                                                 << " q=" << q.transpose();
+#ifndef MODALKIN_SANITIZED  // AutoDiff through the generated MSFs takes the sanitizers' compiler ~10 min
+      const auto J_ad = autodiff_jacobian(arm, q, xi);
       EXPECT_LT((J - J_ad).cwiseAbs().maxCoeff(), 1e-12 * scale) << Model::name() << " N=" << Sections << " xi=" << xi
                                                                  << " q=" << q.transpose();
+#endif
     }
   }
 }
@@ -108,7 +111,9 @@ TEST(Jacobian, CurveParametricMatchesAwayFromStraightAndFailsNearIt) {
   for (int n = 0; n < 20; ++n) {
     const auto q = mk::test::random_joints(cp, rng);
     const auto J = cp.jacobian(q, 3.0);
+#ifndef MODALKIN_SANITIZED
     EXPECT_LT((J - autodiff_jacobian(cp, q, 3.0)).cwiseAbs().maxCoeff(), 1e-9 * J.cwiseAbs().maxCoeff());
+#endif
     EXPECT_LT((J - exact.jacobian(q, 3.0)).cwiseAbs().maxCoeff(), 1e-8 * J.cwiseAbs().maxCoeff());
   }
   int cp_failures = 0;

@@ -114,9 +114,73 @@ class Arm {
 
   // ---- hot path: noexcept, no allocation for a compile-time section count -------------------------
   // The models are evaluated for any finite q, inside the limits or not (the model is defined there;
-  // realizability is the solvers' business).
+  // realizability is the solvers' business). A singularity-free model that still produces a non-finite
+  // result has overflowed (|q| many orders beyond any actuator): that is invalid_input too. The CP model
+  // returns its NaN at the straight pose with Status::ok, as the paper describes it.
 
-  MODALKIN_FLATTEN Status try_pose(const Joints& q, const Scalar& xi, Transform& out) const noexcept {
+  Status try_pose(const Joints& q, const Scalar& xi, Transform& out) const noexcept {
+    return hot([&] { return pose_impl(q, xi, out); });
+  }
+
+  // J (6 x 3N) at xi in the base frame: linear velocity dPsi/dq on top, angular velocity
+  // vee(skew(dTheta/dq Theta^T)) below (eq. 15-16); columns of sections beyond xi are zero.
+  // Optionally the pose at xi too (it comes for free).
+  Status try_jacobian(const Joints& q, const Scalar& xi, Jacobian& J, Transform* pose = nullptr) const noexcept {
+    return hot([&] { return jacobian_impl(q, xi, J, pose); });
+  }
+
+  // Frames at `count` points evenly spaced in xi over [0, N] (count >= 2), written to caller storage.
+  Status try_backbone(const Joints& q, Transform* frames, int count) const noexcept {
+    return hot([&] { return backbone_impl(q, frames, count); });
+  }
+
+  // ---- convenience: throwing wrappers for set-up code and tools ----------------------------------
+  Transform pose(const Joints& q, const Scalar& xi) const {
+    Transform T;
+    require(try_pose(q, xi, T), "pose");
+    return T;
+  }
+  Transform tip_pose(const Joints& q) const { return pose(q, Scalar(num_sections())); }
+  Jacobian jacobian(const Joints& q, const Scalar& xi) const {
+    Jacobian J(6, num_joints());
+    require(try_jacobian(q, xi, J), "jacobian");
+    return J;
+  }
+  Frames backbone(const Joints& q, int count) const {
+    Frames frames(static_cast<std::size_t>(count < 2 ? 2 : count));
+    require(try_backbone(q, frames.data(), count), "backbone");
+    return frames;
+  }
+
+  // The same arm in another scalar type (float, an autodiff scalar).
+  template <class Other>
+  Arm<Other, Sections, Model> cast() const {
+    typename Arm<Other, Sections, Model>::SectionList s{};
+    typename Arm<Other, Sections, Model>::OffsetList o{};
+    if constexpr (Sections == Eigen::Dynamic) {
+      s.resize(sections_.size());
+      o.resize(offsets_.size());
+    }
+    for (std::size_t i = 0; i < sections_.size(); ++i) {
+      s[i] = sections_[i].template cast<Other>();
+      o[i] = offsets_[i].template cast<Other>();
+    }
+    return Arm<Other, Sections, Model>(s, o);
+  }
+
+ private:
+  // Floating-point instantiations run flattened (everything inlined, see detail/inline.hpp); other
+  // scalars (autodiff) are called plainly, where flattening would only make compilation explode.
+  template <class F>
+  static Status hot(F&& body) noexcept {
+    if constexpr (std::is_floating_point_v<Scalar>) {
+      return detail::flattened(body);
+    } else {
+      return body();
+    }
+  }
+
+  Status pose_impl(const Joints& q, const Scalar& xi, Transform& out) const noexcept {
     XiLocation<Scalar> at;
     if (!valid(q) || !locate_xi(xi, num_sections(), at)) return Status::invalid_input;
     Matrix3<Scalar> Theta = Matrix3<Scalar>::Identity();
@@ -129,21 +193,18 @@ class Arm {
       Theta = Theta * rotation_from_elements(e);     // eq. (11)
       if (local == Scalar(1)) apply_offset(k, Theta, Psi);
     }
+    if (!finite_result(Theta, Psi)) return Status::invalid_input;
     out.linear() = Theta;
     out.translation() = Psi;
     out.makeAffine();
     return Status::ok;
   }
 
-  // J (6 x 3N) at xi in the base frame: linear velocity dPsi/dq on top, angular velocity
-  // vee(skew(dTheta/dq Theta^T)) below (eq. 15-16); columns of sections beyond xi are zero.
   // Recursive, reusing the section functions and their partials (section 4.5). Eq. (18) and (21)
   // simplify with R_i R_i^T = I, which the exact model satisfies but a truncated MSF only to its
   // truncation error, so the recursion is kept in the form before that step (eq. 20 and
   // Theta_i,q = Theta_(i-1),q R_i): J is the exact derivative of whichever model the arm uses.
-  // Optionally the pose at xi too (it comes for free).
-  MODALKIN_FLATTEN Status try_jacobian(const Joints& q, const Scalar& xi, Jacobian& J,
-                                        Transform* pose = nullptr) const noexcept {
+  Status jacobian_impl(const Joints& q, const Scalar& xi, Jacobian& J, Transform* pose) const noexcept {
     XiLocation<Scalar> at;
     if (!valid(q) || !locate_xi(xi, num_sections(), at)) return Status::invalid_input;
     if constexpr (kJoints == Eigen::Dynamic) {
@@ -192,6 +253,10 @@ class Arm {
       J(4, j) = (D.row(0).dot(Theta.row(2)) - D.row(2).dot(Theta.row(0))) / Scalar(2);
       J(5, j) = (D.row(1).dot(Theta.row(0)) - D.row(0).dot(Theta.row(1))) / Scalar(2);
     }
+    if (!finite_result(Theta, Psi) || (Model::singularity_free && !J.allFinite())) {
+      J.setZero();
+      return Status::invalid_input;
+    }
     if (pose != nullptr) {
       pose->linear() = Theta;
       pose->translation() = Psi;
@@ -200,8 +265,7 @@ class Arm {
     return Status::ok;
   }
 
-  // Frames at `count` points evenly spaced in xi over [0, N] (count >= 2), written to caller storage.
-  MODALKIN_FLATTEN Status try_backbone(const Joints& q, Transform* frames, int count) const noexcept {
+  Status backbone_impl(const Joints& q, Transform* frames, int count) const noexcept {
     if (!valid(q) || frames == nullptr || count < 2) return Status::invalid_input;
     Matrix3<Scalar> Theta = Matrix3<Scalar>::Identity();
     Vector3<Scalar> Psi = Vector3<Scalar>::Zero();
@@ -221,6 +285,7 @@ class Arm {
       Matrix3<Scalar> R = Theta * rotation_from_elements(e);
       Vector3<Scalar> p = Psi + Theta * translation_from_elements(e);
       if (at.local == Scalar(1)) apply_offset(at.section, R, p);
+      if (!finite_result(R, p)) return Status::invalid_input;  // frames before m are written
       frames[m].linear() = R;
       frames[m].translation() = p;
       frames[m].makeAffine();
@@ -228,41 +293,6 @@ class Arm {
     return Status::ok;
   }
 
-  // ---- convenience: throwing wrappers for set-up code and tools ----------------------------------
-  Transform pose(const Joints& q, const Scalar& xi) const {
-    Transform T;
-    require(try_pose(q, xi, T), "pose");
-    return T;
-  }
-  Transform tip_pose(const Joints& q) const { return pose(q, Scalar(num_sections())); }
-  Jacobian jacobian(const Joints& q, const Scalar& xi) const {
-    Jacobian J(6, num_joints());
-    require(try_jacobian(q, xi, J), "jacobian");
-    return J;
-  }
-  Frames backbone(const Joints& q, int count) const {
-    Frames frames(static_cast<std::size_t>(count < 2 ? 2 : count));
-    require(try_backbone(q, frames.data(), count), "backbone");
-    return frames;
-  }
-
-  // The same arm in another scalar type (float, an autodiff scalar).
-  template <class Other>
-  Arm<Other, Sections, Model> cast() const {
-    typename Arm<Other, Sections, Model>::SectionList s{};
-    typename Arm<Other, Sections, Model>::OffsetList o{};
-    if constexpr (Sections == Eigen::Dynamic) {
-      s.resize(sections_.size());
-      o.resize(offsets_.size());
-    }
-    for (std::size_t i = 0; i < sections_.size(); ++i) {
-      s[i] = sections_[i].template cast<Other>();
-      o[i] = offsets_[i].template cast<Other>();
-    }
-    return Arm<Other, Sections, Model>(s, o);
-  }
-
- private:
   static OffsetList identity_offsets(const SectionList& sections) {
     OffsetList o{};
     if constexpr (Sections == Eigen::Dynamic) o.resize(sections.size());
@@ -271,6 +301,10 @@ class Arm {
   }
 
   bool valid(const Joints& q) const noexcept { return q.size() == num_joints() && q.allFinite(); }
+
+  static bool finite_result(const Matrix3<Scalar>& R, const Vector3<Scalar>& p) noexcept {
+    return !Model::singularity_free || (R.allFinite() && p.allFinite());
+  }
 
   static Vector3<Scalar> joints_of(const Joints& q, int k) noexcept {
     return q.template segment<3>(3 * k);

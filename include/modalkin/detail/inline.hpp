@@ -7,3 +7,13 @@
 #else
 #define MODALKIN_FLATTEN
 #endif
+
+namespace modalkin::detail {
+
+// Calls body() with everything it calls inlined into this frame.
+template <class F>
+MODALKIN_FLATTEN auto flattened(F& body) noexcept {
+  return body();
+}
+
+}  // namespace modalkin::detail

@@ -175,7 +175,7 @@ SolveResult<typename Arm::Joints, typename Arm::Scalar> solve_pose_task(
   const auto residuals = [&](const Joints& q, Scalar& dp, Scalar& dtheta) {
     typename Arm::Transform T;
     arm.try_pose(q, xi, T);
-    dp = task != PoseTask::orientation ? Scalar((T.translation() - position).norm()) : Scalar(0);
+    dp = task != PoseTask::orientation ? Scalar((T.translation() - position).stableNorm()) : Scalar(0);
     if (task == PoseTask::aim) {
       using std::atan2;
       const Eigen::Matrix<Scalar, 3, 1> z = T.linear().col(2), d = target_rotation.col(2);

@@ -37,6 +37,13 @@ struct PositionOptions {
 
 namespace detail {
 
+// |e| without overflow for far-away targets (a 1e300 m target has a finite distance too).
+template <class Derived>
+typename Derived::Scalar distance(const Eigen::MatrixBase<Derived>& e) noexcept {
+  const typename Derived::Scalar n = e.norm();
+  return n < typename Derived::Scalar(INFINITY) ? n : e.stableNorm();
+}
+
 enum class AttemptEnd : std::uint8_t { converged, stalled, iteration_limit };
 
 template <class Arm>
@@ -67,7 +74,7 @@ struct PositionProblem {
       error = Scalar(INFINITY);
       return AttemptEnd::stalled;
     }
-    error = e.norm();
+    error = distance(e);
     Scalar mu(1e-4);  // damping relative to the mean eigenvalue of J J^T
     Joints q_try = q, dq = q, q_best = q;  // q_best: the undamped iteration does not descend monotonically
     Scalar error_best = error;
@@ -109,7 +116,7 @@ struct PositionProblem {
         if (!residual(q_try, e_new, &J)) break;
         q = q_try;
         e = e_new;
-        error = e.norm();
+        error = distance(e);
         if (error < error_best) {
           error_best = error;
           q_best = q;
@@ -117,12 +124,12 @@ struct PositionProblem {
         continue;
       }
       Scalar error_try(INFINITY);
-      if (residual(q_try, e_try, nullptr)) error_try = e_try.norm();
+      if (residual(q_try, e_try, nullptr)) error_try = distance(e_try);
       if (error_try < error) {
         slow_steps = error - error_try < Scalar(1e-10) * error ? slow_steps + 1 : 0;
         q = q_try;
         if (!residual(q, e, &J)) return AttemptEnd::stalled;
-        error = e.norm();
+        error = distance(e);
         if (slow_steps >= 5 && error > tolerance) return AttemptEnd::stalled;  // converging to a minimum > 0
         mu = mu * Scalar(0.3) < Scalar(1e-12) ? Scalar(1e-12) : mu * Scalar(0.3);
       } else {

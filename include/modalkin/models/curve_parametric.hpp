@@ -12,6 +12,7 @@ namespace modalkin {
 
 struct CurveParametric {
   static constexpr const char* name() { return "cp"; }
+  static constexpr bool singularity_free = false;  // NaN at l1 = l2 = l3, by design
 
   // Curve parameters {lambda, phi, theta} of eq. (2); theta by quadrant (atan2).
   template <class Scalar>

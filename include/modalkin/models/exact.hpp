@@ -58,6 +58,7 @@ SincFamily<Scalar> sinc_family(const Scalar& w) noexcept {
 
 struct Exact {
   static constexpr const char* name() { return "exact"; }
+  static constexpr bool singularity_free = true;  // finite for every finite q (short of overflow)
 
   template <class Scalar>
   static void evaluate(const SectionParameters<Scalar>& s, const Vector3<Scalar>& q, const Scalar& xi,

@@ -15,6 +15,7 @@ struct Modal {
                 "Modal<Order>: that order is not generated (see codegen/generate.py)");
   static constexpr int order = Order;
   static constexpr const char* name() { return "msf"; }
+  static constexpr bool singularity_free = true;  // polynomials: finite for every finite q (short of overflow)
 
   template <class Scalar>
   static void evaluate(const SectionParameters<Scalar>& s, const Vector3<Scalar>& q, const Scalar& xi,

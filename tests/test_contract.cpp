@@ -1,0 +1,173 @@
+// The README's contract, one test per clause.
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <type_traits>
+
+#include <gtest/gtest.h>
+
+#include "modalkin/ik/pose.hpp"
+#include "test_support.hpp"
+
+namespace mk = modalkin;
+
+namespace {
+
+using Arm = mk::Arm<double, 3, mk::Modal<11>>;
+const double kNaN = std::numeric_limits<double>::quiet_NaN();
+const double kInf = std::numeric_limits<double>::infinity();
+
+// Clause: the hot path is noexcept.
+TEST(Contract, HotPathFunctionsAreNoexcept) {
+  const Arm arm = mk::prototype_arm<double, mk::Modal<11>>();
+  Arm::Joints q = Arm::Joints::Zero();
+  Arm::Transform T;
+  Arm::Jacobian J;
+  Arm::Transform frames[4];
+  static_assert(noexcept(arm.try_pose(q, 3.0, T)));
+  static_assert(noexcept(arm.try_jacobian(q, 3.0, J, &T)));
+  static_assert(noexcept(arm.try_backbone(q, frames, 4)));
+  static_assert(noexcept(arm.within_limits(q)));
+  static_assert(noexcept(arm.clamp_to_limits(q)));
+  const Eigen::Vector3d p = Eigen::Vector3d::Zero();
+  const Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+  static_assert(noexcept(mk::solve_position(arm, p, q)));
+  static_assert(noexcept(mk::solve_pose(arm, p, R, q)));
+  static_assert(noexcept(mk::solve_orientation(arm, R, q)));
+  static_assert(noexcept(mk::solve_aim(arm, p, p, q)));
+  mk::ElementVector<double> e;
+  const auto& s = arm.sections()[0];
+  static_assert(noexcept(mk::Modal<11>::evaluate(s, p, 1.0, e)));
+  static_assert(noexcept(mk::Exact::evaluate(s, p, 1.0, e)));
+  SUCCEED();
+}
+
+// Clause: non-finite q or xi, xi outside [0, N], wrong sizes -> invalid_input, outputs untouched.
+TEST(Contract, KinematicsRejectInvalidInputAndLeaveOutputsUntouched) {
+  const Arm arm = mk::prototype_arm<double, mk::Modal<11>>();
+  Arm::Transform T = Arm::Transform::Identity();
+  Arm::Jacobian J = Arm::Jacobian::Constant(7.0);
+  Arm::Transform frames[3] = {Arm::Transform::Identity(), Arm::Transform::Identity(), Arm::Transform::Identity()};
+  for (double bad : {kNaN, kInf, -kInf}) {
+    Arm::Joints q = Arm::Joints::Constant(0.01);
+    q[5] = bad;
+    EXPECT_EQ(arm.try_pose(q, 3.0, T), mk::Status::invalid_input);
+    EXPECT_EQ(arm.try_jacobian(q, 3.0, J), mk::Status::invalid_input);
+    EXPECT_EQ(arm.try_backbone(q, frames, 3), mk::Status::invalid_input);
+    EXPECT_EQ(arm.try_pose(Arm::Joints::Zero(), bad, T), mk::Status::invalid_input);
+  }
+  for (double xi : {-0.1, 3.1}) EXPECT_EQ(arm.try_jacobian(Arm::Joints::Zero(), xi, J), mk::Status::invalid_input);
+  EXPECT_EQ(arm.try_backbone(Arm::Joints::Zero(), frames, 1), mk::Status::invalid_input);
+  EXPECT_EQ(arm.try_backbone(Arm::Joints::Zero(), nullptr, 3), mk::Status::invalid_input);
+  EXPECT_TRUE(T.isApprox(Arm::Transform::Identity()));
+  EXPECT_EQ(J, Arm::Jacobian::Constant(7.0));
+  EXPECT_TRUE(frames[0].isApprox(Arm::Transform::Identity()));
+  const auto dynamic = mk::prototype_arm_dynamic<double, mk::Modal<11>>(3);
+  Eigen::Matrix<double, 6, Eigen::Dynamic> Jd;
+  EXPECT_EQ(dynamic.try_jacobian(Eigen::VectorXd::Zero(10), 3.0, Jd), mk::Status::invalid_input);
+}
+
+// Clause: q outside the limits is evaluated (the model is defined there); the solvers never return it.
+TEST(Contract, KinematicsEvaluateOutsideLimits) {
+  const Arm arm = mk::prototype_arm<double, mk::Modal<11>>();
+  Arm::Transform T;
+  EXPECT_EQ(arm.try_pose(Arm::Joints::Constant(-0.02), 3.0, T), mk::Status::ok);
+  EXPECT_NEAR(T.translation().z(), 3 * (0.15 - 0.02), 1e-12);
+  EXPECT_FALSE(arm.within_limits(Arm::Joints::Constant(-0.02)));
+}
+
+// Clause: no NaN from finite input on the modal and exact models; overflow is reported, not returned.
+TEST(Contract, SingularityFreeModelsNeverReturnNaNForFiniteInput) {
+  const Arm arm = mk::prototype_arm<double, mk::Modal<11>>();
+  const auto exact = mk::prototype_arm<double, mk::Exact>();
+  Arm::Transform T;
+  Arm::Jacobian J;
+  for (double l : {0.0, 0.03, 0.06, 1e-300, 5e-324, -0.1, 10.0}) {
+    const Arm::Joints q = Arm::Joints::Constant(l);
+    ASSERT_EQ(arm.try_pose(q, 3.0, T), mk::Status::ok) << l;
+    EXPECT_TRUE(T.matrix().allFinite()) << l;
+    ASSERT_EQ(exact.try_jacobian(q, 3.0, J, &T), mk::Status::ok) << l;
+    EXPECT_TRUE(J.allFinite() && T.matrix().allFinite()) << l;
+  }
+  Arm::Joints huge = Arm::Joints::Constant(1e200);
+  huge[1] = -1e200;
+  T.setIdentity();
+  EXPECT_EQ(arm.try_pose(huge, 3.0, T), mk::Status::invalid_input);  // overflowed: reported
+  EXPECT_TRUE(T.isApprox(Arm::Transform::Identity()));
+  EXPECT_EQ(exact.try_jacobian(huge, 3.0, J), mk::Status::invalid_input);
+  EXPECT_EQ(J, Arm::Jacobian::Zero());
+}
+
+// Clause: invalid parameters are rejected where the arm is built (std::invalid_argument).
+TEST(Contract, InvalidParametersThrowAtConstruction) {
+  auto s = mk::prototype_section<double>();
+  s.radius = kNaN;
+  EXPECT_THROW(Arm(Arm::SectionList{s, s, s}), std::invalid_argument);
+  s = mk::prototype_section<double>();
+  s.l_max = -1;
+  EXPECT_THROW(Arm(Arm::SectionList{s, s, s}), std::invalid_argument);
+}
+
+// Clause: the throwing wrappers throw std::invalid_argument where try_* would report invalid_input.
+TEST(Contract, ConvenienceWrappersThrow) {
+  const Arm arm = mk::prototype_arm<double, mk::Modal<11>>();
+  EXPECT_THROW(arm.pose(Arm::Joints::Zero(), 4.0), std::invalid_argument);
+  EXPECT_THROW(arm.jacobian(Arm::Joints::Constant(kNaN), 1.0), std::invalid_argument);
+  EXPECT_THROW(arm.backbone(Arm::Joints::Constant(kInf), 10), std::invalid_argument);
+}
+
+// Clause: every solver returns q within the limits, whatever the status, and invalid_input at once for
+// non-finite targets or start points, wrong sizes or invalid options.
+TEST(Contract, SolversAlwaysReturnRealizableQAndRejectInvalidInput) {
+  const Arm arm = mk::prototype_arm<double, mk::Modal<11>>();
+  const Arm::Joints outside = Arm::Joints::Constant(0.5);
+  const auto within = [&](const auto& r) { return arm.within_limits(r.q); };
+  auto r1 = mk::solve_position(arm, Eigen::Vector3d(5, 5, 5), outside);
+  EXPECT_TRUE(within(r1));
+  EXPECT_EQ(r1.status, mk::SolveStatus::unreachable);
+  auto r2 = mk::solve_position(arm, Eigen::Vector3d(kNaN, 0, 0), outside);
+  EXPECT_EQ(r2.status, mk::SolveStatus::invalid_input);
+  EXPECT_TRUE(within(r2));
+  mk::PositionOptions bad;
+  bad.max_iterations = 0;
+  EXPECT_EQ(mk::solve_position(arm, Eigen::Vector3d(0, 0, 0.5), outside, bad).status, mk::SolveStatus::invalid_input);
+  bad = {};
+  bad.xi = 3.5;
+  EXPECT_EQ(mk::solve_position(arm, Eigen::Vector3d(0, 0, 0.5), outside, bad).status, mk::SolveStatus::invalid_input);
+  auto r3 = mk::solve_pose(arm, Eigen::Vector3d(0.2, 0, 0.3), Eigen::Matrix3d::Identity(), outside);
+  EXPECT_TRUE(within(r3));
+  EXPECT_NE(r3.status, mk::SolveStatus::invalid_input);
+  EXPECT_EQ(mk::solve_aim(arm, Eigen::Vector3d(0.2, 0, 0.3), Eigen::Vector3d::Zero(), outside).status,
+            mk::SolveStatus::invalid_input);
+  mk::PoseOptions pose_bad;
+  pose_bad.max_time = 0;
+  EXPECT_EQ(mk::solve_pose(arm, Eigen::Vector3d(0.2, 0, 0.3), Eigen::Matrix3d::Identity(), outside, pose_bad).status,
+            mk::SolveStatus::invalid_input);
+}
+
+// Clause: the pose solver respects its time budget (time_limit with the best point so far).
+TEST(Contract, PoseSolverStopsAtItsTimeBudget) {
+  const Arm arm = mk::prototype_arm<double, mk::Modal<11>>();
+  mk::PoseOptions options;
+  options.max_time = 0.002;
+  options.restarts = 1000000;
+  const auto started = std::chrono::steady_clock::now();
+  const auto r = mk::solve_pose(arm, Eigen::Vector3d(0, 0, 0.63),
+                                Eigen::AngleAxisd(1.5, Eigen::Vector3d::UnitX()).toRotationMatrix(), Arm::Joints::Zero(),
+                                options);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  EXPECT_EQ(r.status, mk::SolveStatus::time_limit);
+  EXPECT_LT(seconds, 0.05);  // the budget plus one NLopt run, with a wide margin for slow machines
+  EXPECT_TRUE(arm.within_limits(r.q));
+}
+
+// Clause: ZXZ angles of any rotation are finite, including the straight arm.
+TEST(Contract, EulerAnglesNeverNaN) {
+  for (const Eigen::Matrix3d& R : {Eigen::Matrix3d(Eigen::Matrix3d::Identity()),
+                                   Eigen::Matrix3d(Eigen::AngleAxisd(EIGEN_PI, Eigen::Vector3d::UnitX()).toRotationMatrix()),
+                                   Eigen::Matrix3d(Eigen::AngleAxisd(1e-300, Eigen::Vector3d::UnitY()).toRotationMatrix())}) {
+    EXPECT_TRUE(mk::zxz_from_rotation(R).allFinite());
+  }
+}
+
+}  // namespace
