@@ -118,20 +118,21 @@ class Arm {
   // result has overflowed (|q| many orders beyond any actuator): that is invalid_input too. The CP model
   // returns its NaN at the straight pose with Status::ok, as the paper describes it.
 
-  Status try_pose(const Joints& q, const Scalar& xi, Transform& out) const noexcept {
-    return hot([&] { return pose_impl(q, xi, out); });
+  MODALKIN_FLATTEN Status try_pose(const Joints& q, const Scalar& xi, Transform& out) const noexcept {
+    return pose_impl(q, xi, out);
   }
 
   // J (6 x 3N) at xi in the base frame: linear velocity dPsi/dq on top, angular velocity
   // vee(skew(dTheta/dq Theta^T)) below (eq. 15-16); columns of sections beyond xi are zero.
   // Optionally the pose at xi too (it comes for free).
-  Status try_jacobian(const Joints& q, const Scalar& xi, Jacobian& J, Transform* pose = nullptr) const noexcept {
-    return hot([&] { return jacobian_impl(q, xi, J, pose); });
+  MODALKIN_FLATTEN Status try_jacobian(const Joints& q, const Scalar& xi, Jacobian& J,
+                                        Transform* pose = nullptr) const noexcept {
+    return jacobian_impl(q, xi, J, pose);
   }
 
   // Frames at `count` points evenly spaced in xi over [0, N] (count >= 2), written to caller storage.
-  Status try_backbone(const Joints& q, Transform* frames, int count) const noexcept {
-    return hot([&] { return backbone_impl(q, frames, count); });
+  MODALKIN_FLATTEN Status try_backbone(const Joints& q, Transform* frames, int count) const noexcept {
+    return backbone_impl(q, frames, count);
   }
 
   // ---- convenience: throwing wrappers for set-up code and tools ----------------------------------
@@ -169,17 +170,6 @@ class Arm {
   }
 
  private:
-  // Floating-point instantiations run flattened (everything inlined, see detail/inline.hpp); other
-  // scalars (autodiff) are called plainly, where flattening would only make compilation explode.
-  template <class F>
-  static Status hot(F&& body) noexcept {
-    if constexpr (std::is_floating_point_v<Scalar>) {
-      return detail::flattened(body);
-    } else {
-      return body();
-    }
-  }
-
   Status pose_impl(const Joints& q, const Scalar& xi, Transform& out) const noexcept {
     XiLocation<Scalar> at;
     if (!valid(q) || !locate_xi(xi, num_sections(), at)) return Status::invalid_input;

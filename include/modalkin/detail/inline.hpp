@@ -8,12 +8,3 @@
 #define MODALKIN_FLATTEN
 #endif
 
-namespace modalkin::detail {
-
-// Calls body() with everything it calls inlined into this frame.
-template <class F>
-MODALKIN_FLATTEN auto flattened(F& body) noexcept {
-  return body();
-}
-
-}  // namespace modalkin::detail
