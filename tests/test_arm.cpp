@@ -93,7 +93,7 @@ void expect_rejected(const mk::SectionParameters<double>& s, const std::string& 
     ADD_FAILURE() << "accepted invalid " << field;
   } catch (const std::invalid_argument& e) {
     const std::string what = e.what();
-    EXPECT_NE(what.find("section 1"), std::string::npos) << what;
+    EXPECT_NE(what.find("section 2"), std::string::npos) << what;  // the middle one: numbered from 1
     EXPECT_NE(what.find(field), std::string::npos) << what;
   }
 }

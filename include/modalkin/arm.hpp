@@ -1,12 +1,17 @@
 #pragma once
 // A multisection continuum arm (section 4): N sections of one model, each followed by a constant joint
-// offset T_k^J (eq. 9), with the pose and the Jacobian at any xi in [0, N] along the arm.
+// offset T_k^J (eq. 9), optionally on a base mount T_B, with the pose, its derivatives and the Jacobian
+// at any xi in [0, N] along the arm:  T(xi) = T_B * prod_k T_k(q_k, xi_k) T_k^J.
+//
+// Frames: every result is in the base frame {B} (the world, when the arm has a base mount). At an
+// integer xi = k, `JointFrame` chooses section k's tip before or after its joint offset (xi.hpp).
 //
 // Sections is the section count at compile time (fixed-size Eigen types, no heap allocation in any
 // noexcept function) or Eigen::Dynamic for a count chosen at start-up.
 
 #include <array>
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
@@ -39,6 +44,8 @@ class Arm {
   using Transform = Eigen::Transform<Scalar, 3, Eigen::Isometry>;
   using Joints = Eigen::Matrix<Scalar, kJoints, 1>;
   using Jacobian = Eigen::Matrix<Scalar, 6, kJoints>;  // linear velocity on top, angular below
+  // d/dq_j of the pose, column j: vec(dR/dq_j) column-major in rows 0-8, dp/dq_j in rows 9-11.
+  using PoseDerivatives = Eigen::Matrix<Scalar, 12, kJoints>;
   using Frames = std::vector<Transform, Eigen::aligned_allocator<Transform>>;
   using SectionList = std::conditional_t<Sections == Eigen::Dynamic, std::vector<Section>,
                                          std::array<Section, (Sections > 0 ? Sections : 1)>>;
@@ -54,30 +61,25 @@ class Arm {
 
  public:
 
-  // Throws std::invalid_argument when a section's parameters are invalid (naming section and field),
-  // when the counts disagree, or when an offset is not a finite rigid transform.
-  Arm(const SectionList& sections, const OffsetList& joint_offsets)
-      : sections_(sections), offsets_(joint_offsets) {
+  // Throws std::invalid_argument when a section's parameters are invalid (naming the section, from 1,
+  // the field and its value), when the counts disagree, or when an offset or the base mount is not a
+  // finite rigid transform. joint_offsets[k] follows section k (so the last one is a tool offset); the
+  // base mount places the arm's base in the world.
+  Arm(const SectionList& sections, const OffsetList& joint_offsets, const Transform& base = Transform::Identity())
+      : sections_(sections), offsets_(joint_offsets), base_(base) {
     if (num_sections() < 1) throw std::invalid_argument("modalkin: an arm needs at least one section");
     if (static_cast<int>(offsets_.size()) != num_sections()) {
       throw std::invalid_argument("modalkin: " + std::to_string(offsets_.size()) + " joint offsets for " +
-                                  std::to_string(num_sections()) + " sections");
+                                  std::to_string(num_sections()) + " sections (one per section, after it)");
     }
     for (int i = 0; i < num_sections(); ++i) {
       validate(sections_[i], i);
-      const auto& T = offsets_[i].matrix();
-      const bool rigid = T.allFinite() &&
-                         (offsets_[i].linear().transpose() * offsets_[i].linear() - Matrix3<Scalar>::Identity())
-                                 .cwiseAbs()
-                                 .maxCoeff() < Scalar(1e-5) &&
-                         offsets_[i].linear().determinant() > Scalar(0);
-      if (!rigid) {
-        throw std::invalid_argument("modalkin: joint offset " + std::to_string(i) +
-                                    " is not a finite rigid transform");
-      }
+      require_rigid(offsets_[i], "joint offset of section " + std::to_string(i + 1));
     }
+    require_rigid(base_, "base mount");
     if constexpr (Sections == Eigen::Dynamic) prepared_.resize(offsets_.size());
     for (int i = 0; i < num_sections(); ++i) prepared_[i] = detail::JointOffset<Scalar>(offsets_[i]);
+    has_base_ = !(base_.matrix() == Transform::Identity().matrix());
   }
 
   // All offsets the identity.
@@ -89,6 +91,7 @@ class Arm {
   const Transform& joint_offset(int i) const { return offsets_.at(static_cast<std::size_t>(i)); }
   const SectionList& sections() const noexcept { return sections_; }
   const OffsetList& joint_offsets() const noexcept { return offsets_; }
+  const Transform& base() const noexcept { return base_; }
 
   Joints lower_limits() const { return limits(true); }
   Joints upper_limits() const { return limits(false); }
@@ -118,39 +121,91 @@ class Arm {
   // result has overflowed (|q| many orders beyond any actuator): that is invalid_input too. The CP model
   // returns its NaN at the straight pose with Status::ok, as the paper describes it.
 
-  MODALKIN_FLATTEN Status try_pose(const Joints& q, const Scalar& xi, Transform& out) const noexcept {
-    return pose_impl(q, xi, out);
+  MODALKIN_FLATTEN Status try_pose(const Joints& q, const Scalar& xi, Transform& out,
+                                    JointFrame frame = JointFrame::after_offset) const noexcept {
+    return pose_impl(q, xi, frame, out);
   }
 
   // J (6 x 3N) at xi in the base frame: linear velocity dPsi/dq on top, angular velocity
   // vee(skew(dTheta/dq Theta^T)) below (eq. 15-16); columns of sections beyond xi are zero.
   // Optionally the pose at xi too (it comes for free).
-  MODALKIN_FLATTEN Status try_jacobian(const Joints& q, const Scalar& xi, Jacobian& J,
-                                        Transform* pose = nullptr) const noexcept {
-    return jacobian_impl(q, xi, J, pose);
+  MODALKIN_FLATTEN Status try_jacobian(const Joints& q, const Scalar& xi, Jacobian& J, Transform* pose = nullptr,
+                                        JointFrame frame = JointFrame::after_offset) const noexcept {
+    return differentiate<0>(q, xi, frame, J, pose, [&J](int j, const Matrix3<Scalar>& D, const Matrix3<Scalar>& Theta) {
+      // (dTheta Theta^T)^vee, skew part, entry by entry
+      J(3, j) = (D.row(2).dot(Theta.row(1)) - D.row(1).dot(Theta.row(2))) / Scalar(2);
+      J(4, j) = (D.row(0).dot(Theta.row(2)) - D.row(2).dot(Theta.row(0))) / Scalar(2);
+      J(5, j) = (D.row(1).dot(Theta.row(0)) - D.row(0).dot(Theta.row(1))) / Scalar(2);
+    });
   }
 
-  // Frames at `count` points evenly spaced in xi over [0, N] (count >= 2), written to caller storage.
+  // The exact derivatives of the pose at xi, dR/dq_j and dp/dq_j (PoseDerivatives), and optionally the
+  // pose. For an orthonormal model (exact, ModalFull) dR/dq_j = [w_j]x R with w_j the Jacobian's angular
+  // column; a truncated MSF's R is orthonormal only to its truncation error, and gradients that must be
+  // exact (the pose solver's objective) use these instead.
+  MODALKIN_FLATTEN Status try_pose_derivatives(const Joints& q, const Scalar& xi, PoseDerivatives& D,
+                                                Transform* pose = nullptr,
+                                                JointFrame frame = JointFrame::after_offset) const noexcept {
+    return differentiate<9>(q, xi, frame, D, pose, [&D](int j, const Matrix3<Scalar>& dR, const Matrix3<Scalar>&) {
+      D.template block<9, 1>(0, j) = Eigen::Map<const Eigen::Matrix<Scalar, 9, 1>>(dR.data());
+    });
+  }
+
+  // Frames at `count` points evenly spaced in xi over [0, N] (count >= 2), written to caller storage;
+  // at integer xi, after the joint offset.
   MODALKIN_FLATTEN Status try_backbone(const Joints& q, Transform* frames, int count) const noexcept {
     return backbone_impl(q, frames, count);
   }
 
   // ---- convenience: throwing wrappers for set-up code and tools ----------------------------------
-  Transform pose(const Joints& q, const Scalar& xi) const {
+  // Their std::invalid_argument names the argument at fault and its value.
+  Transform pose(const Joints& q, const Scalar& xi, JointFrame frame = JointFrame::after_offset) const {
     Transform T;
-    require(try_pose(q, xi, T), "pose");
+    require(try_pose(q, xi, T, frame), "pose", q, xi);
     return T;
   }
-  Transform tip_pose(const Joints& q) const { return pose(q, Scalar(num_sections())); }
-  Jacobian jacobian(const Joints& q, const Scalar& xi) const {
+  Transform tip_pose(const Joints& q, JointFrame frame = JointFrame::after_offset) const {
+    return pose(q, Scalar(num_sections()), frame);
+  }
+  Jacobian jacobian(const Joints& q, const Scalar& xi, JointFrame frame = JointFrame::after_offset) const {
     Jacobian J(6, num_joints());
-    require(try_jacobian(q, xi, J), "jacobian");
+    require(try_jacobian(q, xi, J, nullptr, frame), "jacobian", q, xi);
     return J;
   }
+  PoseDerivatives pose_derivatives(const Joints& q, const Scalar& xi,
+                                   JointFrame frame = JointFrame::after_offset) const {
+    PoseDerivatives D(12, num_joints());
+    require(try_pose_derivatives(q, xi, D, nullptr, frame), "pose_derivatives", q, xi);
+    return D;
+  }
   Frames backbone(const Joints& q, int count) const {
-    Frames frames(static_cast<std::size_t>(count < 2 ? 2 : count));
-    require(try_backbone(q, frames.data(), count), "backbone");
+    if (count < 2) {
+      throw std::invalid_argument("modalkin: Arm::backbone: count = " + std::to_string(count) +
+                                  ": at least 2 points (base and tip)");
+    }
+    Frames frames(static_cast<std::size_t>(count));
+    require(try_backbone(q, frames.data(), count), "backbone", q, Scalar(0));
     return frames;
+  }
+
+  // Why q and xi are not accepted by try_pose and the others ("" when they are): the argument at
+  // fault and its value. Off the hot path: it builds a string.
+  std::string diagnose(const Joints& q, const Scalar& xi) const {
+    std::ostringstream m;
+    if (q.size() != num_joints()) {
+      m << "q has " << q.size() << " entries; this arm needs " << num_joints() << " (3 per section, "
+        << num_sections() << " sections)";
+    } else if (!q.allFinite()) {
+      int j = 0;
+      while (detail::is_finite(q[j])) ++j;
+      m << "q[" << j << "] (section " << j / 3 + 1 << ", actuator " << j % 3 + 1 << ") = " << q[j]
+        << ": q must be finite";
+    } else if (!detail::is_finite(xi)) {
+      m << "xi = " << xi << ": xi must be finite";
+    } else if (!(xi >= Scalar(0) && xi <= Scalar(num_sections()))) {
+      m << "xi = " << xi << " is outside [0, " << num_sections() << "]";
+    }
+    return m.str();
   }
 
   // The same arm in another scalar type (float, an autodiff scalar).
@@ -166,11 +221,11 @@ class Arm {
       s[i] = sections_[i].template cast<Other>();
       o[i] = offsets_[i].template cast<Other>();
     }
-    return Arm<Other, Sections, Model>(s, o);
+    return Arm<Other, Sections, Model>(s, o, base_.template cast<Other>());
   }
 
  private:
-  Status pose_impl(const Joints& q, const Scalar& xi, Transform& out) const noexcept {
+  Status pose_impl(const Joints& q, const Scalar& xi, JointFrame frame, Transform& out) const noexcept {
     XiLocation<Scalar> at;
     if (!valid(q) || !locate_xi(xi, num_sections(), at)) return Status::invalid_input;
     Matrix3<Scalar> Theta = Matrix3<Scalar>::Identity();
@@ -181,8 +236,9 @@ class Arm {
       Model::evaluate(sections_[k], joints_of(q, k), local, e);
       Psi += Theta * translation_from_elements(e);  // eq. (13)
       Theta = Theta * rotation_from_elements(e);     // eq. (11)
-      if (local == Scalar(1)) apply_offset(k, Theta, Psi);
+      if (offset_applies(k, at, frame)) apply_offset(k, Theta, Psi);
     }
+    apply_base(Theta, Psi);
     if (!finite_result(Theta, Psi)) return Status::invalid_input;
     out.linear() = Theta;
     out.translation() = Psi;
@@ -193,14 +249,18 @@ class Arm {
   // Recursive, reusing the section functions and their partials (section 4.5). Eq. (18) and (21)
   // simplify with R_i R_i^T = I, which the exact model satisfies but a truncated MSF only to its
   // truncation error, so the recursion is kept in the form before that step (eq. 20 and
-  // Theta_i,q = Theta_(i-1),q R_i): J is the exact derivative of whichever model the arm uses.
-  Status jacobian_impl(const Joints& q, const Scalar& xi, Jacobian& J, Transform* pose) const noexcept {
+  // Theta_i,q = Theta_(i-1),q R_i): the derivatives are exact for whichever model the arm uses.
+  // Out holds dPsi/dq_j in rows LinearRow..LinearRow+2; finish(j, dTheta_j, Theta) fills the rest of
+  // column j (the Jacobian's angular velocity, or vec(dTheta_j)).
+  template <int LinearRow, class Out, class FinishColumn>
+  Status differentiate(const Joints& q, const Scalar& xi, JointFrame frame, Out& out, Transform* pose,
+                       FinishColumn&& finish) const noexcept {
     XiLocation<Scalar> at;
     if (!valid(q) || !locate_xi(xi, num_sections(), at)) return Status::invalid_input;
     if constexpr (kJoints == Eigen::Dynamic) {
-      if (J.cols() != num_joints()) J.resize(6, num_joints());  // allocates, for a runtime count only
+      if (out.cols() != num_joints()) out.resize(Out::RowsAtCompileTime, num_joints());  // a runtime count only
     }
-    J.setZero();
+    out.setZero();
     RotationPartials dTheta{};
     if constexpr (kJoints == Eigen::Dynamic) dTheta.resize(static_cast<std::size_t>(num_joints()));
     Matrix3<Scalar> Theta = Matrix3<Scalar>::Identity();
@@ -211,7 +271,7 @@ class Arm {
       const Scalar local = k < at.section ? Scalar(1) : at.local;
       Model::evaluate(sections_[k], joints_of(q, k), local, e, &de);
       const detail::JointOffset<Scalar>& offset = prepared_[k];
-      const bool offset_here = local == Scalar(1) && !offset.is_identity();
+      const bool offset_here = offset_applies(k, at, frame) && !offset.is_identity();
       // Section transform with its joint offset folded in: M = R R_J, p' = p + R t_J.
       Matrix3<Scalar> M = rotation_from_elements(e);
       Vector3<Scalar> p = translation_from_elements(e);
@@ -220,7 +280,7 @@ class Arm {
         offset.right_multiply(M);
       }
       for (int j = 0; j < 3 * k; ++j) {  // earlier actuators: carried through this section
-        J.template block<3, 1>(0, j) += dTheta[j] * p;
+        out.template block<3, 1>(LinearRow, j) += dTheta[j] * p;
         dTheta[j] = dTheta[j] * M;
       }
       for (int m = 0; m < 3; ++m) {  // this section's actuators
@@ -232,19 +292,23 @@ class Arm {
           offset.right_multiply(dR);
         }
         dTheta[j] = Theta * dR;
-        J.template block<3, 1>(0, j) = Theta * dp;
+        out.template block<3, 1>(LinearRow, j) = Theta * dp;
       }
       Psi += Theta * p;  // eq. (13)
       Theta = Theta * M;  // eq. (11)
     }
-    for (int j = 0; j < 3 * (at.section + 1); ++j) {  // (dTheta Theta^T)^vee, skew part, entry by entry
-      const Matrix3<Scalar>& D = dTheta[j];
-      J(3, j) = (D.row(2).dot(Theta.row(1)) - D.row(1).dot(Theta.row(2))) / Scalar(2);
-      J(4, j) = (D.row(0).dot(Theta.row(2)) - D.row(2).dot(Theta.row(0))) / Scalar(2);
-      J(5, j) = (D.row(1).dot(Theta.row(0)) - D.row(0).dot(Theta.row(1))) / Scalar(2);
+    const int active = 3 * (at.section + 1);
+    if (has_base_) {  // everything into the world frame: d(T_B T)/dq = T_B dT/dq
+      const Matrix3<Scalar> Rb = base_.linear();
+      for (int j = 0; j < active; ++j) {
+        out.template block<3, 1>(LinearRow, j) = (Rb * out.template block<3, 1>(LinearRow, j)).eval();
+        dTheta[j] = (Rb * dTheta[j]).eval();
+      }
+      apply_base(Theta, Psi);
     }
-    if (!finite_result(Theta, Psi) || (Model::singularity_free && !J.allFinite())) {
-      J.setZero();
+    for (int j = 0; j < active; ++j) finish(j, dTheta[j], Theta);
+    if (!finite_result(Theta, Psi) || (Model::singularity_free && !out.allFinite())) {
+      out.setZero();
       return Status::invalid_input;
     }
     if (pose != nullptr) {
@@ -275,6 +339,7 @@ class Arm {
       Matrix3<Scalar> R = Theta * rotation_from_elements(e);
       Vector3<Scalar> p = Psi + Theta * translation_from_elements(e);
       if (at.local == Scalar(1)) apply_offset(at.section, R, p);
+      apply_base(R, p);
       if (!finite_result(R, p)) return Status::invalid_input;  // frames before m are written
       frames[m].linear() = R;
       frames[m].translation() = p;
@@ -304,6 +369,25 @@ class Arm {
     prepared_[k].apply(Theta, Psi);
   }
 
+  // (Theta, Psi) <- T_B (Theta, Psi); nothing for an arm without a base mount.
+  void apply_base(Matrix3<Scalar>& Theta, Vector3<Scalar>& Psi) const noexcept {
+    if (!has_base_) return;
+    Psi = (base_.linear() * Psi + base_.translation()).eval();
+    Theta = (base_.linear() * Theta).eval();
+  }
+
+  static void require_rigid(const Transform& T, const std::string& what) {
+    const Matrix3<Scalar> R = T.linear();
+    const Scalar defect = T.matrix().allFinite() ? Scalar((R.transpose() * R - Matrix3<Scalar>::Identity()).cwiseAbs().maxCoeff())
+                                                 : Scalar(INFINITY);
+    const bool bottom_row_ok = T.matrix().row(3).isApprox(Eigen::Matrix<Scalar, 1, 4>(0, 0, 0, 1));
+    if (defect < Scalar(1e-5) && R.determinant() > Scalar(0) && bottom_row_ok) return;
+    std::ostringstream m;
+    m << "modalkin: " << what << " is not a finite rigid transform (max |R^T R - I| = " << defect
+      << ", det R = " << R.determinant() << ")";
+    throw std::invalid_argument(m.str());
+  }
+
   Joints limits(bool lower) const {
     Joints q(num_joints());
     for (int j = 0; j < num_joints(); ++j) {
@@ -313,16 +397,23 @@ class Arm {
     return q;
   }
 
-  void require(Status s, const char* what) const {
+  void require(Status s, const char* what, const Joints& q, const Scalar& xi) const {
     if (s == Status::ok) return;
-    throw std::invalid_argument(std::string("modalkin: Arm::") + what +
-                                ": q must be finite with 3 entries per section and xi in [0, " +
-                                std::to_string(num_sections()) + "]");
+    std::string why = diagnose(q, xi);
+    if (why.empty()) {  // the arguments were fine: the model overflowed
+      std::ostringstream m;
+      m << "the " << Model::name() << " model overflowed at max |q| = " << q.cwiseAbs().maxCoeff()
+        << " (far outside any actuator's range)";
+      why = m.str();
+    }
+    throw std::invalid_argument(std::string("modalkin: Arm::") + what + ": " + why);
   }
 
   SectionList sections_;
   OffsetList offsets_;
   PreparedOffsets prepared_{};  // the offsets in the form the hot path multiplies by
+  Transform base_ = Transform::Identity();
+  bool has_base_ = false;  // a base mount other than the identity: the hot path skips it otherwise
 };
 
 }  // namespace modalkin
