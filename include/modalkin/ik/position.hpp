@@ -20,6 +20,7 @@
 #include "modalkin/ik/result.hpp"
 #include "modalkin/ik/start_points.hpp"
 #include "modalkin/status.hpp"
+#include "modalkin/xi.hpp"
 
 namespace modalkin {
 
@@ -33,6 +34,7 @@ struct PositionOptions {
   double max_step = 0.01;     // m: largest actuator change in one damped step
   int restarts = 8;           // further attempts, from Halton start points, after one stalls
   double xi = -1.0;           // point along the arm; negative means the tip (xi = N)
+  JointFrame frame = JointFrame::after_offset;  // at an integer xi: before or after that joint's offset
 };
 
 namespace detail {
@@ -58,7 +60,7 @@ struct PositionProblem {
   // Residual e = target - p(q), and J's position rows when asked.
   bool residual(const Joints& q, Eigen::Matrix<Scalar, 3, 1>& e, typename Arm::Jacobian* J) const noexcept {
     typename Arm::Transform T;
-    const Status s = J != nullptr ? arm.try_jacobian(q, xi, *J, &T) : arm.try_pose(q, xi, T);
+    const Status s = J != nullptr ? arm.try_jacobian(q, xi, *J, &T, options.frame) : arm.try_pose(q, xi, T, options.frame);
     if (s != Status::ok) return false;
     e = target - T.translation();
     return e.allFinite();
@@ -145,9 +147,15 @@ struct PositionProblem {
   }
 };
 
-inline bool valid_options(const PositionOptions& o) noexcept {
-  return o.tolerance > 0 && std::isfinite(o.tolerance) && o.max_iterations >= 1 && o.gain > 0 &&
-         std::isfinite(o.gain) && o.max_step > 0 && o.restarts >= 0 && std::isfinite(o.xi);
+// nullptr when the options are valid, else what is wrong with them.
+inline const char* invalid_option(const PositionOptions& o) noexcept {
+  if (!(o.tolerance > 0 && std::isfinite(o.tolerance))) return "options.tolerance must be finite and > 0";
+  if (o.max_iterations < 1) return "options.max_iterations must be >= 1";
+  if (!(o.gain > 0 && std::isfinite(o.gain))) return "options.gain must be finite and > 0";
+  if (!(o.max_step > 0)) return "options.max_step must be > 0";
+  if (o.restarts < 0) return "options.restarts must be >= 0";
+  if (!std::isfinite(o.xi)) return "options.xi must be finite (negative for the tip)";
+  return nullptr;
 }
 
 }  // namespace detail
@@ -163,10 +171,16 @@ SolveResult<typename Arm::Joints, typename Arm::Scalar> solve_position(
   result.q = start_ok ? Joints(q0) : Joints(Joints::Zero(arm.num_joints()));
   arm.clamp_to_limits(result.q);
   const Scalar xi = options.xi < 0 ? Scalar(arm.num_sections()) : Scalar(options.xi);
-  if (!start_ok || !target.allFinite() || !detail::valid_options(options) || xi > Scalar(arm.num_sections())) {
+  const char* invalid = !start_ok ? "q0 must be finite with 3 entries per section"
+                        : !target.allFinite() ? "target must be finite"
+                        : detail::invalid_option(options);
+  if (invalid == nullptr && xi > Scalar(arm.num_sections())) invalid = "options.xi must be <= the section count";
+  if (invalid != nullptr) {
     result.status = SolveStatus::invalid_input;
+    result.detail = invalid;
     return result;
   }
+  result.orientation_error = Scalar(0);  // not asked for
   const detail::PositionProblem<Arm> problem{arm, target, xi, options};
   typename Arm::Jacobian J(6, arm.num_joints());
   Joints q = result.q;
