@@ -30,6 +30,10 @@ target_compile_features(modalkin INTERFACE cxx_std_17)
 # return codes, where the C++ wrapper throws, and the solver must stay noexcept.
 if(MODALKIN_WITH_NLOPT)
   include(cmake/FindNLoptC.cmake)
+  if(NOT MODALKIN_NLOPT_FOUND)
+    message(FATAL_ERROR "modalkin: NLopt's C library was not found (Debian: apt-get install libnlopt-dev); "
+                        "configure with -DMODALKIN_WITH_NLOPT=OFF to build without the pose solver")
+  endif()
   add_library(modalkin_nlopt INTERFACE)
   add_library(modalkin::nlopt ALIAS modalkin_nlopt)
   set_target_properties(modalkin_nlopt PROPERTIES EXPORT_NAME nlopt)
@@ -46,13 +50,14 @@ if(MODALKIN_NATIVE)
 endif()
 
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-set(modalkin_targets modalkin)
-if(MODALKIN_WITH_NLOPT)
-  list(APPEND modalkin_targets modalkin_nlopt)
-endif()
-install(TARGETS ${modalkin_targets} EXPORT modalkinTargets)
 set(config_dir ${CMAKE_INSTALL_DATADIR}/modalkin/cmake)  # arch-independent, like the headers
+# One export set per component, so that a consumer without NLopt can still load the core.
+install(TARGETS modalkin EXPORT modalkinTargets)
 install(EXPORT modalkinTargets NAMESPACE modalkin:: DESTINATION ${config_dir})
+if(MODALKIN_WITH_NLOPT)
+  install(TARGETS modalkin_nlopt EXPORT modalkinNLoptTargets)
+  install(EXPORT modalkinNLoptTargets NAMESPACE modalkin:: DESTINATION ${config_dir})
+endif()
 configure_package_config_file(cmake/modalkinConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/modalkinConfig.cmake
   INSTALL_DESTINATION ${config_dir})
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/modalkinConfigVersion.cmake

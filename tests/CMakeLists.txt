@@ -43,6 +43,11 @@ find_program(MODALKIN_PYTHON NAMES python3 REQUIRED)
 add_test(NAME codegen_in_sync COMMAND ${MODALKIN_PYTHON} ${PROJECT_SOURCE_DIR}/codegen/generate.py --check)
 
 # A consumer project builds against the installed package with find_package(modalkin CONFIG REQUIRED).
-add_test(NAME install_and_find_package
-  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer_check
-          -DGENERATOR=${CMAKE_GENERATOR} -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/check_install.cmake)
+# With and without the nlopt component (check_install.cmake says which cases).
+if(MODALKIN_WITH_NLOPT)
+  get_filename_component(nlopt_library_dir ${MODALKIN_NLOPT_LIBRARY} DIRECTORY)
+  add_test(NAME install_and_find_package
+    COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer_check
+            -DGENERATOR=${CMAKE_GENERATOR} "-DNLOPT_DIRS=${MODALKIN_NLOPT_INCLUDE_DIR},${nlopt_library_dir}"
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/check_install.cmake)
+endif()

@@ -9,6 +9,7 @@
 #include "modalkin/models/curve_parametric.hpp"
 #include "modalkin/models/exact.hpp"
 #include "modalkin/models/modal.hpp"
+#include "modalkin/model_accuracy.hpp"
 #include "modalkin/order_selection.hpp"
 #include "modalkin/prototype.hpp"
 #include "modalkin/section_elements.hpp"
