@@ -6,7 +6,7 @@
 
 What it does, in order (every step is symbolic, none samples):
   1. proves that the curve-parametric (CP) transform of eq. (3) with the curve parameters of eq. (2)
-     equals the closed form of DESIGN.md (a, b, w, S(w), G(w)), whose elements are entire in q;
+     equals the closed form of docs/mathematics.md (a, b, w, S(w), G(w)), whose elements are entire in q;
   2. builds, for every order N, the multivariate Taylor polynomial of that closed form in (l1, l2, l3)
      at 0, truncated at total degree <= N (L0, r and xi stay symbolic);
   3. writes the nine distinct elements and their 27 partial derivatives as Horner-form statements in

@@ -35,7 +35,7 @@ void print_table(const char* title, const std::array<double, 9>& ours, const std
 // Table 1: %Err_max of the prototype section (phi_max ~ 184 deg), grid over [0, 0.06]^3, xi = 1,
 // normalised by each element's range (footnote b). The paper's "order 11" is reproduced to its printed
 // digits when the rotation elements keep total degree <= 10 and the position elements degree <= 9
-// (DESIGN.md): under our uniform rule those are Modal<10> and Modal<9>.
+// (docs/mathematics.md): under our uniform rule those are Modal<10> and Modal<9>.
 TEST(Msf, ReproducesTable1) {
   const std::array<double, 9> paper = {0.114, 0.050, 0.423, 0.088, 0.366, 0.114, 0.092, 0.081, 0.235};
   const auto section = mk::prototype_section<double>();

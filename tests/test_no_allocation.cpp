@@ -59,6 +59,9 @@ void expect_allocation_free() {
   EXPECT_EQ(count_allocations([&] { arm.try_pose(q, Sections - 0.5, T); }), 0) << "pose";
   EXPECT_EQ(count_allocations([&] { arm.try_backbone(q, frames, 50); }), 0) << "backbone";
   EXPECT_EQ(count_allocations([&] { arm.try_jacobian(q, double(Sections), J, &T); }), 0) << "jacobian";
+  typename Arm::PoseDerivatives D;
+  EXPECT_EQ(count_allocations([&] { arm.try_pose_derivatives(q, 1.0, D, &T, mk::JointFrame::before_offset); }), 0)
+      << "pose derivatives";
   long ik = 0;
   int converged = 0;
   for (int n = 0; n < 20; ++n) {  // cold starts, restarts included, and both methods

@@ -7,7 +7,7 @@
 //  - damped_least_squares (default): dq = J_f^T (J_f J_f^T + mu I)^-1 e with adaptive damping mu
 //    (Levenberg-Marquardt), a step limit, and the limits handled as an active set (an actuator at a
 //    bound whose gradient pushes outward leaves J_f). It converges from cold starts where the paper's
-//    full steps are clamped away (DESIGN.md), and gives the closest realizable q for unreachable targets.
+//    full steps are clamped away (docs/mathematics.md, "Position IK"), and gives the closest realizable q for unreachable targets.
 // An attempt that stalls is restarted from deterministic, well-spread start points (a Halton sequence),
 // so the solver is deterministic. noexcept; no allocation for a compile-time section count.
 

@@ -1,7 +1,7 @@
 #pragma once
 // The exact section model: the CP transform rewritten in a = xi*phi*cos(theta), b = xi*phi*sin(theta)
 // and w = a^2 + b^2 with the entire functions S(w) = sin(sqrt w)/sqrt w and G(w) = (1 - cos sqrt w)/w
-// (DESIGN.md; codegen/generate.py proves the identity). No division by u: finite and smooth everywhere,
+// (docs/mathematics.md; codegen/generate.py proves the identity). No division by u: finite and smooth everywhere,
 // machine precision, including the straight pose.
 
 #include <cmath>
