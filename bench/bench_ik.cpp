@@ -98,6 +98,34 @@ void ik2_orientation(benchmark::State& state) {
   state.counters["success"] = double(solved) / double(targets.size());
 }
 
+// IK2 as Table 4 defines it (section 5.1): the tracking of Figure 19 (a), the line at
+// zxz = (-pi/3, -pi/6, pi/3), 25 points warm-started as above, on the prototype with a given joint
+// offset (eq. 22's pi/3, or none: the reading under which line (a) is reachable, README).
+template <class Model>
+void ik2_line_a(benchmark::State& state, double joint_offset_angle) {
+  const auto arm = mk::prototype_arm<double, Model>(joint_offset_angle);
+  const Eigen::Matrix3d R = mk::rotation_from_zxz(mk::paper::line_orientations()[0]);
+  std::vector<Eigen::Vector3d> targets;
+  for (double t : mk::paper::samples(25)) targets.push_back(mk::paper::line_point(t));
+  const auto options = tracking_pose_options();
+  int solved = 0;
+  Joints9 q = seeded_start();
+  for (const auto& p : targets) {
+    const auto r = mk::solve_pose(arm, p, R, q, options);
+    solved += r.ok() ? 1 : 0;
+    q = r.q;
+  }
+  std::size_t i = 0;
+  for (auto _ : state) {
+    if (i == 0) q = seeded_start();
+    const auto r = mk::solve_pose(arm, targets[i], R, q, options);
+    benchmark::DoNotOptimize(r.q);
+    q = r.q;
+    i = (i + 1) % targets.size();
+  }
+  state.counters["success"] = double(solved) / double(targets.size());
+}
+
 // Reachable targets: forward kinematics of seeded random q, solved from q = 0.
 template <class Model>
 std::vector<Eigen::Isometry3d> reachable_poses(int n) {
@@ -154,6 +182,8 @@ void register_model(const std::string& name) {
   benchmark::RegisterBenchmark(("ik1_spiral/" + name).c_str(), ik1_tracking<Model>, &mk::paper::spiral_point);
   benchmark::RegisterBenchmark(("ik1_arc/" + name).c_str(), ik1_tracking<Model>, &mk::paper::arc_point);
   benchmark::RegisterBenchmark(("ik2_orientation/" + name).c_str(), ik2_orientation<Model>);
+  benchmark::RegisterBenchmark(("ik2_line_a/" + name).c_str(), ik2_line_a<Model>, mk::kPrototypeJointOffsetAngle);
+  benchmark::RegisterBenchmark(("ik2_line_a_no_offset/" + name).c_str(), ik2_line_a<Model>, 0.0);
   benchmark::RegisterBenchmark(("ik_position_cold/" + name).c_str(), ik_position_cold<Model>);
 }
 

@@ -5,7 +5,9 @@
 
 Writes out/benchmarks.json (raw Google Benchmark), out/fig18_spiral_times.csv (per-point solve
 times) and out/report.md (the tables below). Every ratio is normalised to section_htm/cp measured in
-the same run, as the paper normalises to its CP transform time (25.2 us in MATLAB).
+the same run, as the paper normalises to its CP transform time (25.2 us in MATLAB). The examples'
+output in the same folder, when present, adds Table 3 and section 4.2 (error_accumulation), Figure
+19's frames (figure19_frames) and Figure 15 (computed here from eq. 2).
 """
 from __future__ import annotations
 
@@ -73,6 +75,103 @@ def table(headers: list[str], rows: list[list[str]]) -> list[str]:
     return lines
 
 
+PAPER_FIG15 = {1: ([0.025, 0.0, 0.0], 84.22, 77.1), 2: ([0.0, 0.036, 0.0], 55.51, 109.8)}  # q, lambda mm, phi deg
+
+
+def figure15() -> list[str]:
+    """Eq. (2) for the joint values of Figure 15, beside the printed curve parameters."""
+    L0, r = 0.15, 0.0125
+    rows = []
+    for section, (q, lam_paper, phi_paper) in PAPER_FIG15.items():
+        l1, l2, l3 = q
+        u = (l1 * l1 + l2 * l2 + l3 * l3 - l1 * l2 - l1 * l3 - l2 * l3) ** 0.5
+        lam = (3 * L0 + l1 + l2 + l3) * r / (2 * u)
+        phi = 2 * u / (3 * r)
+        arc_paper = lam_paper * 1e-3 * phi_paper * 3.141592653589793 / 180
+        rows.append([str(section), str(q), f"{lam * 1e3:.2f}", f"{phi * 180 / 3.141592653589793:.1f}",
+                     f"{lam_paper:.2f}", f"{phi_paper:.1f}", f"{(L0 + (l1 + l2 + l3) / 3) * 1e3:.1f}",
+                     f"{arc_paper * 1e3:.1f}"])
+    lines = ["## Figure 15: curve parameters by eq. (2), ours and as printed", ""]
+    lines += table(["section", "q (m)", "lambda (mm)", "phi (deg)", "paper lambda", "paper phi",
+                    "arc = lambda phi (mm)", "paper's lambda phi (mm)"], rows)
+    lines += ["", "Section 2's printed phi (109.8 deg) matches eq. (2) within 0.2 deg. Both printed lambda "
+              "values are off, and no extending actuator can give them: lambda * phi is the arc length, at "
+              "least L0 = 150 mm here, but the printed pairs give 113 and 106 mm. The printed section-1 "
+              "lambda (84.22 mm) is within 0.2 % of eq. (2)'s section-2 value (84.38 mm): the labels look "
+              "shifted.", ""]
+    return lines
+
+
+def table3(out: pathlib.Path) -> list[str]:
+    path = out / "table3.csv"
+    if not path.exists():
+        return []
+    with path.open() as f:
+        records = list(csv.DictReader(f))
+    lines = ["## Table 3: normalised maximum % errors of the tip HTM (three sections, xi = 3, eq. 22)", "",
+             "Global maximum over the 9-dimensional actuator box (analysis::maximize_over_box: a 5^9 grid, "
+             "1 953 125 points with the corners, then BOBYQA from the 16 best mutually non-adjacent grid "
+             "points of each objective), normalised by each element's range over the box (found the same "
+             "way on the exact model). The paper's order 11 is rotation degree <= 10 and position <= 9 "
+             "(ModalMixed<10, 9>, as it reproduces Table 1).", ""]
+    rows = [[r["element"], r["paper"], r["paper_order_11"], r["modal_11"], r["q_at_max_paper_order_11"]]
+            for r in records if r["element"] != "tip_error_m"]
+    lines += table(["element", "paper", "ours, paper's order 11", "ours, Modal<11>", "q at the maximum (paper's order)"],
+                   rows)
+    tip = next(r for r in records if r["element"] == "tip_error_m")
+    elements = [r for r in records if r["element"] != "tip_error_m"]
+    gap = {r["element"]: float(r["paper_order_11"]) - float(r["paper"]) for r in elements}
+    match = [e for e, g in gap.items() if abs(g) <= 0.0105]
+    larger = [f"{e} ({float(r['paper_order_11']):.2f} against {r['paper']})" for r in elements
+              for e in [r["element"]] if gap[e] > 0.0105]
+    smaller = [e for e, g in gap.items() if g < -0.0105]
+    lines += ["", f"Maximum tip position error (section 4.2): paper 0.0043 m; ours {float(tip['paper_order_11']):.4f} m "
+              f"with the paper's order 11 at q = ({tip['q_at_max_paper_order_11']}), "
+              f"{float(tip['modal_11']):.4f} m with Modal<11>. Within 0.01 (percentage points) of the printed "
+              f"value: {', '.join(match) or 'none'}; larger than printed: {', '.join(larger) or 'none'} (maxima "
+              "the paper's search did not reach); smaller: " + (', '.join(smaller) or 'none') + ". The search "
+              "is never beaten by 200 000 random samples (error_accumulation checks it).", ""]
+    by_order = out / "tip_error_vs_order.csv"
+    if by_order.exists():
+        with by_order.open() as f:
+            orders = list(csv.DictReader(f))
+        lines += ["### Maximum tip position error against order (figure: fig_error_accumulation.png)", ""]
+        lines += table(["model", "order", "one section (m)", "three sections (m)"],
+                       [[r["model"], r["order"], f"{float(r['one_section_m']):.3g}", f"{float(r['three_sections_m']):.3g}"]
+                        for r in orders])
+        lines += [""]
+    return lines
+
+
+def frames_study(out: pathlib.Path) -> list[str]:
+    path = out / "figure19_frames.csv"
+    if not path.exists():
+        return []
+    with path.open() as f:
+        records = list(csv.DictReader(f))
+    by_reading: dict[str, dict[str, dict]] = {}
+    for r in records:
+        by_reading.setdefault(r["reading"], {})[r["line"]] = r
+    lines = ["## Figure 19's frames: points reached under each reading (of 20 per line)", "",
+             "Reached: within 1e-6 m and 1e-5 rad, tracked warm-started with the pose solver (Modal<11>). "
+             "Every point not reached was confirmed by an independent multistart (SLSQP from 40 seeded "
+             "uniform starts) to have no better realizable pose: the last column counts those confirmations.",
+             ""]
+    rows = []
+    for name, lines_of in by_reading.items():
+        cells = [f"{lines_of[c]['reached']}/{lines_of[c]['points']}" for c in "abcd"]
+        unreached = sum(int(lines_of[c]["points"]) - int(lines_of[c]["reached"]) for c in "abcd")
+        confirmed = sum(int(lines_of[c]["confirmed"]) for c in "abcd")
+        rows.append([name] + cells + [f"{confirmed}/{unreached}"])
+    lines += table(["reading", "(a)", "(b)", "(c)", "(d)", "unreached confirmed"], rows)
+    lines += ["", "No reading makes all four reachable. With eq. 22's pi/3 offsets, (a) and (c) are "
+              "unreachable along their whole length and (d) is reached throughout. Without offsets (as "
+              "the authors' public multisection code chains sections), (a) is reached throughout, "
+              "which fits the paper's 98 % for IK2, but (d) mostly is not. eq. 22 stays the default; "
+              "`--reading N` runs any other reading in the examples (orientation_tracking, figure19_frames).", ""]
+    return lines
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--build", type=pathlib.Path, default=pathlib.Path("build/release"))
@@ -113,16 +212,23 @@ def main() -> int:
         fk1_text = f"{ratio(fk1):.2f}"
         if b[fk1].get("nan_steps", 0) > 0:
             fk1_text = f"Fail ({fk1_text}, {int(b[fk1]['nan_steps'])} NaN steps)"
-        ik1, ik2 = f"ik1_spiral/{model}", f"ik2_orientation/{model}"
+        ik1, ik2 = f"ik1_spiral/{model}", f"ik2_line_a/{model}"
         paper = PAPER_TABLE4["cp" if model == "cp" else "msf"] if model in ("cp", "msf11") else ("", "", "", "")
         rows.append([model, fk1_text, f"{ratio(f'fk2_bending/{model}'):.2f}",
                      f"{ratio(ik1):.1f} ({100 * b[ik1]['success']:.0f}%)",
                      f"{ratio(ik2):.1f} ({100 * b[ik2]['success']:.0f}%)", " / ".join(p for p in paper if p)])
-    lines += table(["model", "FK1 straight", "FK2 bending", "IK1 spiral", "IK2 orientation", "paper (FK1/FK2/IK1/IK2)"],
+    lines += table(["model", "FK1 straight", "FK2 bending", "IK1 spiral", "IK2 line (a)", "paper (FK1/FK2/IK1/IK2)"],
                    rows)
-    lines += ["", "IK2 here is all of section 5.4 (the line at the three orientations of Figure 19 a-c and the "
-              "sweep d), warm-started without restarts; with our reading of the frames most of (a) and (c) lie "
-              "outside the realizable workspace (tests/test_ik_pose.cpp), hence the rate.", ""]
+    lines += ["", "IK2 is, as section 5.1 defines it, the tracking of Figure 19 (a): the line at "
+              "zxz = (-pi/3, -pi/6, pi/3), 25 points warm-started without restarts. With eq. 22's offsets "
+              "line (a) is unreachable (Figure 19's frames, below), hence 0 %. The same without joint offsets, "
+              "and all of section 5.4 (lines a-c and the sweep d) with eq. 22:", ""]
+    rows = []
+    for model in ("cp", "exact", "msf11", f"msf{FULL_ORDER}"):
+        a0, all54 = f"ik2_line_a_no_offset/{model}", f"ik2_orientation/{model}"
+        rows.append([model, f"{ratio(a0):.1f} ({100 * b[a0]['success']:.0f}%)",
+                     f"{b[a0]['seconds'] * 1e6:.1f}", f"{ratio(all54):.1f} ({100 * b[all54]['success']:.0f}%)"])
+    lines += table(["model", "IK2 line (a), no offsets", "us per point", "section 5.4 all, eq. 22"], rows) + [""]
 
     lines += ["## Figure 18: per-point solve time along the spiral (us, median of 21 passes)", ""]
     with per_point.open() as f:
@@ -160,6 +266,7 @@ def main() -> int:
               f"({100 * b['ik_pose_cold/slsqp']['success']:.0f}%), mma {b['ik_pose_cold/mma']['seconds'] * 1e6:.0f} us "
               f"({100 * b['ik_pose_cold/mma']['success']:.0f}%)", ""]
 
+    lines += table3(args.out) + frames_study(args.out) + figure15()
     text = "\n".join(lines)
     (args.out / "report.md").write_text(text + "\n")
     print()

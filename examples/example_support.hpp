@@ -2,6 +2,7 @@
 // Small helpers shared by the examples: the output folder, CSV writing, a pass/fail verdict.
 
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <string>
@@ -13,6 +14,7 @@ namespace example {
 struct Args {
   std::filesystem::path out = "out";
   bool short_run = false;  // fewer points, for the test suite
+  int reading = -1;        // --reading N: a reading of Figure 19's frames (modalkin/paper_frames.hpp); -1: eq. 22
 };
 
 inline Args parse(int argc, char** argv) {
@@ -20,6 +22,8 @@ inline Args parse(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--short") == 0) {
       a.short_run = true;
+    } else if (std::strcmp(argv[i], "--reading") == 0 && i + 1 < argc) {
+      a.reading = std::atoi(argv[++i]);
     } else {
       a.out = argv[i];
     }

@@ -99,6 +99,32 @@ def fig10_11(out, made):
     save(fig, out, "fig10_11_error_vs_order.png", made)
 
 
+def error_accumulation(out, made):
+    """Section 4.2: the maximum tip position error over the actuator box against the order."""
+    data = rows(out / "tip_error_vs_order.csv")
+    uniform = [r for r in data if r["model"] == "msf"]
+    orders = [int(r["order"]) for r in uniform]
+    paper_rows = [r for r in data if r["model"] == "paper_order_11"]
+    fig, ax = plt.subplots(figsize=(8, 4.5))
+    shown = [o for o in orders if o <= 15]
+    for column, label, colour in (("one_section_m", "one section", "tab:blue"),
+                                  ("three_sections_m", "three sections (tip of eq. 22)", "tab:orange")):
+        values = {int(r["order"]): max(float(r[column]), 1e-17) for r in uniform}
+        ax.semilogy(shown, [values[o] for o in shown], marker="o", ms=4, color=colour, label=f"Modal<N>, {label}")
+        full = max(o for o in orders)
+        ax.semilogy([16.5], [values[full]], marker="*", ms=10, color=colour, ls="none")
+        if paper_rows:
+            ax.semilogy([11], [float(paper_rows[0][column])], marker="s", ms=7, mfc="none", color=colour, ls="none")
+    ax.semilogy([11], [0.0043], marker="x", ms=9, color="k", ls="none", label="paper: 0.0043 m (order 11, 3 sections)")
+    ax.axhline(0.005, color="k", lw=0.8, ls="--", label="paper's acceptance, 0.005 m")
+    ax.set_xticks(shown + [16.5], [str(o) for o in shown] + ["full"])
+    ax.set_xlabel("order (squares: the paper's order 11, rotation <= 10 and position <= 9)")
+    ax.set_ylabel("max tip position error (m)")
+    ax.set_title("Error accumulation (section 4.2): global maximum over the actuator box")
+    ax.legend(fontsize=8)
+    save(fig, out, "fig_error_accumulation.png", made)
+
+
 def fig12(out, made):
     path = out / "benchmarks.json"
     if not path.exists():
@@ -227,13 +253,13 @@ def main() -> int:
     parser.add_argument("--check", action="store_true", help="fail unless every figure exists and is not blank")
     args = parser.parse_args()
     made: list[str] = []
-    for draw in (fig04, fig10_11, fig12, fig16, fig17_18, fig19, fig20, resolved_rate):
+    for draw in (fig04, fig10_11, error_accumulation, fig12, fig16, fig17_18, fig19, fig20, resolved_rate):
         draw(args.out, made)
     print("figures:", ", ".join(made))
     if args.check:
         expected = {"fig04_workspace.png", "fig10_11_error_vs_order.png", "fig16_forward_motions.png",
                     "fig17_tracking.png", "fig18_solve_times.png", "fig19_orientation_tracking.png",
-                    "fig20_applications.png", "resolved_rate.png"}
+                    "fig20_applications.png", "resolved_rate.png", "fig_error_accumulation.png"}
         problems = [name for name in sorted(expected) if not (args.out / name).exists()]
         for name in sorted(expected - set(problems)):
             pixels = plt.imread(args.out / name)[..., :3]

@@ -33,22 +33,19 @@ SectionAccuracy section_accuracy(const SectionParameters<double>& s, int grid = 
   const auto errors = element_errors<Model>(s, grid);
   for (double e : errors) a.element_error_percent = std::max(a.element_error_percent, std::isnan(e) ? INFINITY : e);
   ElementVector<double> exact, model;
-  const double step = grid > 1 ? (s.l_max - s.l_min) / (grid - 1) : 0.0;
-  for (int i = 0; i < grid; ++i)
-    for (int j = 0; j < grid; ++j)
-      for (int k = 0; k < grid; ++k) {
-        const Vector3<double> q(s.l_min + i * step, s.l_min + j * step, s.l_min + k * step);
-        Exact::evaluate(s, q, 1.0, exact);
-        Model::evaluate(s, q, 1.0, model);
-        if (!model.allFinite()) {
-          a.rotation_defect = a.tip_position_error = a.element_error_percent = INFINITY;
-          return a;
-        }
-        const Matrix3<double> R = rotation_from_elements(model);
-        a.rotation_defect = std::max(a.rotation_defect, (R.transpose() * R - Matrix3<double>::Identity()).cwiseAbs().maxCoeff());
-        a.tip_position_error = std::max(
-            a.tip_position_error, (translation_from_elements(model) - translation_from_elements(exact)).norm());
-      }
+  detail::for_each_grid_point(s, grid, [&](const Vector3<double>& q) {
+    Exact::evaluate(s, q, 1.0, exact);
+    Model::evaluate(s, q, 1.0, model);
+    if (!model.allFinite()) {
+      a.rotation_defect = a.tip_position_error = a.element_error_percent = INFINITY;
+      return false;
+    }
+    const Matrix3<double> R = rotation_from_elements(model);
+    a.rotation_defect = std::max(a.rotation_defect, (R.transpose() * R - Matrix3<double>::Identity()).cwiseAbs().maxCoeff());
+    a.tip_position_error =
+        std::max(a.tip_position_error, (translation_from_elements(model) - translation_from_elements(exact)).norm());
+    return true;
+  });
   return a;
 }
 

@@ -28,6 +28,18 @@ inline int paper_order(double phi_max, double max_error_percent) {
   return static_cast<int>(std::ceil((std::log10(max_error_percent) - k1) / k2));
 }
 
+namespace detail {
+// f(q) at every point of a grid x grid x grid lattice of the section's actuator box, until f returns false.
+template <class F>
+void for_each_grid_point(const SectionParameters<double>& s, int grid, F&& f) {
+  const double step = grid > 1 ? (s.l_max - s.l_min) / (grid - 1) : 0.0;
+  for (int i = 0; i < grid; ++i)
+    for (int j = 0; j < grid; ++j)
+      for (int k = 0; k < grid; ++k)
+        if (!f(Vector3<double>(s.l_min + i * step, s.l_min + j * step, s.l_min + k * step))) return;
+}
+}  // namespace detail
+
 // Normalised maximum percentage errors of Model against the exact model, element by element (the
 // procedure of Table 1, footnote b): over a grid x grid x grid lattice of the actuator box at xi.
 template <class Model>
@@ -37,19 +49,16 @@ std::array<double, 9> element_errors(const SectionParameters<double>& s, int gri
   hi.fill(-std::numeric_limits<double>::infinity());
   err.fill(0.0);
   ElementVector<double> exact, model;
-  const double step = grid > 1 ? (s.l_max - s.l_min) / (grid - 1) : 0.0;
-  for (int i = 0; i < grid; ++i)
-    for (int j = 0; j < grid; ++j)
-      for (int k = 0; k < grid; ++k) {
-        const Vector3<double> q(s.l_min + i * step, s.l_min + j * step, s.l_min + k * step);
-        Exact::evaluate(s, q, xi, exact);
-        Model::evaluate(s, q, xi, model);
-        for (int e = 0; e < 9; ++e) {
-          lo[e] = std::min(lo[e], exact[e]);
-          hi[e] = std::max(hi[e], exact[e]);
-          err[e] = std::max(err[e], std::abs(model[e] - exact[e]));
-        }
-      }
+  detail::for_each_grid_point(s, grid, [&](const Vector3<double>& q) {
+    Exact::evaluate(s, q, xi, exact);
+    Model::evaluate(s, q, xi, model);
+    for (int e = 0; e < 9; ++e) {
+      lo[e] = std::min(lo[e], exact[e]);
+      hi[e] = std::max(hi[e], exact[e]);
+      err[e] = std::max(err[e], std::abs(model[e] - exact[e]));
+    }
+    return true;
+  });
   for (int e = 0; e < 9; ++e) {
     const double range = hi[e] - lo[e];
     err[e] = range > 0 ? 100.0 * err[e] / range : (err[e] > 0 ? std::numeric_limits<double>::infinity() : 0.0);

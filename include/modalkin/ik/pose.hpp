@@ -3,9 +3,10 @@
 // alone, with the actuator limits as bounds. Link modalkin::nlopt.
 //
 // Objective, singularity-free (no Euler angles): f(q) = |p(q) - p*|^2 + w^2 |R(q) - R*|_F^2 / 2,
-// where |R - R*|_F^2 / 2 = 2 (1 - cos theta) ~ theta^2 for the angle theta of R*^T R. The gradient is
-// analytic from the arm's exact pose derivatives: df/dq_j = 2 (p - p*) . dp/dq_j + w^2 <R - R*, dR/dq_j>_F
-// (not from the angular Jacobian, whose [w]x R is dR/dq only for an orthonormal model).
+// where |R - R*|_F^2 / 2 = 2 (1 - cos theta) ~ theta^2 for the angle theta of R*^T R. NLopt descends
+// with the analytic gradient from the geometric Jacobian; a Levenberg-Marquardt polish on the residual
+// vector with the exact pose derivatives finishes what it leaves near a solution, and the same exact
+// derivatives decide whether an unconverged point is a real (stationary) minimum: "unreachable".
 // NLopt's C API is used so nothing throws; the solver keeps the best point it evaluated itself,
 // re-checks the residuals against the tolerances rather than trusting NLopt's status, clamps the
 // start into the bounds and bounds every run by evaluations and wall time. Deterministic restarts
@@ -65,6 +66,36 @@ enum class PoseTask : std::uint8_t {
   aim,          // position, and the tip's z axis along a direction (rotation about it free)
 };
 
+// x <- A^-1 x for a symmetric positive definite A (the damped normal equations, 3N x 3N), by Cholesky
+// in place. Written out: Eigen's LLT/LDLT go through its general matrix-vector kernels, which GCC 12
+// warns about (a false positive) at -march=native with AVX-512; for these sizes the plain loops are as
+// fast. False when A is not positive definite.
+template <class Square, class Vector>
+bool solve_positive_definite(Square& A, Vector& x) noexcept {
+  using std::sqrt;
+  const int n = static_cast<int>(A.rows());
+  for (int j = 0; j < n; ++j) {  // A = L L^T, L in the lower triangle
+    auto d = A(j, j);
+    for (int k = 0; k < j; ++k) d -= A(j, k) * A(j, k);
+    if (!(d > 0)) return false;
+    A(j, j) = sqrt(d);
+    for (int i = j + 1; i < n; ++i) {
+      auto v = A(i, j);
+      for (int k = 0; k < j; ++k) v -= A(i, k) * A(j, k);
+      A(i, j) = v / A(j, j);
+    }
+  }
+  for (int i = 0; i < n; ++i) {  // L y = x
+    for (int k = 0; k < i; ++k) x[i] -= A(i, k) * x[k];
+    x[i] /= A(i, i);
+  }
+  for (int i = n - 1; i >= 0; --i) {  // L^T x = y
+    for (int k = i + 1; k < n; ++k) x[i] -= A(k, i) * x[k];
+    x[i] /= A(i, i);
+  }
+  return true;
+}
+
 template <class Arm>
 struct PoseProblem {
   using Scalar = typename Arm::Scalar;
@@ -80,40 +111,41 @@ struct PoseProblem {
   Joints best_q;
   double best_f = INFINITY;
   int evaluations = 0;
-  typename Arm::PoseDerivatives D;
+  typename Arm::Jacobian J;          // NLopt's objective
+  typename Arm::PoseDerivatives D;   // the polish and the stationarity test
 
-  // f(q) and, when asked, its gradient, from the exact pose derivatives dR/dq_j and dp/dq_j (a truncated
-  // MSF's R is not orthonormal, so [w_j]x R would not be the derivative of its own f). `scale`, when
-  // asked, is |dr/dq|_F of the residual vector r with f = |r|^2: the yardstick of stationarity.
-  double objective(const Joints& q, double* gradient, double* scale = nullptr) noexcept {
+  // f(q) and, when asked, NLopt's gradient: df/dq_j = 2 (p - p*) . Jv_j + w^2 Jw_j . v with
+  // v = vee(R R*^T - R* R^T), from the geometric Jacobian. That is the exact gradient for an orthonormal
+  // model; for a truncated MSF it is the gradient of the nearest orthonormal surrogate, and it is the
+  // faster descent: measured on 300 cold-started prototype poses (Modal<11>), the exact gradient took
+  // 107 evaluations and 200 us per solve against 80 and 86 us. Where the surrogate's inconsistency
+  // shows (near the solution, on a model far from orthonormal), polish() and stationary() use the exact
+  // derivatives.
+  double objective(const Joints& q, double* gradient) noexcept {
     typename Arm::Transform T;
-    if (arm.try_pose_derivatives(q, xi, D, &T, frame) != Status::ok) return HUGE_VAL;
-    const bool with_position = task != PoseTask::orientation;
-    const Eigen::Matrix<Scalar, 3, 1> e =
-        with_position ? Eigen::Matrix<Scalar, 3, 1>(T.translation() - position) : Eigen::Matrix<Scalar, 3, 1>::Zero();
-    // Orientation term: rotation |R - R*|_F^2 / 2 = 2 (1 - cos angle) ~ angle^2; aim |z - z*|^2 with
-    // z* = column 2 of `rotation`. E is what dR/dq_j is dotted with (Frobenius) in its gradient.
-    Eigen::Matrix<Scalar, 3, 3> E = T.linear() - rotation;
+    if (arm.try_jacobian(q, xi, J, &T, frame) != Status::ok) return HUGE_VAL;
     double f;
-    if (task == PoseTask::aim) {
-      E.template leftCols<2>().setZero();
-      f = weight2 * double(E.col(2).squaredNorm());
-      E.col(2) *= Scalar(2);
-    } else {
-      f = weight2 * double(E.squaredNorm()) / 2.0;
+    Eigen::Matrix<Scalar, 3, 1> v;
+    if (task == PoseTask::aim) {  // |z - z*|^2, dz/dq_j = w_j x z: d/dq_j = w_j . (2 z x (z - z*))
+      const Eigen::Matrix<Scalar, 3, 1> z = T.linear().col(2), dz = z - rotation.col(2);
+      f = weight2 * double(dz.squaredNorm());
+      v = Scalar(2) * z.cross(dz);
+    } else {  // |R - R*|_F^2 / 2
+      const Eigen::Matrix<Scalar, 3, 3> M = T.linear() * rotation.transpose();
+      v = Eigen::Matrix<Scalar, 3, 1>(M(2, 1) - M(1, 2), M(0, 2) - M(2, 0), M(1, 0) - M(0, 1));
+      f = weight2 * double((T.linear() - rotation).squaredNorm()) / 2.0;
     }
-    f += double(e.squaredNorm());
+    const bool with_position = task != PoseTask::orientation;
+    Eigen::Matrix<Scalar, 3, 1> e = Eigen::Matrix<Scalar, 3, 1>::Zero();
+    if (with_position) {
+      e = T.translation() - position;
+      f += double(e.squaredNorm());
+    }
     if (gradient != nullptr) {
-      const Eigen::Map<const Eigen::Matrix<Scalar, 9, 1>> E_vec(E.data());
       for (int j = 0; j < arm.num_joints(); ++j) {
-        gradient[j] = weight2 * double(D.col(j).template head<9>().dot(E_vec)) +
-                      2.0 * double(D.col(j).template tail<3>().dot(e));
+        gradient[j] = weight2 * double(J.col(j).template tail<3>().dot(v)) +
+                      (with_position ? 2.0 * double(J.col(j).template head<3>().dot(e)) : 0.0);
       }
-    }
-    if (scale != nullptr) {
-      const double rotation_rows = task == PoseTask::aim ? double(D.template middleRows<3>(6).squaredNorm())
-                                                         : double(D.template topRows<9>().squaredNorm()) / 2.0;
-      *scale = std::sqrt(weight2 * rotation_rows + (with_position ? double(D.template bottomRows<3>().squaredNorm()) : 0.0));
     }
     return std::isfinite(f) ? f : HUGE_VAL;
   }
@@ -127,18 +159,19 @@ struct PoseProblem {
     return f;
   }
 
-  // First-order stationary on the box of actuator limits: the projected gradient is negligible
-  // against |dr/dq| |r|, the size it has when the residual r still has a descent direction.
+  // First-order stationary on the box of actuator limits, by the exact gradient g = 2 (dr/dq)^T r: the
+  // projected gradient is negligible against 2 |dr/dq| |r|, the size it has while r still has a descent
+  // direction.
   bool stationary(const Joints& q) noexcept {
-    Eigen::VectorXd g(arm.num_joints());  // off the hot path: once per solve that did not converge
-    double scale = 0;
-    const double f = objective(q, g.data(), &scale);
-    if (!std::isfinite(f)) return false;
+    Residual r;
+    ResidualJacobian Jr(12, arm.num_joints());
+    if (!residual(q, r, &Jr)) return false;
+    Joints g = Scalar(2) * Jr.transpose().lazyProduct(r);
     for (int j = 0; j < arm.num_joints(); ++j) {
       const auto& s = arm.sections()[static_cast<std::size_t>(j / 3)];
-      if ((q[j] <= s.l_min && g[j] > 0) || (q[j] >= s.l_max && g[j] < 0)) g[j] = 0;  // held by a bound
+      if ((q[j] <= s.l_min && g[j] > Scalar(0)) || (q[j] >= s.l_max && g[j] < Scalar(0))) g[j] = Scalar(0);  // held
     }
-    return g.norm() <= 1e-4 * 2.0 * scale * std::sqrt(f);
+    return double(g.norm()) <= 1e-4 * 2.0 * double(Jr.norm()) * double(r.norm());
   }
 
   // The residual vector r with f = |r|^2 and its exact Jacobian dr/dq: [p - p*; w vec(R - R*) / sqrt 2]
@@ -182,7 +215,7 @@ struct PoseProblem {
     record(q, f);
     using Square = Eigen::Matrix<Scalar, Arm::kJoints, Arm::kJoints>;
     for (int it = 0; it < max_iterations && f > stop; ++it) {
-      Joints g = Jr.transpose() * r;
+      Joints g = Jr.transpose().lazyProduct(r);
       for (int j = 0; j < arm.num_joints(); ++j) {  // held by a bound: out of the step
         const auto& s = arm.sections()[static_cast<std::size_t>(j / 3)];
         if ((q[j] <= s.l_min && g[j] > Scalar(0)) || (q[j] >= s.l_max && g[j] < Scalar(0))) {
@@ -190,14 +223,15 @@ struct PoseProblem {
           g[j] = Scalar(0);
         }
       }
-      Square A = Jr.transpose() * Jr;
+      Square A = Jr.transpose().lazyProduct(Jr);  // small: coefficient-based, no GEMM
       const Scalar damping = Scalar(mu) * (A.diagonal().maxCoeff() + Scalar(1e-30));
       A.diagonal().array() += damping;
-      const Joints dq = -A.ldlt().solve(g);
+      Joints dq = -g;
+      const bool solved = solve_positive_definite(A, dq);
       Joints q_try = q + dq;
       arm.clamp_to_limits(q_try);
       ++evaluations;
-      if (dq.allFinite() && residual(q_try, r_try, nullptr) && double(r_try.squaredNorm()) < f) {
+      if (solved && dq.allFinite() && residual(q_try, r_try, nullptr) && double(r_try.squaredNorm()) < f) {
         q = q_try;
         f = double(r_try.squaredNorm());
         record(q, f);
@@ -288,7 +322,7 @@ SolveResult<typename Arm::Joints, typename Arm::Scalar> solve_pose_task(
 
   PoseProblem<Arm> problem{arm, position, target_rotation, xi, options.frame, task,
                            options.orientation_weight * options.orientation_weight, result.q, INFINITY, 0,
-                           typename Arm::PoseDerivatives(12, arm.num_joints())};
+                           typename Arm::Jacobian(6, arm.num_joints()), typename Arm::PoseDerivatives(12, arm.num_joints())};
   const unsigned n = static_cast<unsigned>(arm.num_joints());
   Eigen::VectorXd lower(n), upper(n), x(n);  // NLopt works in double whatever the arm's scalar
   for (int j = 0; j < arm.num_joints(); ++j) {
@@ -344,7 +378,9 @@ SolveResult<typename Arm::Joints, typename Arm::Scalar> solve_pose_task(
     if (code == NLOPT_MAXTIME_REACHED) out_of_time = true;
     Scalar dp, dtheta;
     residuals(problem.best_q, dp, dtheta);
-    if (!within_tolerance(dp, dtheta)) {  // finish the descent NLopt left
+    // Finish a descent NLopt left close to a solution (f below 1e-6: about a millimetre); from farther
+    // away a restart does better than polishing a local minimum.
+    if (!within_tolerance(dp, dtheta) && problem.best_f < 1e-6) {
       problem.polish(problem.best_q, stop, 30);
       residuals(problem.best_q, dp, dtheta);
     }
