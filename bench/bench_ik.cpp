@@ -99,15 +99,17 @@ void ik2_orientation(benchmark::State& state) {
 }
 
 // IK2 as Table 4 defines it (section 5.1): the tracking of Figure 19 (a), the line at
-// zxz = (-pi/3, -pi/6, pi/3), 25 points warm-started as above, on the prototype with a given joint
-// offset (eq. 22's pi/3, or none: the reading under which line (a) is reachable, README).
+// zxz = (-pi/3, -pi/6, pi/3), 25 points warm-started from the seeded random start, on the prototype
+// with a given joint offset (eq. 22's pi/3, or none: the reading under which line (a) is reachable,
+// README). The solver's default options, restarts included: without them the first point, from the
+// random start, can end in a local minimum that every warm start after it inherits.
 template <class Model>
 void ik2_line_a(benchmark::State& state, double joint_offset_angle) {
   const auto arm = mk::prototype_arm<double, Model>(joint_offset_angle);
   const Eigen::Matrix3d R = mk::rotation_from_zxz(mk::paper::line_orientations()[0]);
   std::vector<Eigen::Vector3d> targets;
   for (double t : mk::paper::samples(25)) targets.push_back(mk::paper::line_point(t));
-  const auto options = tracking_pose_options();
+  const mk::PoseOptions options;
   int solved = 0;
   Joints9 q = seeded_start();
   for (const auto& p : targets) {

@@ -220,9 +220,10 @@ def main() -> int:
     lines += table(["model", "FK1 straight", "FK2 bending", "IK1 spiral", "IK2 line (a)", "paper (FK1/FK2/IK1/IK2)"],
                    rows)
     lines += ["", "IK2 is, as section 5.1 defines it, the tracking of Figure 19 (a): the line at "
-              "zxz = (-pi/3, -pi/6, pi/3), 25 points warm-started without restarts. With eq. 22's offsets "
-              "line (a) is unreachable (Figure 19's frames, below), hence 0 %. The same without joint offsets, "
-              "and all of section 5.4 (lines a-c and the sweep d) with eq. 22:", ""]
+              "zxz = (-pi/3, -pi/6, pi/3), 25 points warm-started from a seeded random start, with the pose "
+              "solver's default restarts. With eq. 22's offsets line (a) is unreachable (Figure 19's frames, "
+              "below), hence 0 % and every restart spent. The same without joint offsets, and all of section "
+              "5.4 (lines a-c and the sweep d, the tracking setting: no restarts, 10 ms) with eq. 22:", ""]
     rows = []
     for model in ("cp", "exact", "msf11", f"msf{FULL_ORDER}"):
         a0, all54 = f"ik2_line_a_no_offset/{model}", f"ik2_orientation/{model}"

@@ -32,7 +32,7 @@ int main(int argc, char** argv) {
             std::fprintf(solves.get(), "%zu,%c,%.4f,%.3e,%.3e,%s\n", k, char('a' + line), t, result.position_error,
                          result.orientation_error, mk::to_string(result.status));
           });
-      std::fprintf(table.get(), "%s,%.6f,%s,%d,%c,%d,%d,%d,%.3e,%.3e\n", reading.name.c_str(), reading.joint_offset_angle,
+      std::fprintf(table.get(), "\"%s\",%.6f,%s,%d,%c,%d,%d,%d,%.3e,%.3e\n", reading.name.c_str(), reading.joint_offset_angle,
                    mk::to_string(reading.tip_frame), reading.inverse_target ? 1 : 0, char('a' + line), r.points,
                    r.reached, r.confirmed, r.worst_position, r.worst_orientation);
       ok = ok && r.reached + r.confirmed == r.points;
