@@ -149,19 +149,25 @@ def frames_study(out: pathlib.Path) -> list[str]:
         return []
     with path.open() as f:
         records = list(csv.DictReader(f))
-    by_reading: dict[str, dict[str, dict]] = {}
+    by_reading: dict[str, dict[tuple[str, str], dict]] = {}
     for r in records:
-        by_reading.setdefault(r["reading"], {})[r["line"]] = r
+        by_reading.setdefault(r["reading"], {})[(r["model"], r["line"])] = r
     lines = ["## Figure 19's frames: points reached under each reading (of 20 per line)", "",
-             "Reached: within 1e-6 m and 1e-5 rad, tracked warm-started with the pose solver (Modal<11>). "
-             "Every point not reached was confirmed by an independent multistart (SLSQP from 40 seeded "
-             "uniform starts) to have no better realizable pose: the last column counts those confirmations.",
-             ""]
+             "Reached: within 1e-6 m and 1e-5 rad, tracked warm-started with the pose solver, with Modal<11> "
+             "and, where it differs, the exact model in brackets. Every point not reached was confirmed by an "
+             "independent multistart (SLSQP from 40 seeded uniform starts) to have no better realizable pose: "
+             "the last column counts those confirmations, both models together.", ""]
     rows = []
-    for name, lines_of in by_reading.items():
-        cells = [f"{lines_of[c]['reached']}/{lines_of[c]['points']}" for c in "abcd"]
-        unreached = sum(int(lines_of[c]["points"]) - int(lines_of[c]["reached"]) for c in "abcd")
-        confirmed = sum(int(lines_of[c]["confirmed"]) for c in "abcd")
+    for name, cells_of in by_reading.items():
+        cells = []
+        for c in "abcd":
+            msf, exact = cells_of[("msf11", c)], cells_of.get(("exact", c))
+            cell = f"{msf['reached']}/{msf['points']}"
+            if exact is not None and exact["reached"] != msf["reached"]:
+                cell += f" [{exact['reached']}]"
+            cells.append(cell)
+        unreached = sum(int(r["points"]) - int(r["reached"]) for r in cells_of.values())
+        confirmed = sum(int(r["confirmed"]) for r in cells_of.values())
         rows.append([name] + cells + [f"{confirmed}/{unreached}"])
     lines += table(["reading", "(a)", "(b)", "(c)", "(d)", "unreached confirmed"], rows)
     lines += ["", "No reading makes all four reachable. With eq. 22's pi/3 offsets, (a) and (c) are "

@@ -242,6 +242,7 @@ struct PoseProblem {
         mu *= 10;
         if (mu > 1e6) return;  // no descent left here
         residual(q, r, &Jr);   // Jr's held columns were zeroed: restore them
+        ++evaluations;
       }
     }
   }
