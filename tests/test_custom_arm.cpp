@@ -216,13 +216,13 @@ TEST(CustomArm, PoseSolverAcceptsTheModelsOwnPosesAndConvergesOnThem) {
   EXPECT_EQ(r.status, mk::SolveStatus::converged) << to_string(r.status) << " " << r.detail;
   std::mt19937_64 rng(7);
   int converged = 0, unreachable = 0;
-  const int trials = 300;
+  const int trials = 2000;
   for (int n = 0; n < trials; ++n) {
     const auto fit = mk::solve_pose(arm, arm.tip_pose(mk::test::random_joints(arm, rng)), Joints::Zero());
     converged += fit.status == mk::SolveStatus::converged ? 1 : 0;
     unreachable += fit.status == mk::SolveStatus::unreachable ? 1 : 0;
   }
-  EXPECT_EQ(converged, trials);  // before: 1949 of 2000, 49 near misses reported unreachable
+  EXPECT_EQ(converged, trials);  // on the landed commit 4a484bd: 1949 of 2000, 49 near misses "unreachable"
   EXPECT_EQ(unreachable, 0);
 }
 
