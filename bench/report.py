@@ -102,12 +102,18 @@ def figure15() -> list[str]:
     return lines
 
 
-def table3(out: pathlib.Path) -> list[str]:
-    path = out / "table3.csv"
+def example_rows(path: pathlib.Path) -> list[dict]:
+    """An example's CSV output, or no rows when that example has not been run."""
     if not path.exists():
         return []
     with path.open() as f:
-        records = list(csv.DictReader(f))
+        return list(csv.DictReader(f))
+
+
+def table3(out: pathlib.Path) -> list[str]:
+    records = example_rows(out / "table3.csv")
+    if not records:
+        return []
     lines = ["## Table 3: normalised maximum % errors of the tip HTM (three sections, xi = 3, eq. 22)", "",
              "Global maximum over the 9-dimensional actuator box (analysis::maximize_over_box: a 5^9 grid, "
              "1 953 125 points with the corners, then BOBYQA from the 16 best mutually non-adjacent grid "
@@ -131,10 +137,8 @@ def table3(out: pathlib.Path) -> list[str]:
               f"value: {', '.join(match) or 'none'}; larger than printed: {', '.join(larger) or 'none'} (maxima "
               "the paper's search did not reach); smaller: " + (', '.join(smaller) or 'none') + ". The search "
               "is never beaten by 200 000 random samples (error_accumulation checks it).", ""]
-    by_order = out / "tip_error_vs_order.csv"
-    if by_order.exists():
-        with by_order.open() as f:
-            orders = list(csv.DictReader(f))
+    orders = example_rows(out / "tip_error_vs_order.csv")
+    if orders:
         lines += ["### Maximum tip position error against order (figure: fig_error_accumulation.png)", ""]
         lines += table(["model", "order", "one section (m)", "three sections (m)"],
                        [[r["model"], r["order"], f"{float(r['one_section_m']):.3g}", f"{float(r['three_sections_m']):.3g}"]
@@ -144,11 +148,9 @@ def table3(out: pathlib.Path) -> list[str]:
 
 
 def frames_study(out: pathlib.Path) -> list[str]:
-    path = out / "figure19_frames.csv"
-    if not path.exists():
+    records = example_rows(out / "figure19_frames.csv")
+    if not records:
         return []
-    with path.open() as f:
-        records = list(csv.DictReader(f))
     by_reading: dict[str, dict[tuple[str, str], dict]] = {}
     for r in records:
         by_reading.setdefault(r["reading"], {})[(r["model"], r["line"])] = r
