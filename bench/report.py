@@ -131,9 +131,9 @@ def table3(out: pathlib.Path) -> list[str]:
     larger = [f"{e} ({float(r['paper_order_11']):.2f} against {r['paper']})" for r in elements
               for e in [r["element"]] if gap[e] > 0.0105]
     smaller = [e for e, g in gap.items() if g < -0.0105]
-    lines += ["", f"Maximum tip position error (section 4.2): paper 0.0043 m; ours {float(tip['paper_order_11']):.4f} m "
+    lines += ["", f"Maximum tip position error (section 4.2): paper 4.3 mm; ours {1e3 * float(tip['paper_order_11']):.2f} mm "
               f"with the paper's order 11 at q = ({tip['q_at_max_paper_order_11']}), "
-              f"{float(tip['modal_11']):.4f} m with Modal<11>. Within 0.01 (percentage points) of the printed "
+              f"{1e3 * float(tip['modal_11']):.2f} mm with Modal<11>. Within 0.01 (percentage points) of the printed "
               f"value: {', '.join(match) or 'none'}; larger than printed: {', '.join(larger) or 'none'} (maxima "
               "the paper's search did not reach); smaller: " + (', '.join(smaller) or 'none') + ". The search "
               "is never beaten by 200 000 random samples (error_accumulation checks it).", ""]
