@@ -160,7 +160,7 @@ int main(int argc, char** argv) {
     std::fprintf(table.get(), "%s,%.2f,%.3f,%.3f,%.4f,%s\n", kElementNames[i], kPaperTable3[i], paper11.percent[i],
                  uniform11.percent[i], range[i], joints(paper11.where[i]).c_str());
   }
-  std::fprintf(table.get(), "tip_error_m,0.0043,%.6f,%.6f,,%s\n", paper11.tip_error, uniform11.tip_error,
+  std::fprintf(table.get(), "tip_error_m,0.0043,%.9e,%.9e,,%s\n", paper11.tip_error, uniform11.tip_error,
                joints(paper11.tip_where).c_str());
 
   example::Csv by_order(args.out / "tip_error_vs_order.csv", "model,order,one_section_m,three_sections_m,q_at_max_three");
