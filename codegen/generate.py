@@ -7,11 +7,20 @@
 What it does, in order (every step is symbolic, none samples):
   1. proves that the curve-parametric (CP) transform of eq. (3) with the curve parameters of eq. (2)
      equals the closed form of docs/mathematics.md (a, b, w, S(w), G(w)), whose elements are entire in q;
-  2. builds, for every order N, the multivariate Taylor polynomial of that closed form in (l1, l2, l3)
-     at 0, truncated at total degree <= N (L0, r and xi stay symbolic);
-  3. writes the nine distinct elements and their 27 partial derivatives as Horner-form statements in
-     w = (xi*phi)^2, and proves that those very statements expand to exactly the polynomials of step 2
-     and to their partial derivatives;
+     and that the same closed form, written in the bending vector b = kappa*ell*(cos phi, sin phi) and
+     the arc length s = ell, is the Webster-Jones constant-curvature transform in (kappa, phi, ell);
+  2. builds, for every order N, the Taylor polynomial of that closed form in configuration
+     coordinates: the bending vector b = (bx, by) in radians and the arc length split into a rest part
+     s0 and an actuated part s1 (s = s0 + s1), truncated at weighted degree <= N with b and s1 of
+     degree 1 and s0 of degree 0 (xi stays symbolic). A configuration-space section passes its whole
+     length as s0 (truncated in b alone, the length exact); the paper's extensors pass s0 = L0 and
+     s1 = (l1 + l2 + l3)/3, and b, s1 linear in (l1, l2, l3): that is the paper's truncation at total
+     degree <= N in the actuator lengths;
+  3. writes the nine distinct elements, and their partial derivatives along any columns
+     dc = d(bx, by, s0, s1)/dq, as Horner-form statements in w = (xi*|b|)^2, and proves that those very
+     statements expand to exactly the polynomials of step 2 and to their directional derivatives, and
+     that with the paper's map substituted they expand to exactly the Taylor polynomials of total
+     degree <= N in (l1, l2, l3) and to their 27 partial derivatives;
   4. picks the full-precision order: the smallest whose truncation error, bounded rigorously, is below
      1e-15 of each element's scale for bending angles up to 360 degrees.
 """
@@ -47,10 +56,13 @@ def pinned_sympy_version() -> str:
 
 
 # ---------------------------------------------------------------------------------------------
-# Symbols. Inputs of the emitted function, then its intermediates.
+# Symbols. Inputs of the paper's map and of the emitted core, then the core's intermediates.
 L0, r, xi = sp.symbols("L0 r xi", positive=True)
 l1, l2, l3 = sp.symbols("l1 l2 l3", real=True)
-k, a, c, w, s0, s1 = sp.symbols("k a c w arc0 arc1", real=True)   # arc0 + arc1 = s
+bx, by, s0, s1 = sp.symbols("bx by s_rest s_ext", real=True)      # configuration: b (rad), s = s0 + s1 (m)
+a, b, w, arc0, arc1 = sp.symbols("a b w arc0 arc1", real=True)     # xi*b, (xi*|b|)^2, xi*s0, xi*s1
+da, db, dw, darc0, darc1 = sp.symbols("da db dw darc0 darc1", real=True)  # their change along one column
+CONFIGURATION = (bx, by, s0, s1)
 SQRT3 = sp.sqrt(3)
 
 
@@ -65,8 +77,18 @@ def s_coefficient(j: int) -> sp.Rational:   # S(w) = sin(sqrt w) / sqrt w = sum 
 COEFFICIENT = {"g": g_coefficient, "s": s_coefficient}
 
 
+def closed_form(A, B, W, arc, S, G) -> dict:
+    """The section transform's nine elements from a = xi*bx, b = xi*by, w = a^2 + b^2, the arc length
+    up to xi and the two entire functions S(w), G(w) (docs/mathematics.md)."""
+    return {
+        "R11": 1 - A**2 * G, "R12": -A * B * G, "R13": A * S,
+        "R22": 1 - B**2 * G, "R23": B * S, "R33": 1 - W * G,
+        "px": arc * A * G, "py": arc * B * G, "pz": arc * S,
+    }
+
+
 # ---------------------------------------------------------------------------------------------
-# Step 1: CP (eq. 2-3) == closed form.
+# Step 1: CP (eq. 2-3) == closed form == Webster-Jones in (kappa, phi, ell).
 def prove_cp_equals_closed_form() -> None:
     sigma = l1 + l2 + l3
     u = sp.sqrt(l1**2 + l2**2 + l3**2 - l1 * l2 - l1 * l3 - l2 * l3)     # eq. (2)
@@ -91,17 +113,12 @@ def prove_cp_equals_closed_form() -> None:
         "R22": st**2 * C + ct**2, "R23": st * Sn, "R33": C,
         "px": lam_u * ct * (1 - C), "py": lam_u * st * (1 - C), "pz": lam_u * Sn,
     }
-    # The closed form, with a = k X, b = k Y, sqrt(w) = xi*phi = t.
+    # The closed form, with a = xi*bx = k X, b = xi*by = k Y (the paper's map), sqrt(w) = xi*phi = t.
     kk = xi / (3 * r)
     aa, bb = kk * xs, kk * ys
     ww = aa**2 + bb**2
-    S, G = Sn / t, (1 - C) / t**2
     ss = xi * (3 * L0 + sigma) / 3
-    closed = {
-        "R11": 1 - aa**2 * G, "R12": -aa * bb * G, "R13": aa * S,
-        "R22": 1 - bb**2 * G, "R23": bb * S, "R33": 1 - ww * G,
-        "px": ss * aa * G, "py": ss * bb * G, "pz": ss * S,
-    }
+    closed = closed_form(aa, bb, ww, ss, Sn / t, (1 - C) / t**2)
     # sqrt(w) = t is what ties the two: t = xi*phi and w = k^2 (X^2 + Y^2) = (2 k U)^2.
     assert sp.simplify(t.subs(t, xi * phi_u) - 2 * kk * U) == 0
     assert sp.simplify(ss - xi * lam_u * phi_u) == 0
@@ -111,6 +128,25 @@ def prove_cp_equals_closed_form() -> None:
         numerator = sp.expand(sp.numer(difference))
         numerator = sp.expand(numerator.subs(ys**2, 4 * U**2 - xs**2))
         assert numerator == 0, f"CP and closed form differ in {name}: {numerator}"
+
+    # Webster-Jones (2010): T = Rz(phi) [Ry(kappa ell), p(kappa, ell)] Rz(-phi), kappa > 0, with the
+    # bending vector b = kappa*ell*(cos phi, sin phi) and s = ell: the same closed form, elementwise.
+    kappa, ell = sp.symbols("kappa ell", positive=True)
+    varphi = sp.Symbol("varphi", real=True)
+    Rz = sp.Matrix([[sp.cos(varphi), -sp.sin(varphi), 0], [sp.sin(varphi), sp.cos(varphi), 0], [0, 0, 1]])
+    angle = xi * kappa * ell
+    Ry = sp.Matrix([[sp.cos(angle), 0, sp.sin(angle)], [0, 1, 0], [-sp.sin(angle), 0, sp.cos(angle)]])
+    R_wj = Rz * Ry * Rz.T
+    p_wj = Rz * sp.Matrix([(1 - sp.cos(angle)) / kappa, 0, sp.sin(angle) / kappa])
+    wj = {"R11": R_wj[0, 0], "R12": R_wj[0, 1], "R13": R_wj[0, 2], "R22": R_wj[1, 1], "R23": R_wj[1, 2],
+          "R33": R_wj[2, 2], "px": p_wj[0], "py": p_wj[1], "pz": p_wj[2]}
+    assert sp.simplify(R_wj[1, 0] - R_wj[0, 1]) == 0 and sp.simplify(R_wj[2, 0] + R_wj[0, 2]) == 0
+    assert sp.simplify(R_wj[2, 1] + R_wj[1, 2]) == 0              # the symmetries of section 3.1
+    aa, bb = angle * sp.cos(varphi), angle * sp.sin(varphi)       # xi * b
+    closed = closed_form(aa, bb, angle**2, xi * ell, sp.sin(angle) / angle, (1 - sp.cos(angle)) / angle**2)
+    for name in ELEMENT_NAMES:
+        assert sp.simplify(sp.expand_trig(wj[name] - closed[name])) == 0, f"Webster-Jones differs in {name}"
+
     # The two series, term by term, against SymPy's own expansion of the functions.
     x = sp.Symbol("x", positive=True)
     for kind, f in (("s", sp.sin(x) / x), ("g", (1 - sp.cos(x)) / x**2)):
@@ -151,21 +187,23 @@ def series_polynomial(coefficients: list) -> sp.Expr:
 
 
 def series_degrees(order: int) -> dict:
-    """Highest power j of w kept in each series so that every term has total degree <= order in q.
+    """Highest power j of w kept in each series so that every term has weighted degree <= order
+    (b and s1 degree 1, s0 degree 0; for the paper's map that is total degree in q).
 
-    a, c are linear in q, w quadratic and s1 linear: a^2 w^j has degree 2 + 2j, a w^j 1 + 2j,
-    the L0 part of p_x (s0 a w^j) 1 + 2j, its sigma part (s1 a w^j) 2 + 2j; p_z: 2j and 1 + 2j.
+    a, b are of degree 1, w of 2 and arc1 of 1: a^2 w^j has degree 2 + 2j, a w^j 1 + 2j,
+    the rest part of p_x (arc0 a w^j) 1 + 2j, its actuated part (arc1 a w^j) 2 + 2j; p_z: 2j and 1 + 2j.
     """
     return {
-        "g_rot": ("g", (order - 2) // 2),   # R11 R12 R22 R33, and the sigma part of p_x p_y
-        "g_len": ("g", (order - 1) // 2),   # the L0 part of p_x p_y
-        "s_rot": ("s", (order - 1) // 2),   # R13 R23, and the sigma part of p_z
-        "s_len": ("s", order // 2),         # the L0 part of p_z
+        "g_rot": ("g", (order - 2) // 2),   # R11 R12 R22 R33, and the actuated part of p_x p_y
+        "g_len": ("g", (order - 1) // 2),   # the rest part of p_x p_y
+        "s_rot": ("s", (order - 1) // 2),   # R13 R23, and the actuated part of p_z
+        "s_len": ("s", order // 2),         # the rest part of p_z
     }
 
 
 def order_statements(order: int):
-    """Return (intermediates, elements, partials): lists of (name, expr); partials[m][i]."""
+    """Return (intermediates, elements, column_intermediates, partials): lists of (name, expr);
+    partials[i] is d e_i along one column, in da, db, darc0, darc1 and dw."""
     degrees = series_degrees(order)
     series_symbol, series_expr, derivative_symbol, derivative_expr = {}, {}, {}, {}
     for role, (kind, top) in degrees.items():
@@ -178,53 +216,52 @@ def order_statements(order: int):
             derivative_expr["d" + name] = series_polynomial([j * COEFFICIENT[kind](j) for j in range(1, top + 1)])
     g_rot, g_len, s_rot, s_len = (series_symbol[k_] for k_ in ("g_rot", "g_len", "s_rot", "s_len"))
 
-    hx = s0 * g_len + s1 * g_rot       # p_x = a hx, p_y = b hx
+    hx = arc0 * g_len + arc1 * g_rot       # p_x = a hx, p_y = b hx
     elements = [
         1 - a * a * g_rot,
-        -SQRT3 * a * c * g_rot,
+        -a * b * g_rot,
         a * s_rot,
-        1 - 3 * c * c * g_rot,
-        SQRT3 * c * s_rot,
+        1 - b * b * g_rot,
+        b * s_rot,
         1 - w * g_rot,
         a * hx,
-        SQRT3 * c * hx,
-        s0 * s_len + s1 * s_rot,
+        b * hx,
+        arc0 * s_len + arc1 * s_rot,
     ]
-    # Chain rule through the intermediates; the series depend on q through w only.
-    da = [-2 * k, k, k]
-    dc = [sp.Integer(0), -k, k]
-    ds1 = xi / 3
+    # Chain rule through the intermediates along one column; the series depend on q through w only.
     series_pairs = [(series_symbol[role], derivative_symbol[role]) for role in degrees]
     partials = []
-    dw_symbols = [sp.Symbol(f"dw{m}") for m in range(3)]
-    for m in range(3):
-        dw = dw_symbols[m]
-        column = []
-        for e in elements:
-            d = sp.diff(e, a) * da[m] + sp.diff(e, c) * dc[m] + sp.diff(e, s1) * ds1 + sp.diff(e, w) * dw
-            seen = set()
-            for value, derivative in series_pairs:
-                if isinstance(value, sp.Symbol) and value not in seen:
-                    seen.add(value)
-                    d += sp.diff(e, value) * derivative * dw
-            column.append(sp.factor_terms(d))
-        partials.append(column)
+    for e in elements:
+        d = (sp.diff(e, a) * da + sp.diff(e, b) * db + sp.diff(e, arc0) * darc0 + sp.diff(e, arc1) * darc1
+             + sp.diff(e, w) * dw)
+        seen = set()
+        for value, derivative in series_pairs:
+            if isinstance(value, sp.Symbol) and value not in seen:
+                seen.add(value)
+                d += sp.diff(e, value) * derivative * dw
+        partials.append(sp.factor_terms(d))
 
     intermediates = [
-        (k, sp.Mul(xi, sp.Pow(sp.Mul(3, r, evaluate=False), -1, evaluate=False), evaluate=False)),
-        (a, k * (l2 + l3 - 2 * l1)),
-        (c, k * (l3 - l2)),                      # b = sqrt(3) c
-        (w, a * a + 3 * c * c),                  # (xi*phi)^2
-        (s0, xi * L0),
-        (s1, xi * (l1 + l2 + l3) / 3),           # s0 + s1 = arc length up to xi
+        (a, xi * bx),
+        (b, xi * by),
+        (w, a * a + b * b),                      # (xi*|b|)^2
+        (arc0, xi * s0),
+        (arc1, xi * s1),                         # arc0 + arc1 = arc length up to xi
         (W2, w * w),
         (W4, W2 * W2),
     ]
     intermediates += [(sp.Symbol(n), e) for n, e in sorted(series_expr.items(), key=lambda kv: kv[0])]
     intermediates += [(sp.Symbol(n), e) for n, e in sorted(derivative_expr.items(), key=lambda kv: kv[0])]
-    intermediates += [(dw_symbols[m], 2 * (a * da[m] + 3 * c * dc[m])) for m in range(3)]  # dw/dl_m
+    dc = [sp.Symbol(f"dc({row}, m)") for row in range(4)]
+    column_intermediates = [
+        (da, xi * dc[0]),
+        (db, xi * dc[1]),
+        (darc0, xi * dc[2]),
+        (darc1, xi * dc[3]),
+        (dw, 2 * (a * da + b * db)),
+    ]
     elements = [sp.factor_terms(e) for e in elements]
-    return intermediates, elements, partials
+    return intermediates, elements, column_intermediates, partials
 
 
 # ---------------------------------------------------------------------------------------------
@@ -238,8 +275,6 @@ def literal(value: sp.Rational) -> str:
 def cxx(expr: sp.Expr) -> str:
     if isinstance(expr, sp.Symbol):
         return expr.name
-    if expr == SQRT3:
-        return f"Scalar({math.sqrt(3)!r})"
     if isinstance(expr, sp.Rational):
         return literal(expr)
     if isinstance(expr, sp.Add):
@@ -257,17 +292,10 @@ def cxx(expr: sp.Expr) -> str:
         coefficient, rest = expr.as_coeff_Mul()
         if coefficient == -1:
             return "-" + _factor(rest)
-        numerator, denominator = [], []
         for factor in expr.args:
             if isinstance(factor, sp.Pow) and factor.exp.is_negative:
-                denominator.append(factor.base ** (-factor.exp))
-            else:
-                numerator.append(factor)
-        text = " * ".join(_factor(f) for f in numerator) if numerator else "Scalar(1)"
-        if denominator:  # only r is divided by: rational coefficients are multiplied, never divided
-            den = " * ".join(_factor(d) for d in denominator)
-            text += " / " + (f"({den})" if len(denominator) > 1 or isinstance(denominator[0], sp.Mul) else den)
-        return text
+                raise ValueError(f"the core never divides: {expr!r}")
+        return " * ".join(_factor(f) for f in expr.args)
     if isinstance(expr, sp.Pow) and expr.exp.is_Integer and expr.exp > 0:
         return " * ".join([_factor(expr.base)] * int(expr.exp))
     raise ValueError(f"cannot print {expr!r}")
@@ -285,48 +313,57 @@ def used_symbols(exprs) -> set:
     return found
 
 
-def emit_order(order: int, sympy_version: str) -> tuple[str, list, list, list]:
-    intermediates, elements, partials = order_statements(order)
+def emit_order(order: int, sympy_version: str) -> str:
+    intermediates, elements, column_intermediates, partials = order_statements(order)
     # Keep only the intermediates the outputs need (no unused variables under -Wall -Wextra).
     needed_by_values = _closure(intermediates, used_symbols(elements))
-    needed_by_partials = _closure(intermediates, used_symbols([e for col in partials for e in col]))
+    needed_by_columns = _closure(column_intermediates, used_symbols(partials))
+    needed_by_partials = _closure(intermediates, used_symbols(partials) |
+                                  used_symbols([e for s, e in column_intermediates if s in needed_by_columns]))
     name = f"msf_order_{order:02d}"
+    inputs = "const Scalar& xi, const Scalar& bx, const Scalar& by, const Scalar& s_rest, const Scalar& s_ext"
+
+    def unused(referenced: set) -> list:
+        missing = {"xi", "bx", "by", "s_rest", "s_ext"} - {s.name for s in referenced}
+        return [f"  static_cast<void>({m});" for m in sorted(missing)]
+
+    values = [f"  const Scalar {s.name} = {cxx(e)};" for s, e in intermediates if s in needed_by_values]
+    values += [f"  e[{i}] = {cxx(expr)};  // {ELEMENT_NAMES[i]}" for i, expr in enumerate(elements)]
+    value_inputs = used_symbols([e for s, e in intermediates if s in needed_by_values])
+    all_inputs = value_inputs | used_symbols([e for s, e in intermediates if s in needed_by_partials])
     lines = [
         _banner(sympy_version),
-        f"// Mode shape functions of total degree <= {order} in (l1, l2, l3): the nine distinct elements",
-        "// of the section transform (eq. 6 of the paper) and, when asked, their 27 partial derivatives.",
+        f"// Mode shape functions of order {order} in configuration coordinates: the nine distinct elements of",
+        "// the section transform (eq. 6 of the paper) at xi, for a section bent by b = (bx, by) (radians, over",
+        "// the whole section) with arc length s_rest + s_ext (m), and their derivatives along columns of",
+        f"// dc = d(bx, by, s_rest, s_ext)/dq. Weighted degree <= {order}: b and s_ext of degree 1, s_rest of 0.",
         "#pragma once",
         "",
         "#include <Eigen/Core>",
         "",
         "namespace modalkin::generated {",
         "",
-        "// e = [R11 R12 R13 R22 R23 R33 px py pz]; de(i, m) = d e_i / d l_m (filled when de != nullptr).",
+        "// e = [R11 R12 R13 R22 R23 R33 px py pz].",
         "template <class Scalar>",
-        f"inline void {name}(const Scalar& L0, const Scalar& r, const Scalar& xi,",
-        "    const Scalar& l1, const Scalar& l2, const Scalar& l3,",
-        "    Eigen::Matrix<Scalar, 9, 1>& e, Eigen::Matrix<Scalar, 9, 3>* de) noexcept {",
+        f"inline void {name}({inputs},",
+        "    Eigen::Matrix<Scalar, 9, 1>& e) noexcept {",
     ]
-    referenced = used_symbols([e for _, e in intermediates if _ in needed_by_values | needed_by_partials])
-    referenced |= used_symbols(elements) | used_symbols([e for col in partials for e in col])
-    unused_inputs = {"L0", "r", "xi", "l1", "l2", "l3"} - {s.name for s in referenced}
-    for unused in sorted(unused_inputs):
-        lines.append(f"  static_cast<void>({unused});")
-    for symbol, expr in intermediates:
-        if symbol in needed_by_values:
-            lines.append(f"  const Scalar {symbol.name} = {cxx(expr)};")
-    for i, expr in enumerate(elements):
-        lines.append(f"  e[{i}] = {cxx(expr)};  // {ELEMENT_NAMES[i]}")
-    lines.append("  if (de == nullptr) return;")
-    lines.append("  auto& d = *de;")
-    for symbol, expr in intermediates:
-        if symbol in needed_by_partials and symbol not in needed_by_values:
-            lines.append(f"  const Scalar {symbol.name} = {cxx(expr)};")
-    for m in range(3):
-        for i, expr in enumerate(partials[m]):
-            lines.append(f"  d({i}, {m}) = {cxx(expr)};  // d{ELEMENT_NAMES[i]}/dl{m + 1}")
-    lines += ["}", "", "}  // namespace modalkin::generated", ""]
-    return "\n".join(lines), intermediates, elements, partials
+    lines += unused(value_inputs) + values + ["}", ""]
+    lines += [
+        "// The same, and de(i, m) = sum_c (d e_i / d c) dc(c, m) for c = bx, by, s_rest, s_ext.",
+        "template <class Scalar, int Cols>",
+        f"inline void {name}({inputs},",
+        "    Eigen::Matrix<Scalar, 9, 1>& e, const Eigen::Matrix<Scalar, 4, Cols>& dc,",
+        "    Eigen::Matrix<Scalar, 9, Cols>& de) noexcept {",
+    ]
+    lines += unused(all_inputs) + values
+    lines += [f"  const Scalar {s.name} = {cxx(e)};" for s, e in intermediates
+              if s in needed_by_partials and s not in needed_by_values]
+    lines.append("  for (int m = 0; m < dc.cols(); ++m) {")
+    lines += [f"    const Scalar {s.name} = {cxx(e)};" for s, e in column_intermediates if s in needed_by_columns]
+    lines += [f"    de({i}, m) = {cxx(expr)};  // d{ELEMENT_NAMES[i]}" for i, expr in enumerate(partials)]
+    lines += ["  }", "}", "", "}  // namespace modalkin::generated", ""]
+    return "\n".join(lines)
 
 
 def _closure(intermediates, wanted: set) -> set:
@@ -360,7 +397,7 @@ def emit_index(orders: list, full_order: int, sympy_version: str) -> str:
         f"inline constexpr int msf_lowest_order = {orders[0]};",
         f"inline constexpr int msf_highest_paper_order = {max(o for o in orders if o != full_order)};",
         "// Smallest order whose truncation error, bounded rigorously, is below 1e-15 of each element's",
-        "// scale for bending angles up to 360 degrees (xi*phi <= 2*pi).",
+        "// scale for bending angles up to 360 degrees (xi*|b| <= 2*pi).",
         f"inline constexpr int msf_full_precision_order = {full_order};",
         "",
         "template <int Order>",
@@ -372,10 +409,15 @@ def emit_index(orders: list, full_order: int, sympy_version: str) -> str:
             "template <>",
             f"struct Msf<{o}> {{",
             "  template <class Scalar>",
-            "  static void evaluate(const Scalar& L0, const Scalar& r, const Scalar& xi, const Scalar& l1,",
-            "      const Scalar& l2, const Scalar& l3, Eigen::Matrix<Scalar, 9, 1>& e,",
-            "      Eigen::Matrix<Scalar, 9, 3>* de) noexcept {",
-            f"    msf_order_{o:02d}(L0, r, xi, l1, l2, l3, e, de);",
+            "  static void evaluate(const Scalar& xi, const Scalar& bx, const Scalar& by, const Scalar& s_rest,",
+            "      const Scalar& s_ext, Eigen::Matrix<Scalar, 9, 1>& e) noexcept {",
+            f"    msf_order_{o:02d}(xi, bx, by, s_rest, s_ext, e);",
+            "  }",
+            "  template <class Scalar, int Cols>",
+            "  static void evaluate(const Scalar& xi, const Scalar& bx, const Scalar& by, const Scalar& s_rest,",
+            "      const Scalar& s_ext, Eigen::Matrix<Scalar, 9, 1>& e, const Eigen::Matrix<Scalar, 4, Cols>& dc,",
+            "      Eigen::Matrix<Scalar, 9, Cols>& de) noexcept {",
+            f"    msf_order_{o:02d}(xi, bx, by, s_rest, s_ext, e, dc, de);",
             "  }",
             "};",
             "",
@@ -385,98 +427,146 @@ def emit_index(orders: list, full_order: int, sympy_version: str) -> str:
 
 
 # ---------------------------------------------------------------------------------------------
-# Steps 2 and 3 (proof): exact polynomial arithmetic over QQ.
-RING, *GENS = ring("l1 l2 l3 L0 xi rinv s3", QQ)
-RL1, RL2, RL3, RL0, RXI, RRINV, RS3 = GENS
-Q_DEGREE_INDEX = (0, 1, 2)
+# Steps 2 and 3 (proof): exact polynomial arithmetic over QQ, in two rings: the configuration
+# coordinates with one column of their derivatives (D*), and the paper's actuator lengths with L0,
+# 1/r and s3 = sqrt(3) (reduced by s3^2 = 3 after every product).
+B_RING, *B_GENS = ring("bx by s0 s1 xi Dbx Dby Ds0 Ds1", QQ)
+RBX, RBY, RS0, RS1, RXI, RDBX, RDBY, RDS0, RDS1 = B_GENS
+L_RING, *L_GENS = ring("l1 l2 l3 L0 xi rinv s3", QQ)
+RL1, RL2, RL3, RL0, RLXI, RRINV, RS3 = L_GENS
+S3_INDEX = 6
 
 
-def check_sqrt3_linear(poly):
-    """s3 stands for sqrt(3); every statement is written so that it appears at most linearly."""
-    assert all(monomial[6] <= 1 for monomial in poly.monoms()), "sqrt(3) squared in a statement"
-    return poly
+def truncate(poly, degree: int, weights: dict):
+    return poly.ring({m: cf for m, cf in poly.terms() if sum(m[i] * wt for i, wt in weights.items()) <= degree})
 
 
-def truncate(poly, degree: int):
-    return RING({m: cf for m, cf in poly.terms() if sum(m[i] for i in Q_DEGREE_INDEX) <= degree})
+def reduce_sqrt3(poly):
+    """s3^n -> 3^(n // 2) s3^(n % 2), in the actuator ring."""
+    if all(monomial[S3_INDEX] <= 1 for monomial in poly.monoms()):
+        return poly
+    out = {}
+    for monomial, cf in poly.terms():
+        n = monomial[S3_INDEX]
+        reduced = monomial[:S3_INDEX] + (n % 2,) + monomial[S3_INDEX + 1:]
+        out[reduced] = out.get(reduced, QQ(0)) + cf * QQ(3) ** (n // 2)
+    return L_RING({m: cf for m, cf in out.items() if cf != 0})
 
 
 class RingInterpreter:
-    """Expands emitted statements (SymPy trees) into exact polynomials, node by node."""
+    """Expands emitted statements (SymPy trees) into exact polynomials of one ring, node by node, from
+    what the inputs are bound to."""
 
-    def __init__(self):
-        self.env = {l1: RL1, l2: RL2, l3: RL3, L0: RL0, xi: RXI}
+    def __init__(self, ring_, inputs: dict, reduce=lambda p: p):
+        self.ring, self.env, self.reduce = ring_, dict(inputs), reduce
         self.cache = {}
 
-    def bind(self, symbol, expr):
+    def bind(self, symbol, expr, cached=True):
         key = sp.srepr(expr)
-        if key not in self.cache:
-            self.cache[key] = check_sqrt3_linear(self.value(expr))
+        if not cached or key not in self.cache:
+            self.cache[key] = self.value(expr)
         self.env[symbol] = self.cache[key]
 
     def value(self, expr):
-        if expr == SQRT3:
-            return RS3
         if isinstance(expr, sp.Symbol):
             return self.env[expr]
         if isinstance(expr, sp.Rational):
-            return RING(QQ(int(expr.p), int(expr.q)))
+            return self.ring(QQ(int(expr.p), int(expr.q)))
         if isinstance(expr, sp.Add):
-            return RING.add(*(self.value(term) for term in expr.args))
+            return self.ring.add(*(self.value(term) for term in expr.args))
         if isinstance(expr, sp.Mul):
-            out = RING.one
+            out = self.ring.one
             for factor in expr.args:
-                out *= self.value(factor)
+                out = self.reduce(out * self.value(factor))
             return out
-        if isinstance(expr, sp.Pow) and expr.exp == -1:   # only ever 1 / (q r) with a rational q
-            coefficient, rest = expr.base.as_coeff_Mul()
-            assert rest == r, f"cannot invert {expr.base}"
-            return RRINV * QQ(int(coefficient.q), int(coefficient.p))
         if isinstance(expr, sp.Pow) and expr.exp.is_Integer and expr.exp > 0:
-            return self.value(expr.base) ** int(expr.exp)
+            out = self.ring.one
+            for _ in range(int(expr.exp)):
+                out = self.reduce(out * self.value(expr.base))
+            return out
         raise ValueError(f"cannot expand {expr!r}")
 
 
+def column_symbols():
+    return [sp.Symbol(f"dc({row}, m)") for row in range(4)]
+
+
+# The paper's extensors (kinds/extensors.hpp): b = ((l2 + l3 - 2 l1), sqrt(3) (l3 - l2)) / (3 r),
+# s0 = L0, s1 = (l1 + l2 + l3) / 3; column m of dc = d(bx, by, s0, s1)/dl_m.
+PAPER_MAP = {bx: RRINV * QQ(1, 3) * (RL2 + RL3 - 2 * RL1), by: RS3 * RRINV * QQ(1, 3) * (RL3 - RL2),
+             s0: RL0, s1: QQ(1, 3) * (RL1 + RL2 + RL3), xi: RLXI}
+PAPER_COLUMNS = [
+    [-2 * RRINV * QQ(1, 3), L_RING.zero, L_RING.zero, L_RING(QQ(1, 3))],
+    [RRINV * QQ(1, 3), -RS3 * RRINV * QQ(1, 3), L_RING.zero, L_RING(QQ(1, 3))],
+    [RRINV * QQ(1, 3), RS3 * RRINV * QQ(1, 3), L_RING.zero, L_RING(QQ(1, 3))],
+]
+
+
 class TaylorReference:
-    """Taylor polynomials of the closed form, from the series of S and G, truncated by total degree."""
+    """Taylor polynomials of the closed form from the series of S and G, truncated: in configuration
+    coordinates by weighted degree, and in the paper's actuator lengths by total degree."""
 
     def __init__(self):
-        kk = RXI * RRINV * QQ(1, 3)
-        self.a = kk * (RL2 + RL3 - 2 * RL1)
-        self.c = kk * (RL3 - RL2)               # b = sqrt(3) c, so b^2 = 3 c^2
-        self.w = self.a**2 + 3 * self.c**2
-        self.s = RXI * (3 * RL0 + RL1 + RL2 + RL3) * QQ(1, 3)
-        self.powers = [RING.one]
+        self.powers = {}
 
-    def series(self, kind: str, degree: int):
-        """sum_j coefficient_j w^j with every term of degree <= degree in q (w^j has degree 2j)."""
-        while len(self.powers) <= degree // 2:
-            self.powers.append(self.powers[-1] * self.w)
-        out = RING.zero
-        for j in range(degree // 2 + 1):
+    def _series(self, key, w_poly, kind: str, top: int, reduce):
+        powers = self.powers.setdefault(key, [w_poly.ring.one])
+        while len(powers) <= top:
+            powers.append(reduce(powers[-1] * w_poly))
+        out = w_poly.ring.zero
+        for j in range(top + 1):
             cf = COEFFICIENT[kind](j)
-            out += self.powers[j] * QQ(int(cf.p), int(cf.q))
+            out += powers[j] * QQ(int(cf.p), int(cf.q))
         return out
 
-    def elements(self, order: int) -> list:
-        big = order + 2
-        S, G = self.series("s", big), self.series("g", big)
-        a, c, w, s = self.a, self.c, self.w, self.s
-        full = [1 - a * a * G, -RS3 * a * c * G, a * S, 1 - 3 * c * c * G, RS3 * c * S, 1 - w * G,
-                s * a * G, RS3 * s * c * G, s * S]
-        return [truncate(e, order) for e in full]
+    def _elements(self, key, A, B, arc, order: int, weights: dict, reduce=lambda p: p) -> list:
+        W = reduce(A**2 + B**2)
+        top = order // 2 + 1       # every term beyond has weighted degree > order
+        S, G = self._series(key, W, "s", top, reduce), self._series(key, W, "g", top, reduce)
+        full = closed_form(A, B, W, arc, S, G)
+        return [truncate(reduce(full[name]), order, weights) for name in ELEMENT_NAMES]
+
+    def configuration(self, order: int) -> list:
+        weights = {0: 1, 1: 1, 3: 1}       # bx, by, s1; s0 and xi weigh nothing
+        return self._elements("b", RXI * RBX, RXI * RBY, RXI * (RS0 + RS1), order, weights)
+
+    def actuators(self, order: int) -> list:
+        k = RLXI * RRINV * QQ(1, 3)
+        A, B = k * (RL2 + RL3 - 2 * RL1), RS3 * k * (RL3 - RL2)
+        arc = RLXI * (3 * RL0 + RL1 + RL2 + RL3) * QQ(1, 3)
+        return self._elements("l", A, B, arc, order, {0: 1, 1: 1, 2: 1}, reduce_sqrt3)
 
 
-def prove_order(order, intermediates, elements, partials, interpreter, reference) -> None:
-    for symbol, expr in intermediates:
-        interpreter.bind(symbol, expr)
-    expected = reference.elements(order)
+def prove_order(order, intermediates, elements, column_intermediates, partials, reference) -> None:
+    # In configuration coordinates: the elements, and their derivative along a symbolic column D.
+    dc = column_symbols()
+    inputs = {bx: RBX, by: RBY, s0: RS0, s1: RS1, xi: RXI, dc[0]: RDBX, dc[1]: RDBY, dc[2]: RDS0, dc[3]: RDS1}
+    core = RingInterpreter(B_RING, inputs)
+    for symbol, expr in intermediates + column_intermediates:
+        core.bind(symbol, expr)
+    expected = reference.configuration(order)
     for i, expr in enumerate(elements):
-        got = check_sqrt3_linear(interpreter.value(expr))
-        assert got == expected[i], f"order {order}: {ELEMENT_NAMES[i]} is not the Taylor polynomial"
-        for m, gen in enumerate((RL1, RL2, RL3)):
-            got_d = check_sqrt3_linear(interpreter.value(partials[m][i]))
-            assert got_d == expected[i].diff(gen), f"order {order}: d{ELEMENT_NAMES[i]}/dl{m + 1} is wrong"
+        assert core.value(expr) == expected[i], f"order {order}: {ELEMENT_NAMES[i]} is not the Taylor polynomial in b"
+        along = sum((expected[i].diff(c) * d for c, d in zip((RBX, RBY, RS0, RS1), (RDBX, RDBY, RDS0, RDS1))),
+                    B_RING.zero)
+        assert core.value(partials[i]) == along, f"order {order}: d{ELEMENT_NAMES[i]} along a column is wrong"
+    # The same statements with the paper's map as their inputs: the paper's Taylor polynomials in
+    # (l1, l2, l3) at total degree <= order, and their partial derivatives column by column.
+    paper = RingInterpreter(L_RING, PAPER_MAP, reduce_sqrt3)
+    for symbol, expr in intermediates:
+        paper.bind(symbol, expr)
+    expected = reference.actuators(order)
+    for i, expr in enumerate(elements):
+        got = paper.value(expr)
+        assert got == expected[i], f"order {order}: {ELEMENT_NAMES[i]} in (l1, l2, l3) is not the paper's"
+    for m, gen in enumerate((RL1, RL2, RL3)):
+        for row in range(4):
+            paper.env[dc[row]] = PAPER_COLUMNS[m][row]
+        for symbol, expr in column_intermediates:
+            paper.bind(symbol, expr, cached=False)
+        for i, expr in enumerate(partials):
+            got = paper.value(expr)
+            assert got == expected[i].diff(gen), f"order {order}: d{ELEMENT_NAMES[i]}/dl{m + 1} is wrong"
 
 
 # ---------------------------------------------------------------------------------------------
@@ -528,17 +618,18 @@ def generate(folder: pathlib.Path, sympy_version: str, verbose: bool) -> list:
     prove_cp_equals_closed_form()
     full = full_precision_order()
     orders = sorted(set(ORDERS) | {full})
-    interpreter, reference = RingInterpreter(), TaylorReference()
+    reference = TaylorReference()
     folder.mkdir(parents=True, exist_ok=True)
     written = []
     for order in orders:
-        text, intermediates, elements, partials = emit_order(order, sympy_version)
-        prove_order(order, intermediates, elements, partials, interpreter, reference)
+        prove_order(order, *order_statements(order), reference)
+        text = emit_order(order, sympy_version)
         path = folder / f"msf_order_{order:02d}.hpp"
         path.write_text(text)
         written.append(path.name)
         if verbose:
-            print(f"  order {order:2d}: 9 elements + 27 partials proven equal to the Taylor polynomial")
+            print(f"  order {order:2d}: 9 elements and their derivatives proven equal to the Taylor polynomials "
+                  "in b and, through the paper's map, in (l1, l2, l3)")
     (folder / "msf.hpp").write_text(emit_index(orders, full, sympy_version))
     written.append("msf.hpp")
     if verbose:

@@ -1,7 +1,12 @@
 #pragma once
-// A multisection continuum arm (section 4): N sections of one model, each followed by a constant joint
-// offset T_k^J (eq. 9), optionally on a base mount T_B, with the pose, its derivatives and the Jacobian
-// at any xi in [0, N] along the arm:  T(xi) = T_B * prod_k T_k(q_k, xi_k) T_k^J.
+// A multisection continuum arm (section 4): N sections of one kind and one model, each followed by a
+// constant joint offset T_k^J (eq. 9), optionally on a base mount T_B, with the pose, its derivatives
+// and the Jacobian at any xi in [0, N] along the arm:  T(xi) = T_B * prod_k T_k(q_k, xi_k) T_k^J.
+//
+// The kind (kinds/*.hpp; the paper's extensors by default) says what a section's joint variables q_k
+// are, maps them to the section's configuration (b, s) and gives their feasible set; the model
+// (models/*.hpp) turns a configuration into the section transform. Every algorithm here and in ik/
+// reads the kind only through that interface.
 //
 // Frames: every result is in the base frame {B} (the world, when the arm has a base mount). At an
 // integer xi = k, `JointFrame` chooses section k's tip before or after its joint offset (xi.hpp).
@@ -21,8 +26,10 @@
 #include <Eigen/Geometry>
 #include <Eigen/StdVector>
 
+#include "modalkin/configuration.hpp"
 #include "modalkin/detail/inline.hpp"
 #include "modalkin/detail/joint_offset.hpp"
+#include "modalkin/kinds/extensors.hpp"
 #include "modalkin/section_elements.hpp"
 #include "modalkin/section_parameters.hpp"
 #include "modalkin/status.hpp"
@@ -30,17 +37,20 @@
 
 namespace modalkin {
 
-template <class Scalar_, int Sections, class Model_>
+template <class Scalar_, int Sections, class Model_, class Kind_ = Extensors>
 class Arm {
   static_assert(Sections == Eigen::Dynamic || Sections >= 1, "Arm: at least one section");
 
  public:
   using Scalar = Scalar_;
   using Model = Model_;
+  using Kind = Kind_;
   static constexpr int kSections = Sections;
-  static constexpr int kJoints = Sections == Eigen::Dynamic ? Eigen::Dynamic : 3 * Sections;
+  static constexpr int kDof = Kind::kDof;  // joint variables per section
+  static constexpr int kJoints = Sections == Eigen::Dynamic ? Eigen::Dynamic : kDof * Sections;
 
-  using Section = SectionParameters<Scalar>;
+  using Section = typename Kind::template Parameters<Scalar>;
+  using SectionJoints = Eigen::Matrix<Scalar, kDof, 1>;
   using Transform = Eigen::Transform<Scalar, 3, Eigen::Isometry>;
   using Joints = Eigen::Matrix<Scalar, kJoints, 1>;
   using Jacobian = Eigen::Matrix<Scalar, 6, kJoints>;  // linear velocity on top, angular below
@@ -73,7 +83,7 @@ class Arm {
                                   std::to_string(num_sections()) + " sections (one per section, after it)");
     }
     for (int i = 0; i < num_sections(); ++i) {
-      validate(sections_[i], i);
+      Kind::validate(sections_[i], i);
       require_rigid(offsets_[i], "joint offset of section " + std::to_string(i + 1));
     }
     require_rigid(base_, "base mount");
@@ -86,32 +96,68 @@ class Arm {
   explicit Arm(const SectionList& sections) : Arm(sections, identity_offsets(sections)) {}
 
   int num_sections() const noexcept { return static_cast<int>(sections_.size()); }
-  int num_joints() const noexcept { return 3 * num_sections(); }
+  int num_joints() const noexcept { return kDof * num_sections(); }
   const Section& section(int i) const { return sections_.at(static_cast<std::size_t>(i)); }
   const Transform& joint_offset(int i) const { return offsets_.at(static_cast<std::size_t>(i)); }
   const SectionList& sections() const noexcept { return sections_; }
   const OffsetList& joint_offsets() const noexcept { return offsets_; }
   const Transform& base() const noexcept { return base_; }
 
-  Joints lower_limits() const { return limits(true); }
-  Joints upper_limits() const { return limits(false); }
   Joints zero_joints() const { return Joints::Zero(num_joints()); }
 
-  // True when q has the arm's size, is finite and within every actuator's limits.
+  // ---- the feasible set: each section's, by its kind (a box of actuator limits, a disk of bending) --
+  // lower_limits() and upper_limits() bound it by a box (the set itself when it is one).
+  Joints lower_limits() const { return limits(true); }
+  Joints upper_limits() const { return limits(false); }
+  // Section k's box, without allocating.
+  void section_bounds(int k, SectionJoints& lower, SectionJoints& upper) const noexcept {
+    Kind::bounds(sections_[k], lower, upper);
+  }
+
+  // True when q has the arm's size, is finite and within every section's feasible set.
   bool within_limits(const Joints& q) const noexcept {
     if (q.size() != num_joints() || !q.allFinite()) return false;
-    for (int j = 0; j < num_joints(); ++j) {
-      const Section& s = sections_[static_cast<std::size_t>(j / 3)];
-      if (q[j] < s.l_min || q[j] > s.l_max) return false;
+    for (int k = 0; k < num_sections(); ++k) {
+      if (!Kind::feasible(sections_[k], joints_of(q, k))) return false;
     }
     return true;
   }
 
-  // q projected onto the actuator limits, in place (q must have the arm's size).
-  void clamp_to_limits(Joints& q) const noexcept {
-    for (int j = 0; j < num_joints(); ++j) {
-      const Section& s = sections_[static_cast<std::size_t>(j / 3)];
-      q[j] = q[j] < s.l_min ? s.l_min : (q[j] > s.l_max ? s.l_max : q[j]);
+  // q moved to the nearest feasible point of each section, in place (q must have the arm's size).
+  void project_to_limits(Joints& q) const noexcept {
+    for (int k = 0; k < num_sections(); ++k) {
+      SectionJoints qk = joints_of(q, k);
+      Kind::project(sections_[k], qk);
+      q.template segment<kDof>(kDof * k) = qk;
+    }
+  }
+  // The same: for a box of actuator limits, projecting is clamping.
+  void clamp_to_limits(Joints& q) const noexcept { project_to_limits(q); }
+
+  // g <- (d project / dq at x)^T g: the gradient of f(project(x)) from the gradient of f at project(x).
+  template <class Gradient>
+  void pull_back_through_projection(const Joints& x, Gradient& g) const noexcept {
+    for (int k = 0; k < num_sections(); ++k) {
+      SectionJoints xk = joints_of(x, k);
+      Eigen::Matrix<Scalar, kDof, kDof> D;
+      Kind::project(sections_[k], xk, &D);
+      const SectionJoints gk = D.transpose().lazyProduct(g.template segment<kDof>(kDof * k));
+      g.template segment<kDof>(kDof * k) = gk;
+    }
+  }
+
+  // The active set of a solver at a feasible q moving along `descent`: each section's columns of M
+  // (rows x joints, a Jacobian) are multiplied by the projector onto the directions its kind leaves
+  // free (an actuator held on its bound, the tangent of the bending disk).
+  template <class Matrix>
+  void hold_at_limits(const Joints& q, const Joints& descent, Matrix& M) const noexcept {
+    for (int k = 0; k < num_sections(); ++k) {
+      const Eigen::Matrix<Scalar, kDof, kDof> P =
+          Kind::free_directions(sections_[k], joints_of(q, k), SectionJoints(joints_of(descent, k)));
+      if (P.isIdentity(Scalar(0))) continue;
+      auto block = M.template middleCols<kDof>(kDof * k);
+      const Eigen::Matrix<Scalar, Matrix::RowsAtCompileTime, kDof> held = block.lazyProduct(P);
+      block = held;
     }
   }
 
@@ -126,7 +172,7 @@ class Arm {
     return pose_impl(q, xi, frame, out);
   }
 
-  // J (6 x 3N) at xi in the base frame: linear velocity dPsi/dq on top, angular velocity
+  // J (6 x joints) at xi in the base frame: linear velocity dPsi/dq on top, angular velocity
   // vee(skew(dTheta/dq Theta^T)) below (eq. 15-16); columns of sections beyond xi are zero.
   // Optionally the pose at xi too (it comes for free).
   MODALKIN_FLATTEN Status try_jacobian(const Joints& q, const Scalar& xi, Jacobian& J, Transform* pose = nullptr,
@@ -193,12 +239,12 @@ class Arm {
   std::string diagnose(const Joints& q, const Scalar& xi) const {
     std::ostringstream m;
     if (q.size() != num_joints()) {
-      m << "q has " << q.size() << " entries; this arm needs " << num_joints() << " (3 per section, "
+      m << "q has " << q.size() << " entries; this arm needs " << num_joints() << " (" << kDof << " per section, "
         << num_sections() << " sections)";
     } else if (!q.allFinite()) {
       int j = 0;
       while (detail::is_finite(q[j])) ++j;
-      m << "q[" << j << "] (section " << j / 3 + 1 << ", actuator " << j % 3 + 1 << ") = " << q[j]
+      m << "q[" << j << "] (section " << j / kDof + 1 << ", " << Kind::joint_name(j % kDof) << ") = " << q[j]
         << ": q must be finite";
     } else if (!detail::is_finite(xi)) {
       m << "xi = " << xi << ": xi must be finite";
@@ -210,9 +256,9 @@ class Arm {
 
   // The same arm in another scalar type (float, an autodiff scalar).
   template <class Other>
-  Arm<Other, Sections, Model> cast() const {
-    typename Arm<Other, Sections, Model>::SectionList s{};
-    typename Arm<Other, Sections, Model>::OffsetList o{};
+  Arm<Other, Sections, Model, Kind> cast() const {
+    typename Arm<Other, Sections, Model, Kind>::SectionList s{};
+    typename Arm<Other, Sections, Model, Kind>::OffsetList o{};
     if constexpr (Sections == Eigen::Dynamic) {
       s.resize(sections_.size());
       o.resize(offsets_.size());
@@ -221,7 +267,7 @@ class Arm {
       s[i] = sections_[i].template cast<Other>();
       o[i] = offsets_[i].template cast<Other>();
     }
-    return Arm<Other, Sections, Model>(s, o, base_.template cast<Other>());
+    return Arm<Other, Sections, Model, Kind>(s, o, base_.template cast<Other>());
   }
 
  private:
@@ -233,7 +279,7 @@ class Arm {
     ElementVector<Scalar> e;
     for (int k = 0; k <= at.section; ++k) {
       const Scalar local = k < at.section ? Scalar(1) : at.local;
-      Model::evaluate(sections_[k], joints_of(q, k), local, e);
+      Model::evaluate(configuration_of(q, k), local, e);
       Psi += Theta * translation_from_elements(e);  // eq. (13)
       Theta = Theta * rotation_from_elements(e);     // eq. (11)
       if (offset_applies(k, at, frame)) apply_offset(k, Theta, Psi);
@@ -266,10 +312,11 @@ class Arm {
     Matrix3<Scalar> Theta = Matrix3<Scalar>::Identity();
     Vector3<Scalar> Psi = Vector3<Scalar>::Zero();
     ElementVector<Scalar> e;
-    ElementPartials<Scalar> de;
+    ElementPartials<Scalar, kDof> de;
     for (int k = 0; k <= at.section; ++k) {
       const Scalar local = k < at.section ? Scalar(1) : at.local;
-      Model::evaluate(sections_[k], joints_of(q, k), local, e, &de);
+      const SectionJoints qk = joints_of(q, k);
+      Model::evaluate(Kind::configuration(sections_[k], qk), local, e, Kind::configuration_jacobian(sections_[k], qk), de);
       const detail::JointOffset<Scalar>& offset = prepared_[k];
       const bool offset_here = offset_applies(k, at, frame) && !offset.is_identity();
       // Section transform with its joint offset folded in: M = R R_J, p' = p + R t_J.
@@ -279,12 +326,12 @@ class Arm {
         if (offset.has_translation()) p += M * offset.translation();
         offset.right_multiply(M);
       }
-      for (int j = 0; j < 3 * k; ++j) {  // earlier actuators: carried through this section
+      for (int j = 0; j < kDof * k; ++j) {  // earlier joints: carried through this section
         out.template block<3, 1>(LinearRow, j) += dTheta[j] * p;
         dTheta[j] = dTheta[j] * M;
       }
-      for (int m = 0; m < 3; ++m) {  // this section's actuators
-        const int j = 3 * k + m;
+      for (int m = 0; m < kDof; ++m) {  // this section's joints
+        const int j = kDof * k + m;
         Matrix3<Scalar> dR = rotation_from_elements(de.col(m));
         Vector3<Scalar> dp = translation_from_elements(de.col(m));
         if (offset_here) {
@@ -297,7 +344,7 @@ class Arm {
       Psi += Theta * p;  // eq. (13)
       Theta = Theta * M;  // eq. (11)
     }
-    const int active = 3 * (at.section + 1);
+    const int active = kDof * (at.section + 1);
     if (has_base_) {  // everything into the world frame: d(T_B T)/dq = T_B dT/dq
       const Matrix3<Scalar> Rb = base_.linear();
       for (int j = 0; j < active; ++j) {
@@ -330,12 +377,12 @@ class Arm {
       XiLocation<Scalar> at{0, Scalar(0)};
       locate_xi(xi, num_sections(), at);  // always in range here
       for (; whole < at.section; ++whole) {
-        Model::evaluate(sections_[whole], joints_of(q, whole), Scalar(1), e);
+        Model::evaluate(configuration_of(q, whole), Scalar(1), e);
         Psi += Theta * translation_from_elements(e);
         Theta = Theta * rotation_from_elements(e);
         apply_offset(whole, Theta, Psi);
       }
-      Model::evaluate(sections_[at.section], joints_of(q, at.section), at.local, e);
+      Model::evaluate(configuration_of(q, at.section), at.local, e);
       Matrix3<Scalar> R = Theta * rotation_from_elements(e);
       Vector3<Scalar> p = Psi + Theta * translation_from_elements(e);
       if (at.local == Scalar(1)) apply_offset(at.section, R, p);
@@ -361,8 +408,12 @@ class Arm {
     return !Model::singularity_free || (R.allFinite() && p.allFinite());
   }
 
-  static Vector3<Scalar> joints_of(const Joints& q, int k) noexcept {
-    return q.template segment<3>(3 * k);
+  static SectionJoints joints_of(const Joints& q, int k) noexcept {
+    return q.template segment<kDof>(kDof * k);
+  }
+
+  Configuration<Scalar> configuration_of(const Joints& q, int k) const noexcept {
+    return Kind::configuration(sections_[k], joints_of(q, k));
   }
 
   void apply_offset(int k, Matrix3<Scalar>& Theta, Vector3<Scalar>& Psi) const noexcept {
@@ -390,9 +441,10 @@ class Arm {
 
   Joints limits(bool lower) const {
     Joints q(num_joints());
-    for (int j = 0; j < num_joints(); ++j) {
-      const Section& s = sections_[static_cast<std::size_t>(j / 3)];
-      q[j] = lower ? s.l_min : s.l_max;
+    for (int k = 0; k < num_sections(); ++k) {
+      SectionJoints lo, hi;
+      Kind::bounds(sections_[k], lo, hi);
+      q.template segment<kDof>(kDof * k) = lower ? lo : hi;
     }
     return q;
   }

@@ -11,8 +11,9 @@ enum Element : int { kR11, kR12, kR13, kR22, kR23, kR33, kPx, kPy, kPz };
 
 template <class Scalar>
 using ElementVector = Eigen::Matrix<Scalar, 9, 1>;
-template <class Scalar>
-using ElementPartials = Eigen::Matrix<Scalar, 9, 3>;  // column m: d/dl_(m+1)
+// Column m: d/dq_m, the m-th joint variable of the section (d/dl_(m+1) for the paper's extensors).
+template <class Scalar, int Dof = 3>
+using ElementPartials = Eigen::Matrix<Scalar, 9, Dof>;
 
 template <class Scalar>
 using Vector3 = Eigen::Matrix<Scalar, 3, 1>;

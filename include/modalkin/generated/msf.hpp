@@ -27,7 +27,7 @@ namespace modalkin::generated {
 inline constexpr int msf_lowest_order = 1;
 inline constexpr int msf_highest_paper_order = 15;
 // Smallest order whose truncation error, bounded rigorously, is below 1e-15 of each element's
-// scale for bending angles up to 360 degrees (xi*phi <= 2*pi).
+// scale for bending angles up to 360 degrees (xi*|b| <= 2*pi).
 inline constexpr int msf_full_precision_order = 38;
 
 template <int Order>
@@ -36,160 +36,240 @@ struct Msf;  // defined for the generated orders only
 template <>
 struct Msf<1> {
   template <class Scalar>
-  static void evaluate(const Scalar& L0, const Scalar& r, const Scalar& xi, const Scalar& l1,
-      const Scalar& l2, const Scalar& l3, Eigen::Matrix<Scalar, 9, 1>& e,
-      Eigen::Matrix<Scalar, 9, 3>* de) noexcept {
-    msf_order_01(L0, r, xi, l1, l2, l3, e, de);
+  static void evaluate(const Scalar& xi, const Scalar& bx, const Scalar& by, const Scalar& s_rest,
+      const Scalar& s_ext, Eigen::Matrix<Scalar, 9, 1>& e) noexcept {
+    msf_order_01(xi, bx, by, s_rest, s_ext, e);
+  }
+  template <class Scalar, int Cols>
+  static void evaluate(const Scalar& xi, const Scalar& bx, const Scalar& by, const Scalar& s_rest,
+      const Scalar& s_ext, Eigen::Matrix<Scalar, 9, 1>& e, const Eigen::Matrix<Scalar, 4, Cols>& dc,
+      Eigen::Matrix<Scalar, 9, Cols>& de) noexcept {
+    msf_order_01(xi, bx, by, s_rest, s_ext, e, dc, de);
   }
 };
 
 template <>
 struct Msf<2> {
   template <class Scalar>
-  static void evaluate(const Scalar& L0, const Scalar& r, const Scalar& xi, const Scalar& l1,
-      const Scalar& l2, const Scalar& l3, Eigen::Matrix<Scalar, 9, 1>& e,
-      Eigen::Matrix<Scalar, 9, 3>* de) noexcept {
-    msf_order_02(L0, r, xi, l1, l2, l3, e, de);
+  static void evaluate(const Scalar& xi, const Scalar& bx, const Scalar& by, const Scalar& s_rest,
+      const Scalar& s_ext, Eigen::Matrix<Scalar, 9, 1>& e) noexcept {
+    msf_order_02(xi, bx, by, s_rest, s_ext, e);
+  }
+  template <class Scalar, int Cols>
+  static void evaluate(const Scalar& xi, const Scalar& bx, const Scalar& by, const Scalar& s_rest,
+      const Scalar& s_ext, Eigen::Matrix<Scalar, 9, 1>& e, const Eigen::Matrix<Scalar, 4, Cols>& dc,
+      Eigen::Matrix<Scalar, 9, Cols>& de) noexcept {
+    msf_order_02(xi, bx, by, s_rest, s_ext, e, dc, de);
   }
 };
 
 template <>
 struct Msf<3> {
   template <class Scalar>
-  static void evaluate(const Scalar& L0, const Scalar& r, const Scalar& xi, const Scalar& l1,
-      const Scalar& l2, const Scalar& l3, Eigen::Matrix<Scalar, 9, 1>& e,
-      Eigen::Matrix<Scalar, 9, 3>* de) noexcept {
-    msf_order_03(L0, r, xi, l1, l2, l3, e, de);
+  static void evaluate(const Scalar& xi, const Scalar& bx, const Scalar& by, const Scalar& s_rest,
+      const Scalar& s_ext, Eigen::Matrix<Scalar, 9, 1>& e) noexcept {
+    msf_order_03(xi, bx, by, s_rest, s_ext, e);
+  }
+  template <class Scalar, int Cols>
+  static void evaluate(const Scalar& xi, const Scalar& bx, const Scalar& by, const Scalar& s_rest,
+      const Scalar& s_ext, Eigen::Matrix<Scalar, 9, 1>& e, const Eigen::Matrix<Scalar, 4, Cols>& dc,
+      Eigen::Matrix<Scalar, 9, Cols>& de) noexcept {
+    msf_order_03(xi, bx, by, s_rest, s_ext, e, dc, de);
   }
 };
 
 template <>
 struct Msf<4> {
   template <class Scalar>
-  static void evaluate(const Scalar& L0, const Scalar& r, const Scalar& xi, const Scalar& l1,
-      const Scalar& l2, const Scalar& l3, Eigen::Matrix<Scalar, 9, 1>& e,
-      Eigen::Matrix<Scalar, 9, 3>* de) noexcept {
-    msf_order_04(L0, r, xi, l1, l2, l3, e, de);
+  static void evaluate(const Scalar& xi, const Scalar& bx, const Scalar& by, const Scalar& s_rest,
+      const Scalar& s_ext, Eigen::Matrix<Scalar, 9, 1>& e) noexcept {
+    msf_order_04(xi, bx, by, s_rest, s_ext, e);
+  }
+  template <class Scalar, int Cols>
+  static void evaluate(const Scalar& xi, const Scalar& bx, const Scalar& by, const Scalar& s_rest,
+      const Scalar& s_ext, Eigen::Matrix<Scalar, 9, 1>& e, const Eigen::Matrix<Scalar, 4, Cols>& dc,
+      Eigen::Matrix<Scalar, 9, Cols>& de) noexcept {
+    msf_order_04(xi, bx, by, s_rest, s_ext, e, dc, de);
   }
 };
 
 template <>
 struct Msf<5> {
   template <class Scalar>
-  static void evaluate(const Scalar& L0, const Scalar& r, const Scalar& xi, const Scalar& l1,
-      const Scalar& l2, const Scalar& l3, Eigen::Matrix<Scalar, 9, 1>& e,
-      Eigen::Matrix<Scalar, 9, 3>* de) noexcept {
-    msf_order_05(L0, r, xi, l1, l2, l3, e, de);
+  static void evaluate(const Scalar& xi, const Scalar& bx, const Scalar& by, const Scalar& s_rest,
+      const Scalar& s_ext, Eigen::Matrix<Scalar, 9, 1>& e) noexcept {
+    msf_order_05(xi, bx, by, s_rest, s_ext, e);
+  }
+  template <class Scalar, int Cols>
+  static void evaluate(const Scalar& xi, const Scalar& bx, const Scalar& by, const Scalar& s_rest,
+      const Scalar& s_ext, Eigen::Matrix<Scalar, 9, 1>& e, const Eigen::Matrix<Scalar, 4, Cols>& dc,
+      Eigen::Matrix<Scalar, 9, Cols>& de) noexcept {
+    msf_order_05(xi, bx, by, s_rest, s_ext, e, dc, de);
   }
 };
 
 template <>
 struct Msf<6> {
   template <class Scalar>
-  static void evaluate(const Scalar& L0, const Scalar& r, const Scalar& xi, const Scalar& l1,
-      const Scalar& l2, const Scalar& l3, Eigen::Matrix<Scalar, 9, 1>& e,
-      Eigen::Matrix<Scalar, 9, 3>* de) noexcept {
-    msf_order_06(L0, r, xi, l1, l2, l3, e, de);
+  static void evaluate(const Scalar& xi, const Scalar& bx, const Scalar& by, const Scalar& s_rest,
+      const Scalar& s_ext, Eigen::Matrix<Scalar, 9, 1>& e) noexcept {
+    msf_order_06(xi, bx, by, s_rest, s_ext, e);
+  }
+  template <class Scalar, int Cols>
+  static void evaluate(const Scalar& xi, const Scalar& bx, const Scalar& by, const Scalar& s_rest,
+      const Scalar& s_ext, Eigen::Matrix<Scalar, 9, 1>& e, const Eigen::Matrix<Scalar, 4, Cols>& dc,
+      Eigen::Matrix<Scalar, 9, Cols>& de) noexcept {
+    msf_order_06(xi, bx, by, s_rest, s_ext, e, dc, de);
   }
 };
 
 template <>
 struct Msf<7> {
   template <class Scalar>
-  static void evaluate(const Scalar& L0, const Scalar& r, const Scalar& xi, const Scalar& l1,
-      const Scalar& l2, const Scalar& l3, Eigen::Matrix<Scalar, 9, 1>& e,
-      Eigen::Matrix<Scalar, 9, 3>* de) noexcept {
-    msf_order_07(L0, r, xi, l1, l2, l3, e, de);
+  static void evaluate(const Scalar& xi, const Scalar& bx, const Scalar& by, const Scalar& s_rest,
+      const Scalar& s_ext, Eigen::Matrix<Scalar, 9, 1>& e) noexcept {
+    msf_order_07(xi, bx, by, s_rest, s_ext, e);
+  }
+  template <class Scalar, int Cols>
+  static void evaluate(const Scalar& xi, const Scalar& bx, const Scalar& by, const Scalar& s_rest,
+      const Scalar& s_ext, Eigen::Matrix<Scalar, 9, 1>& e, const Eigen::Matrix<Scalar, 4, Cols>& dc,
+      Eigen::Matrix<Scalar, 9, Cols>& de) noexcept {
+    msf_order_07(xi, bx, by, s_rest, s_ext, e, dc, de);
   }
 };
 
 template <>
 struct Msf<8> {
   template <class Scalar>
-  static void evaluate(const Scalar& L0, const Scalar& r, const Scalar& xi, const Scalar& l1,
-      const Scalar& l2, const Scalar& l3, Eigen::Matrix<Scalar, 9, 1>& e,
-      Eigen::Matrix<Scalar, 9, 3>* de) noexcept {
-    msf_order_08(L0, r, xi, l1, l2, l3, e, de);
+  static void evaluate(const Scalar& xi, const Scalar& bx, const Scalar& by, const Scalar& s_rest,
+      const Scalar& s_ext, Eigen::Matrix<Scalar, 9, 1>& e) noexcept {
+    msf_order_08(xi, bx, by, s_rest, s_ext, e);
+  }
+  template <class Scalar, int Cols>
+  static void evaluate(const Scalar& xi, const Scalar& bx, const Scalar& by, const Scalar& s_rest,
+      const Scalar& s_ext, Eigen::Matrix<Scalar, 9, 1>& e, const Eigen::Matrix<Scalar, 4, Cols>& dc,
+      Eigen::Matrix<Scalar, 9, Cols>& de) noexcept {
+    msf_order_08(xi, bx, by, s_rest, s_ext, e, dc, de);
   }
 };
 
 template <>
 struct Msf<9> {
   template <class Scalar>
-  static void evaluate(const Scalar& L0, const Scalar& r, const Scalar& xi, const Scalar& l1,
-      const Scalar& l2, const Scalar& l3, Eigen::Matrix<Scalar, 9, 1>& e,
-      Eigen::Matrix<Scalar, 9, 3>* de) noexcept {
-    msf_order_09(L0, r, xi, l1, l2, l3, e, de);
+  static void evaluate(const Scalar& xi, const Scalar& bx, const Scalar& by, const Scalar& s_rest,
+      const Scalar& s_ext, Eigen::Matrix<Scalar, 9, 1>& e) noexcept {
+    msf_order_09(xi, bx, by, s_rest, s_ext, e);
+  }
+  template <class Scalar, int Cols>
+  static void evaluate(const Scalar& xi, const Scalar& bx, const Scalar& by, const Scalar& s_rest,
+      const Scalar& s_ext, Eigen::Matrix<Scalar, 9, 1>& e, const Eigen::Matrix<Scalar, 4, Cols>& dc,
+      Eigen::Matrix<Scalar, 9, Cols>& de) noexcept {
+    msf_order_09(xi, bx, by, s_rest, s_ext, e, dc, de);
   }
 };
 
 template <>
 struct Msf<10> {
   template <class Scalar>
-  static void evaluate(const Scalar& L0, const Scalar& r, const Scalar& xi, const Scalar& l1,
-      const Scalar& l2, const Scalar& l3, Eigen::Matrix<Scalar, 9, 1>& e,
-      Eigen::Matrix<Scalar, 9, 3>* de) noexcept {
-    msf_order_10(L0, r, xi, l1, l2, l3, e, de);
+  static void evaluate(const Scalar& xi, const Scalar& bx, const Scalar& by, const Scalar& s_rest,
+      const Scalar& s_ext, Eigen::Matrix<Scalar, 9, 1>& e) noexcept {
+    msf_order_10(xi, bx, by, s_rest, s_ext, e);
+  }
+  template <class Scalar, int Cols>
+  static void evaluate(const Scalar& xi, const Scalar& bx, const Scalar& by, const Scalar& s_rest,
+      const Scalar& s_ext, Eigen::Matrix<Scalar, 9, 1>& e, const Eigen::Matrix<Scalar, 4, Cols>& dc,
+      Eigen::Matrix<Scalar, 9, Cols>& de) noexcept {
+    msf_order_10(xi, bx, by, s_rest, s_ext, e, dc, de);
   }
 };
 
 template <>
 struct Msf<11> {
   template <class Scalar>
-  static void evaluate(const Scalar& L0, const Scalar& r, const Scalar& xi, const Scalar& l1,
-      const Scalar& l2, const Scalar& l3, Eigen::Matrix<Scalar, 9, 1>& e,
-      Eigen::Matrix<Scalar, 9, 3>* de) noexcept {
-    msf_order_11(L0, r, xi, l1, l2, l3, e, de);
+  static void evaluate(const Scalar& xi, const Scalar& bx, const Scalar& by, const Scalar& s_rest,
+      const Scalar& s_ext, Eigen::Matrix<Scalar, 9, 1>& e) noexcept {
+    msf_order_11(xi, bx, by, s_rest, s_ext, e);
+  }
+  template <class Scalar, int Cols>
+  static void evaluate(const Scalar& xi, const Scalar& bx, const Scalar& by, const Scalar& s_rest,
+      const Scalar& s_ext, Eigen::Matrix<Scalar, 9, 1>& e, const Eigen::Matrix<Scalar, 4, Cols>& dc,
+      Eigen::Matrix<Scalar, 9, Cols>& de) noexcept {
+    msf_order_11(xi, bx, by, s_rest, s_ext, e, dc, de);
   }
 };
 
 template <>
 struct Msf<12> {
   template <class Scalar>
-  static void evaluate(const Scalar& L0, const Scalar& r, const Scalar& xi, const Scalar& l1,
-      const Scalar& l2, const Scalar& l3, Eigen::Matrix<Scalar, 9, 1>& e,
-      Eigen::Matrix<Scalar, 9, 3>* de) noexcept {
-    msf_order_12(L0, r, xi, l1, l2, l3, e, de);
+  static void evaluate(const Scalar& xi, const Scalar& bx, const Scalar& by, const Scalar& s_rest,
+      const Scalar& s_ext, Eigen::Matrix<Scalar, 9, 1>& e) noexcept {
+    msf_order_12(xi, bx, by, s_rest, s_ext, e);
+  }
+  template <class Scalar, int Cols>
+  static void evaluate(const Scalar& xi, const Scalar& bx, const Scalar& by, const Scalar& s_rest,
+      const Scalar& s_ext, Eigen::Matrix<Scalar, 9, 1>& e, const Eigen::Matrix<Scalar, 4, Cols>& dc,
+      Eigen::Matrix<Scalar, 9, Cols>& de) noexcept {
+    msf_order_12(xi, bx, by, s_rest, s_ext, e, dc, de);
   }
 };
 
 template <>
 struct Msf<13> {
   template <class Scalar>
-  static void evaluate(const Scalar& L0, const Scalar& r, const Scalar& xi, const Scalar& l1,
-      const Scalar& l2, const Scalar& l3, Eigen::Matrix<Scalar, 9, 1>& e,
-      Eigen::Matrix<Scalar, 9, 3>* de) noexcept {
-    msf_order_13(L0, r, xi, l1, l2, l3, e, de);
+  static void evaluate(const Scalar& xi, const Scalar& bx, const Scalar& by, const Scalar& s_rest,
+      const Scalar& s_ext, Eigen::Matrix<Scalar, 9, 1>& e) noexcept {
+    msf_order_13(xi, bx, by, s_rest, s_ext, e);
+  }
+  template <class Scalar, int Cols>
+  static void evaluate(const Scalar& xi, const Scalar& bx, const Scalar& by, const Scalar& s_rest,
+      const Scalar& s_ext, Eigen::Matrix<Scalar, 9, 1>& e, const Eigen::Matrix<Scalar, 4, Cols>& dc,
+      Eigen::Matrix<Scalar, 9, Cols>& de) noexcept {
+    msf_order_13(xi, bx, by, s_rest, s_ext, e, dc, de);
   }
 };
 
 template <>
 struct Msf<14> {
   template <class Scalar>
-  static void evaluate(const Scalar& L0, const Scalar& r, const Scalar& xi, const Scalar& l1,
-      const Scalar& l2, const Scalar& l3, Eigen::Matrix<Scalar, 9, 1>& e,
-      Eigen::Matrix<Scalar, 9, 3>* de) noexcept {
-    msf_order_14(L0, r, xi, l1, l2, l3, e, de);
+  static void evaluate(const Scalar& xi, const Scalar& bx, const Scalar& by, const Scalar& s_rest,
+      const Scalar& s_ext, Eigen::Matrix<Scalar, 9, 1>& e) noexcept {
+    msf_order_14(xi, bx, by, s_rest, s_ext, e);
+  }
+  template <class Scalar, int Cols>
+  static void evaluate(const Scalar& xi, const Scalar& bx, const Scalar& by, const Scalar& s_rest,
+      const Scalar& s_ext, Eigen::Matrix<Scalar, 9, 1>& e, const Eigen::Matrix<Scalar, 4, Cols>& dc,
+      Eigen::Matrix<Scalar, 9, Cols>& de) noexcept {
+    msf_order_14(xi, bx, by, s_rest, s_ext, e, dc, de);
   }
 };
 
 template <>
 struct Msf<15> {
   template <class Scalar>
-  static void evaluate(const Scalar& L0, const Scalar& r, const Scalar& xi, const Scalar& l1,
-      const Scalar& l2, const Scalar& l3, Eigen::Matrix<Scalar, 9, 1>& e,
-      Eigen::Matrix<Scalar, 9, 3>* de) noexcept {
-    msf_order_15(L0, r, xi, l1, l2, l3, e, de);
+  static void evaluate(const Scalar& xi, const Scalar& bx, const Scalar& by, const Scalar& s_rest,
+      const Scalar& s_ext, Eigen::Matrix<Scalar, 9, 1>& e) noexcept {
+    msf_order_15(xi, bx, by, s_rest, s_ext, e);
+  }
+  template <class Scalar, int Cols>
+  static void evaluate(const Scalar& xi, const Scalar& bx, const Scalar& by, const Scalar& s_rest,
+      const Scalar& s_ext, Eigen::Matrix<Scalar, 9, 1>& e, const Eigen::Matrix<Scalar, 4, Cols>& dc,
+      Eigen::Matrix<Scalar, 9, Cols>& de) noexcept {
+    msf_order_15(xi, bx, by, s_rest, s_ext, e, dc, de);
   }
 };
 
 template <>
 struct Msf<38> {
   template <class Scalar>
-  static void evaluate(const Scalar& L0, const Scalar& r, const Scalar& xi, const Scalar& l1,
-      const Scalar& l2, const Scalar& l3, Eigen::Matrix<Scalar, 9, 1>& e,
-      Eigen::Matrix<Scalar, 9, 3>* de) noexcept {
-    msf_order_38(L0, r, xi, l1, l2, l3, e, de);
+  static void evaluate(const Scalar& xi, const Scalar& bx, const Scalar& by, const Scalar& s_rest,
+      const Scalar& s_ext, Eigen::Matrix<Scalar, 9, 1>& e) noexcept {
+    msf_order_38(xi, bx, by, s_rest, s_ext, e);
+  }
+  template <class Scalar, int Cols>
+  static void evaluate(const Scalar& xi, const Scalar& bx, const Scalar& by, const Scalar& s_rest,
+      const Scalar& s_ext, Eigen::Matrix<Scalar, 9, 1>& e, const Eigen::Matrix<Scalar, 4, Cols>& dc,
+      Eigen::Matrix<Scalar, 9, Cols>& de) noexcept {
+    msf_order_38(xi, bx, by, s_rest, s_ext, e, dc, de);
   }
 };
 

@@ -1,6 +1,7 @@
 #pragma once
 // Pose inverse kinematics with NLopt (sections 4.6 and 5.4): position and orientation, orientation
-// alone, with the actuator limits as bounds. Link modalkin::nlopt.
+// alone, within the joint limits: NLopt's bounds are the box of limits, and a smaller feasible set (a
+// bending disk) is met by projection inside the objective (PoseProblem::evaluate). Link modalkin::nlopt.
 //
 // Objective, singularity-free (no Euler angles): f(q) = |p(q) - p*|^2 + w^2 |R(q) - R*|_F^2 / 2,
 // where |R - R*|_F^2 / 2 = 2 (1 - cos theta) ~ theta^2 for the angle theta of R*^T R. NLopt descends
@@ -150,11 +151,22 @@ struct PoseProblem {
     return std::isfinite(f) ? f : HUGE_VAL;
   }
 
+  // NLopt keeps x in the box of joint limits; where the feasible set is smaller (a bending disk), the
+  // objective is f(project(x)) with its gradient pulled back through the projection: continuous, and
+  // every point it records is feasible.
   double evaluate(const double* x, double* gradient) noexcept {
     ++evaluations;
     Joints q(arm.num_joints());
     for (int j = 0; j < arm.num_joints(); ++j) q[j] = Scalar(x[j]);
+    const Joints x_in = q;
+    arm.project_to_limits(q);
     const double f = objective(q, gradient);
+    if (gradient != nullptr && !(q == x_in)) {
+      Joints g(arm.num_joints());
+      for (int j = 0; j < arm.num_joints(); ++j) g[j] = Scalar(gradient[j]);
+      arm.pull_back_through_projection(x_in, g);
+      for (int j = 0; j < arm.num_joints(); ++j) gradient[j] = double(g[j]);
+    }
     record(q, f);
     return f;
   }
@@ -166,12 +178,11 @@ struct PoseProblem {
     Residual r;
     ResidualJacobian Jr(12, arm.num_joints());
     if (!residual(q, r, &Jr)) return false;
+    const Scalar size = Jr.norm();
     Joints g = Scalar(2) * Jr.transpose().lazyProduct(r);
-    for (int j = 0; j < arm.num_joints(); ++j) {
-      const auto& s = arm.sections()[static_cast<std::size_t>(j / 3)];
-      if ((q[j] <= s.l_min && g[j] > Scalar(0)) || (q[j] >= s.l_max && g[j] < Scalar(0))) g[j] = Scalar(0);  // held
-    }
-    return double(g.norm()) <= 1e-4 * 2.0 * double(Jr.norm()) * double(r.norm());
+    arm.hold_at_limits(q, Joints(-g), Jr);  // the projected gradient: held directions out
+    g = Scalar(2) * Jr.transpose().lazyProduct(r);
+    return double(g.norm()) <= 1e-4 * 2.0 * double(size) * double(r.norm());
   }
 
   // The residual vector r with f = |r|^2 and its exact Jacobian dr/dq: [p - p*; w vec(R - R*) / sqrt 2]
@@ -216,20 +227,15 @@ struct PoseProblem {
     using Square = Eigen::Matrix<Scalar, Arm::kJoints, Arm::kJoints>;
     for (int it = 0; it < max_iterations && f > stop; ++it) {
       Joints g = Jr.transpose().lazyProduct(r);
-      for (int j = 0; j < arm.num_joints(); ++j) {  // held by a bound: out of the step
-        const auto& s = arm.sections()[static_cast<std::size_t>(j / 3)];
-        if ((q[j] <= s.l_min && g[j] > Scalar(0)) || (q[j] >= s.l_max && g[j] < Scalar(0))) {
-          Jr.col(j).setZero();
-          g[j] = Scalar(0);
-        }
-      }
+      arm.hold_at_limits(q, Joints(-g), Jr);  // held by a limit: out of the step
+      g = Jr.transpose().lazyProduct(r);
       Square A = Jr.transpose().lazyProduct(Jr);  // small: coefficient-based, no GEMM
       const Scalar damping = Scalar(mu) * (A.diagonal().maxCoeff() + Scalar(1e-30));
       A.diagonal().array() += damping;
       Joints dq = -g;
       const bool solved = solve_positive_definite(A, dq);
       Joints q_try = q + dq;
-      arm.clamp_to_limits(q_try);
+      arm.project_to_limits(q_try);
       ++evaluations;
       if (solved && dq.allFinite() && residual(q_try, r_try, nullptr) && double(r_try.squaredNorm()) < f) {
         q = q_try;
@@ -241,7 +247,7 @@ struct PoseProblem {
       } else {
         mu *= 10;
         if (mu > 1e6) return;  // no descent left here
-        residual(q, r, &Jr);   // Jr's held columns were zeroed: restore them
+        residual(q, r, &Jr);   // Jr's held directions were projected out: restore them
         ++evaluations;
       }
     }
@@ -299,9 +305,9 @@ SolveResult<typename Arm::Joints, typename Arm::Scalar> solve_pose_task(
   SolveResult<Joints, Scalar> result;
   const bool start_ok = q0.size() == arm.num_joints() && q0.allFinite();
   result.q = start_ok ? Joints(q0) : Joints(Joints::Zero(arm.num_joints()));
-  arm.clamp_to_limits(result.q);
+  arm.project_to_limits(result.q);
   const Scalar xi = options.xi < 0 ? Scalar(arm.num_sections()) : Scalar(options.xi);
-  const char* invalid = !start_ok ? "q0 must be finite with 3 entries per section" : invalid_option(options);
+  const char* invalid = !start_ok ? "q0 must be finite with the arm's joint count" : invalid_option(options);
   if (invalid == nullptr && xi > Scalar(arm.num_sections())) invalid = "options.xi must be <= the section count";
   if (invalid == nullptr && !position.allFinite()) invalid = "the target position must be finite";
   if (invalid == nullptr) {
@@ -326,9 +332,10 @@ SolveResult<typename Arm::Joints, typename Arm::Scalar> solve_pose_task(
                            typename Arm::Jacobian(6, arm.num_joints()), typename Arm::PoseDerivatives(12, arm.num_joints())};
   const unsigned n = static_cast<unsigned>(arm.num_joints());
   Eigen::VectorXd lower(n), upper(n), x(n);  // NLopt works in double whatever the arm's scalar
+  const Joints lower_limits = arm.lower_limits(), upper_limits = arm.upper_limits();
   for (int j = 0; j < arm.num_joints(); ++j) {
-    lower[j] = double(arm.sections()[static_cast<std::size_t>(j / 3)].l_min);
-    upper[j] = double(arm.sections()[static_cast<std::size_t>(j / 3)].l_max);
+    lower[j] = double(lower_limits[j]);
+    upper[j] = double(upper_limits[j]);
   }
   const auto residuals = [&](const Joints& q, Scalar& dp, Scalar& dtheta) {
     typename Arm::Transform T;
@@ -389,7 +396,7 @@ SolveResult<typename Arm::Joints, typename Arm::Scalar> solve_pose_task(
     if (out_of_time) break;
   }
   result.q = problem.best_q;
-  arm.clamp_to_limits(result.q);  // NLopt keeps bounds; this makes it a guarantee
+  arm.project_to_limits(result.q);  // every recorded point is feasible; this makes it a guarantee
   residuals(result.q, result.position_error, result.orientation_error);
   result.iterations = problem.evaluations;
   if (within_tolerance(result.position_error, result.orientation_error)) {

@@ -1,12 +1,13 @@
 #pragma once
-// Position inverse kinematics (section 4.6): Newton-Raphson on the modal Jacobian with the actuator
-// limits enforced on every iterate, so every returned q is realizable.
+// Position inverse kinematics (section 4.6): Newton-Raphson on the modal Jacobian with the joint
+// limits (each section kind's feasible set) enforced on every iterate, so every returned q is realizable.
 //
 // Two methods:
 //  - pseudo_inverse: the paper's update dq = gain * J^T (J J^T)^-1 e, projected onto the limits;
 //  - damped_least_squares (default): dq = J_f^T (J_f J_f^T + mu I)^-1 e with adaptive damping mu
-//    (Levenberg-Marquardt), a step limit, and the limits handled as an active set (an actuator at a
-//    bound whose gradient pushes outward leaves J_f). It converges from cold starts where the paper's
+//    (Levenberg-Marquardt), a step limit, and the limits handled as an active set (a joint at a
+//    bound whose gradient pushes outward leaves J_f; on the bending disk of a configuration-space
+//    kind, the radial direction does). It converges from cold starts where the paper's
 //    full steps are clamped away (docs/mathematics.md, "Position IK"), and gives the closest realizable q for unreachable targets.
 // An attempt that stalls is restarted from deterministic, well-spread start points (a Halton sequence),
 // so the solver is deterministic. noexcept; no allocation for a compile-time section count.
@@ -86,16 +87,12 @@ struct PositionProblem {
       ++iterations;
       auto Jv = J.template topRows<3>();
       const bool damped = options.method == PositionMethod::damped_least_squares;
-      // Active set: an actuator on a bound whose descent direction points outward is held there.
+      // Active set: a joint on its limit whose descent direction points outward is held there (for
+      // the bending disk: only the tangent is free).
       Eigen::Matrix<Scalar, 3, Arm::kJoints> Jf = Jv;
       if (damped) {
         const Joints gradient = Jv.transpose() * e;
-        for (int j = 0; j < arm.num_joints(); ++j) {
-          const auto& s = arm.sections()[static_cast<std::size_t>(j / 3)];
-          if ((q[j] <= s.l_min && gradient[j] < Scalar(0)) || (q[j] >= s.l_max && gradient[j] > Scalar(0))) {
-            Jf.col(j).setZero();
-          }
-        }
+        arm.hold_at_limits(q, gradient, Jf);
       }
       // Stationary on the realizable set (projected gradient ~ 0) above tolerance: a local minimum.
       if (damped && (Jf.transpose() * e).norm() <= Scalar(1e-12) * e.norm() * (Scalar(1) + Jf.norm())) {
@@ -112,7 +109,7 @@ struct PositionProblem {
       }
       if (!dq.allFinite()) break;  // the CP model at its singularity: keep the best point
       q_try = q + dq;
-      arm.clamp_to_limits(q_try);
+      arm.project_to_limits(q_try);
       if (!damped) {  // the paper's iteration: take every step, keep the best point seen
         Eigen::Matrix<Scalar, 3, 1> e_new;
         if (!residual(q_try, e_new, &J)) break;
@@ -169,9 +166,9 @@ SolveResult<typename Arm::Joints, typename Arm::Scalar> solve_position(
   SolveResult<Joints, Scalar> result;
   const bool start_ok = q0.size() == arm.num_joints() && q0.allFinite();
   result.q = start_ok ? Joints(q0) : Joints(Joints::Zero(arm.num_joints()));
-  arm.clamp_to_limits(result.q);
+  arm.project_to_limits(result.q);
   const Scalar xi = options.xi < 0 ? Scalar(arm.num_sections()) : Scalar(options.xi);
-  const char* invalid = !start_ok ? "q0 must be finite with 3 entries per section"
+  const char* invalid = !start_ok ? "q0 must be finite with the arm's joint count"
                         : !target.allFinite() ? "target must be finite"
                         : detail::invalid_option(options);
   if (invalid == nullptr && xi > Scalar(arm.num_sections())) invalid = "options.xi must be <= the section count";

@@ -1,5 +1,6 @@
 #pragma once
-// Deterministic, well-spread start points for restarts: a Halton sequence inside the actuator limits.
+// Deterministic, well-spread start points for restarts: a Halton sequence in the box of joint limits,
+// projected onto the feasible set (a disk of bending is not a box).
 
 namespace modalkin::detail {
 
@@ -15,10 +16,12 @@ template <class Arm>
 void halton_start(const Arm& arm, int index, typename Arm::Joints& q, int active) noexcept {
   constexpr int primes[] = {2, 3, 5, 7, 11, 13, 17, 19, 23, 29, 31, 37, 41, 43, 47, 53, 59, 61, 67, 71, 73, 79, 83, 89};
   for (int j = 0; j < active && j < arm.num_joints(); ++j) {
-    const auto& s = arm.sections()[static_cast<std::size_t>(j / 3)];
+    typename Arm::SectionJoints lower, upper;
+    arm.section_bounds(j / Arm::kDof, lower, upper);
     const double u = radical_inverse(index, primes[j % 24]);
-    q[j] = s.l_min + typename Arm::Scalar(u) * (s.l_max - s.l_min);
+    q[j] = lower[j % Arm::kDof] + typename Arm::Scalar(u) * (upper[j % Arm::kDof] - lower[j % Arm::kDof]);
   }
+  arm.project_to_limits(q);
 }
 
 // Joints that can move the frame at xi: those of the sections up to the one xi lies on.
@@ -26,7 +29,7 @@ template <class Arm>
 int joints_up_to(const Arm& arm, double xi) noexcept {
   int section = 0;
   while (section + 1 < arm.num_sections() && xi > section + 1) ++section;
-  return 3 * (section + 1);
+  return Arm::kDof * (section + 1);
 }
 
 }  // namespace modalkin::detail

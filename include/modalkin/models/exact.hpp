@@ -1,13 +1,12 @@
 #pragma once
-// The exact section model: the CP transform rewritten in a = xi*phi*cos(theta), b = xi*phi*sin(theta)
-// and w = a^2 + b^2 with the entire functions S(w) = sin(sqrt w)/sqrt w and G(w) = (1 - cos sqrt w)/w
+// The exact section model: the CP transform rewritten in a = xi*bx = xi*phi*cos(theta),
+// b = xi*by = xi*phi*sin(theta) and w = a^2 + b^2 with the entire functions S(w) = sin(sqrt w)/sqrt w and G(w) = (1 - cos sqrt w)/w
 // (docs/mathematics.md; codegen/generate.py proves the identity). No division by u: finite and smooth everywhere,
 // machine precision, including the straight pose.
 
 #include <cmath>
 
-#include "modalkin/section_elements.hpp"
-#include "modalkin/section_parameters.hpp"
+#include "modalkin/models/section_model.hpp"
 
 namespace modalkin {
 namespace detail {
@@ -56,21 +55,43 @@ SincFamily<Scalar> sinc_family(const Scalar& w) noexcept {
 
 }  // namespace detail
 
-struct Exact {
+struct Exact : ExtensorShorthand<Exact> {
   static constexpr const char* name() { return "exact"; }
   static constexpr bool singularity_free = true;  // finite for every finite q (short of overflow)
+  using ExtensorShorthand<Exact>::evaluate;
 
   template <class Scalar>
-  static void evaluate(const SectionParameters<Scalar>& s, const Vector3<Scalar>& q, const Scalar& xi,
-                       ElementVector<Scalar>& e, ElementPartials<Scalar>* de = nullptr) noexcept {
-    const Scalar sqrt3(1.7320508075688772);
-    const Scalar k = xi / (Scalar(3) * s.radius);
-    const Scalar a = k * (q[1] + q[2] - Scalar(2) * q[0]);
-    const Scalar b = sqrt3 * k * (q[2] - q[1]);
-    const Scalar w = a * a + b * b;
-    const Scalar arc = xi * (Scalar(3) * s.rest_length + q[0] + q[1] + q[2]) / Scalar(3);
-    const detail::SincFamily<Scalar> f = detail::sinc_family(w);
+  static void evaluate(const Configuration<Scalar>& c, const Scalar& xi, ElementVector<Scalar>& e) noexcept {
+    const Scalar a = xi * c.bx, b = xi * c.by, w = a * a + b * b, arc = xi * c.arc_length();
+    elements(a, b, w, arc, detail::sinc_family(w), e);
+  }
 
+  template <class Scalar, int Dof>
+  static void evaluate(const Configuration<Scalar>& c, const Scalar& xi, ElementVector<Scalar>& e,
+                       const ConfigurationJacobian<Scalar, Dof>& dc, ElementPartials<Scalar, Dof>& de) noexcept {
+    const Scalar a = xi * c.bx, b = xi * c.by, w = a * a + b * b, arc = xi * c.arc_length();
+    const detail::SincFamily<Scalar> f = detail::sinc_family(w);
+    elements(a, b, w, arc, f, e);
+    for (int m = 0; m < dc.cols(); ++m) {
+      const Scalar da = xi * dc(0, m), db = xi * dc(1, m), darc = xi * (dc(2, m) + dc(3, m));
+      const Scalar dw = Scalar(2) * (a * da + b * db);
+      const Scalar dG = f.dG * dw, dS = f.dS * dw;
+      de(kR11, m) = -(Scalar(2) * a * da * f.G + a * a * dG);
+      de(kR12, m) = -(da * b * f.G + a * db * f.G + a * b * dG);
+      de(kR13, m) = da * f.S + a * dS;
+      de(kR22, m) = -(Scalar(2) * b * db * f.G + b * b * dG);
+      de(kR23, m) = db * f.S + b * dS;
+      de(kR33, m) = -(dw * f.G + w * dG);
+      de(kPx, m) = darc * a * f.G + arc * (da * f.G + a * dG);
+      de(kPy, m) = darc * b * f.G + arc * (db * f.G + b * dG);
+      de(kPz, m) = darc * f.S + arc * dS;
+    }
+  }
+
+ private:
+  template <class Scalar>
+  static void elements(const Scalar& a, const Scalar& b, const Scalar& w, const Scalar& arc,
+                       const detail::SincFamily<Scalar>& f, ElementVector<Scalar>& e) noexcept {
     e[kR11] = Scalar(1) - a * a * f.G;
     e[kR12] = -a * b * f.G;
     e[kR13] = a * f.S;
@@ -80,25 +101,6 @@ struct Exact {
     e[kPx] = arc * a * f.G;
     e[kPy] = arc * b * f.G;
     e[kPz] = arc * f.S;
-    if (de == nullptr) return;
-
-    const Scalar da[3] = {Scalar(-2) * k, k, k};
-    const Scalar db[3] = {Scalar(0), -sqrt3 * k, sqrt3 * k};
-    const Scalar darc = xi / Scalar(3);
-    for (int m = 0; m < 3; ++m) {
-      const Scalar dw = Scalar(2) * (a * da[m] + b * db[m]);
-      const Scalar dG = f.dG * dw, dS = f.dS * dw;
-      auto d = de->col(m);
-      d[kR11] = -(Scalar(2) * a * da[m] * f.G + a * a * dG);
-      d[kR12] = -(da[m] * b * f.G + a * db[m] * f.G + a * b * dG);
-      d[kR13] = da[m] * f.S + a * dS;
-      d[kR22] = -(Scalar(2) * b * db[m] * f.G + b * b * dG);
-      d[kR23] = db[m] * f.S + b * dS;
-      d[kR33] = -(dw * f.G + w * dG);
-      d[kPx] = darc * a * f.G + arc * (da[m] * f.G + a * dG);
-      d[kPy] = darc * b * f.G + arc * (db[m] * f.G + b * dG);
-      d[kPz] = darc * f.S + arc * dS;
-    }
   }
 };
 

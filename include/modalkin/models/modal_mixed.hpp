@@ -9,19 +9,27 @@
 namespace modalkin {
 
 template <int RotationOrder, int PositionOrder>
-struct ModalMixed {
+struct ModalMixed : ExtensorShorthand<ModalMixed<RotationOrder, PositionOrder>> {
   static constexpr const char* name() { return "msf_mixed"; }
   static constexpr bool singularity_free = true;
+  using ExtensorShorthand<ModalMixed<RotationOrder, PositionOrder>>::evaluate;
 
   template <class Scalar>
-  static void evaluate(const SectionParameters<Scalar>& s, const Vector3<Scalar>& q, const Scalar& xi,
-                       ElementVector<Scalar>& e, ElementPartials<Scalar>* de = nullptr) noexcept {
+  static void evaluate(const Configuration<Scalar>& c, const Scalar& xi, ElementVector<Scalar>& e) noexcept {
     ElementVector<Scalar> position;
-    ElementPartials<Scalar> dposition;
-    Modal<RotationOrder>::evaluate(s, q, xi, e, de);
-    Modal<PositionOrder>::evaluate(s, q, xi, position, de != nullptr ? &dposition : nullptr);
+    Modal<RotationOrder>::evaluate(c, xi, e);
+    Modal<PositionOrder>::evaluate(c, xi, position);
     e.template tail<3>() = position.template tail<3>();
-    if (de != nullptr) de->template bottomRows<3>() = dposition.template bottomRows<3>();
+  }
+  template <class Scalar, int Dof>
+  static void evaluate(const Configuration<Scalar>& c, const Scalar& xi, ElementVector<Scalar>& e,
+                       const ConfigurationJacobian<Scalar, Dof>& dc, ElementPartials<Scalar, Dof>& de) noexcept {
+    ElementVector<Scalar> position;
+    ElementPartials<Scalar, Dof> dposition;
+    Modal<RotationOrder>::evaluate(c, xi, e, dc, de);
+    Modal<PositionOrder>::evaluate(c, xi, position, dc, dposition);
+    e.template tail<3>() = position.template tail<3>();
+    de.template bottomRows<3>() = dposition.template bottomRows<3>();
   }
 };
 

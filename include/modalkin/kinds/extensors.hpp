@@ -1,0 +1,93 @@
+#pragma once
+// The paper's section kind (section 2.1): three extending actuators at 0, 120 and 240 degrees around
+// the backbone, radius r; joint variables the length changes q = (l1, l2, l3), each in [l_min, l_max].
+// Extending l1 bends the section towards -x.
+//
+// The map to configuration coordinates is linear (appendix A, the chord identity in
+// docs/mathematics.md):  b = ((l2 + l3 - 2 l1), sqrt(3) (l3 - l2)) / (3 r),  s = L0 + (l1 + l2 + l3) / 3,
+// with s_rest = L0 and s_extension = (l1 + l2 + l3) / 3, so that the MSFs keep the paper's truncation
+// by total degree in (l1, l2, l3) (codegen/generate.py proves it).
+//
+// Every section kind has this interface (kinds/*.hpp); the arm reads nothing else of it.
+
+#include <Eigen/Core>
+
+#include "modalkin/configuration.hpp"
+#include "modalkin/section_parameters.hpp"
+
+namespace modalkin {
+
+struct Extensors {
+  static constexpr const char* name() { return "extensors"; }
+  static constexpr int kDof = 3;
+  template <class Scalar>
+  using Parameters = SectionParameters<Scalar>;
+  template <class Scalar>
+  using Joints = Eigen::Matrix<Scalar, kDof, 1>;
+
+  // What joint variable m of a section is, for messages.
+  static constexpr const char* joint_name(int m) { return m == 0 ? "actuator 1" : (m == 1 ? "actuator 2" : "actuator 3"); }
+
+  template <class Scalar>
+  static void validate(const Parameters<Scalar>& p, int index) {
+    modalkin::validate(p, index);
+  }
+
+  template <class Scalar>
+  static Configuration<Scalar> configuration(const Parameters<Scalar>& p, const Joints<Scalar>& q) noexcept {
+    const Scalar inv(Scalar(1) / (Scalar(3) * p.radius));
+    return {inv * (q[1] + q[2] - Scalar(2) * q[0]), Scalar(1.7320508075688772) * inv * (q[2] - q[1]), p.rest_length,
+            (q[0] + q[1] + q[2]) / Scalar(3)};
+  }
+
+  template <class Scalar>
+  static ConfigurationJacobian<Scalar, kDof> configuration_jacobian(const Parameters<Scalar>& p,
+                                                                    const Joints<Scalar>&) noexcept {
+    const Scalar inv(Scalar(1) / (Scalar(3) * p.radius)), sqrt3_inv(Scalar(1.7320508075688772) * inv), third(Scalar(1) / Scalar(3));
+    ConfigurationJacobian<Scalar, kDof> d;
+    d << Scalar(-2) * inv, inv, inv,
+         Scalar(0), -sqrt3_inv, sqrt3_inv,
+         Scalar(0), Scalar(0), Scalar(0),
+         third, third, third;
+    return d;
+  }
+
+  // ---- the feasible set: the box [l_min, l_max]^3 ------------------------------------------------
+  template <class Scalar>
+  static void bounds(const Parameters<Scalar>& p, Joints<Scalar>& lower, Joints<Scalar>& upper) noexcept {
+    lower.setConstant(p.l_min);
+    upper.setConstant(p.l_max);
+  }
+
+  template <class Scalar>
+  static bool feasible(const Parameters<Scalar>& p, const Joints<Scalar>& q) noexcept {
+    return (q.array() >= p.l_min).all() && (q.array() <= p.l_max).all();
+  }
+
+  // The nearest feasible point; `jacobian` (when given) receives d project / dq at q.
+  template <class Scalar>
+  static void project(const Parameters<Scalar>& p, Joints<Scalar>& q,
+                      Eigen::Matrix<Scalar, kDof, kDof>* jacobian = nullptr) noexcept {
+    if (jacobian != nullptr) jacobian->setIdentity();
+    for (int m = 0; m < kDof; ++m) {
+      if (!(q[m] >= p.l_min) || !(q[m] <= p.l_max)) {
+        q[m] = q[m] < p.l_min ? p.l_min : p.l_max;
+        if (jacobian != nullptr) (*jacobian)(m, m) = Scalar(0);
+      }
+    }
+  }
+
+  // The projector onto the directions a solver may move in from q along `descent`: an actuator on a
+  // bound that the descent pushes outward is held (the active set).
+  template <class Scalar>
+  static Eigen::Matrix<Scalar, kDof, kDof> free_directions(const Parameters<Scalar>& p, const Joints<Scalar>& q,
+                                                           const Joints<Scalar>& descent) noexcept {
+    Eigen::Matrix<Scalar, kDof, kDof> P = Eigen::Matrix<Scalar, kDof, kDof>::Identity();
+    for (int m = 0; m < kDof; ++m) {
+      if ((q[m] <= p.l_min && descent[m] < Scalar(0)) || (q[m] >= p.l_max && descent[m] > Scalar(0))) P(m, m) = Scalar(0);
+    }
+    return P;
+  }
+};
+
+}  // namespace modalkin

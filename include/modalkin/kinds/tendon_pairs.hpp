@@ -1,0 +1,119 @@
+#pragma once
+// A tendon-driven section of fixed length with two antagonistic tendon pairs: four tendons at 0, 90,
+// 180 and 270 degrees around the backbone, radius r. Joint variables (2): the pulls q = (d1, d2), in
+// metres, on the tendons at 0 and 90 degrees; their antagonists at 180 and 270 degrees pay out the
+// same length. A pull d on the tendon at angle a shortens it by d and bends the section towards it:
+//
+//   b = (d1, d2) / r        (a tendon at angle a, radius r has length s - r (bx cos a + by sin a))
+//
+// Each pull lies in [-max_pull, max_pull] (negative: the antagonist pulls): a box.
+//
+//   mk::TendonPairsParametersd{}.with_length(0.12).with_radius(0.008).with_max_pull(0.012)
+
+#include <limits>
+
+#include <Eigen/Core>
+
+#include "modalkin/configuration.hpp"
+#include "modalkin/section_parameters.hpp"
+
+namespace modalkin {
+
+template <class Scalar>
+struct TendonPairsParameters {
+  Scalar length = Scalar(std::numeric_limits<double>::quiet_NaN());    // m: backbone arc length, > 0
+  Scalar radius = Scalar(std::numeric_limits<double>::quiet_NaN());    // m: tendons' distance from the axis, > 0
+  Scalar max_pull = Scalar(std::numeric_limits<double>::quiet_NaN());  // m: largest |d| of each pair, > 0
+
+  TendonPairsParameters& with_length(const Scalar& value) {
+    length = value;
+    return *this;
+  }
+  TendonPairsParameters& with_radius(const Scalar& value) {
+    radius = value;
+    return *this;
+  }
+  TendonPairsParameters& with_max_pull(const Scalar& value) {
+    max_pull = value;
+    return *this;
+  }
+
+  template <class Other>
+  TendonPairsParameters<Other> cast() const {
+    return {Other(length), Other(radius), Other(max_pull)};
+  }
+};
+
+using TendonPairsParametersd = TendonPairsParameters<double>;
+
+struct TendonPairs {
+  static constexpr const char* name() { return "tendon_pairs"; }
+  static constexpr int kDof = 2;
+  template <class Scalar>
+  using Parameters = TendonPairsParameters<Scalar>;
+  template <class Scalar>
+  using Joints = Eigen::Matrix<Scalar, kDof, 1>;
+
+  static constexpr const char* joint_name(int m) { return m == 0 ? "d1 (tendon at 0 deg)" : "d2 (tendon at 90 deg)"; }
+
+  template <class Scalar>
+  static void validate(const Parameters<Scalar>& p, int index) {
+    using detail::is_finite;
+    if (!is_finite(p.length)) detail::reject_section(index, "length", p.length, "must be finite");
+    if (!is_finite(p.radius)) detail::reject_section(index, "radius", p.radius, "must be finite");
+    if (!is_finite(p.max_pull)) detail::reject_section(index, "max_pull", p.max_pull, "must be finite");
+    if (!(p.length > 0)) detail::reject_section(index, "length", p.length, "must be > 0");
+    if (!(p.radius > 0)) detail::reject_section(index, "radius", p.radius, "must be > 0");
+    if (!(p.max_pull > 0)) detail::reject_section(index, "max_pull", p.max_pull, "must be > 0");
+  }
+
+  template <class Scalar>
+  static Configuration<Scalar> configuration(const Parameters<Scalar>& p, const Joints<Scalar>& q) noexcept {
+    return {q[0] / p.radius, q[1] / p.radius, p.length, Scalar(0)};
+  }
+
+  template <class Scalar>
+  static ConfigurationJacobian<Scalar, kDof> configuration_jacobian(const Parameters<Scalar>& p,
+                                                                    const Joints<Scalar>&) noexcept {
+    ConfigurationJacobian<Scalar, kDof> d = ConfigurationJacobian<Scalar, kDof>::Zero();
+    d(0, 0) = d(1, 1) = Scalar(1) / p.radius;
+    return d;
+  }
+
+  template <class Scalar>
+  static void bounds(const Parameters<Scalar>& p, Joints<Scalar>& lower, Joints<Scalar>& upper) noexcept {
+    lower.setConstant(-p.max_pull);
+    upper.setConstant(p.max_pull);
+  }
+
+  template <class Scalar>
+  static bool feasible(const Parameters<Scalar>& p, const Joints<Scalar>& q) noexcept {
+    return (q.array() >= -p.max_pull).all() && (q.array() <= p.max_pull).all();
+  }
+
+  template <class Scalar>
+  static void project(const Parameters<Scalar>& p, Joints<Scalar>& q,
+                      Eigen::Matrix<Scalar, kDof, kDof>* jacobian = nullptr) noexcept {
+    if (jacobian != nullptr) jacobian->setIdentity();
+    for (int m = 0; m < kDof; ++m) {
+      if (!(q[m] >= -p.max_pull) || !(q[m] <= p.max_pull)) {
+        q[m] = q[m] < -p.max_pull ? Scalar(-p.max_pull) : p.max_pull;
+        if (jacobian != nullptr) (*jacobian)(m, m) = Scalar(0);
+      }
+    }
+  }
+
+  template <class Scalar>
+  static Eigen::Matrix<Scalar, kDof, kDof> free_directions(const Parameters<Scalar>& p, const Joints<Scalar>& q,
+                                                           const Joints<Scalar>& descent) noexcept {
+    Eigen::Matrix<Scalar, kDof, kDof> P = Eigen::Matrix<Scalar, kDof, kDof>::Identity();
+    for (int m = 0; m < kDof; ++m) {
+      if ((q[m] <= -p.max_pull && descent[m] < Scalar(0)) || (q[m] >= p.max_pull && descent[m] > Scalar(0))) {
+        P(m, m) = Scalar(0);
+      }
+    }
+    return P;
+  }
+};
+
+}  // namespace modalkin
