@@ -38,6 +38,19 @@ typename Arm::Joints random_joints(const Arm& arm, std::mt19937_64& rng) {
   return q;
 }
 
+// Uniform in any kind's feasible set: uniform in its box of limits, rejecting points outside (a disk
+// of bending fills pi/4 of its square).
+template <class Arm>
+typename Arm::Joints random_feasible(const Arm& arm, std::mt19937_64& rng) {
+  const typename Arm::Joints lo = arm.lower_limits(), hi = arm.upper_limits();
+  typename Arm::Joints q(arm.num_joints());
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  do {
+    for (int j = 0; j < arm.num_joints(); ++j) q[j] = lo[j] + typename Arm::Scalar(u(rng)) * (hi[j] - lo[j]);
+  } while (!arm.within_limits(q));
+  return q;
+}
+
 // Distance of q from the nearest straight pose l1 = l2 = l3 (the CP singularity), u of eq. (2).
 template <class Scalar>
 double bend_measure(const Vector3<Scalar>& q) {
