@@ -47,6 +47,7 @@ class Arm {
   using Kind = Kind_;
   static constexpr int kSections = Sections;
   static constexpr int kDof = Kind::kDof;  // joint variables per section
+  static constexpr bool kBoxLimits = Kind::kBoxLimits;  // the feasible set is the box of limits
   static constexpr int kJoints = Sections == Eigen::Dynamic ? Eigen::Dynamic : kDof * Sections;
 
   using Section = typename Kind::template Parameters<Scalar>;
@@ -133,6 +134,18 @@ class Arm {
   }
   // The same: for a box of actuator limits, projecting is clamping.
   void clamp_to_limits(Joints& q) const noexcept { project_to_limits(q); }
+
+  // The largest s <= 1 with every |s dq_j| within joint j's step limit for max_step metres (kinds/*.hpp):
+  // how a solver step is scaled down.
+  Scalar step_scale(const Joints& dq, const Scalar& max_step) const noexcept {
+    using std::abs;
+    Scalar scale(1);
+    for (int j = 0; j < num_joints(); ++j) {
+      const Scalar allowed = Kind::step_limit(sections_[j / kDof], max_step, j % kDof) / abs(dq[j]);
+      if (allowed < scale) scale = allowed;
+    }
+    return scale;
+  }
 
   // g <- (d project / dq at x)^T g: the gradient of f(project(x)) from the gradient of f at project(x).
   template <class Gradient>

@@ -38,6 +38,7 @@ class RoutedArm {
   using Kind = typename Arm::Kind;
   static constexpr int kSections = Arm::kSections;
   static constexpr int kDof = Arm::kDof;
+  static constexpr bool kBoxLimits = true;  // the motors' travel
   static constexpr int kJoints = Arm::kJoints;
   using Joints = typename Arm::Joints;  // motor pulls, m: two per section
   using SectionJoints = typename Arm::SectionJoints;
@@ -134,6 +135,7 @@ class RoutedArm {
   bool within_limits(const Joints& mu) const noexcept { return arm_.within_limits(mu); }
   void project_to_limits(Joints& mu) const noexcept { arm_.project_to_limits(mu); }
   void clamp_to_limits(Joints& mu) const noexcept { arm_.project_to_limits(mu); }
+  Scalar step_scale(const Joints& dmu, const Scalar& max_step) const noexcept { return arm_.step_scale(dmu, max_step); }
   template <class Gradient>
   void pull_back_through_projection(const Joints& x, Gradient& g) const noexcept {
     arm_.pull_back_through_projection(x, g);

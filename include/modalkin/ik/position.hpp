@@ -32,7 +32,8 @@ struct PositionOptions {
   int max_iterations = 100;   // per attempt
   double gain = 1.0;          // scales every step (the paper's solver gain)
   PositionMethod method = PositionMethod::damped_least_squares;
-  double max_step = 0.01;     // m: largest actuator change in one damped step
+  double max_step = 0.01;     // m: largest actuator (or arc length) change in one damped step; a
+                              // bending joint's is the bend that moves its tip about as much (kinds/*.hpp)
   int restarts = 8;           // further attempts, from Halton start points, after one stalls
   double xi = -1.0;           // point along the arm; negative means the tip (xi = N)
   JointFrame frame = JointFrame::after_offset;  // at an integer xi: before or after that joint's offset
@@ -104,8 +105,8 @@ struct PositionProblem {
       dq.noalias() = Jf.transpose() * y;
       dq *= Scalar(options.gain);
       if (damped) {
-        const Scalar largest = dq.cwiseAbs().maxCoeff();
-        if (largest > Scalar(options.max_step)) dq *= Scalar(options.max_step) / largest;
+        const Scalar scale = arm.step_scale(dq, Scalar(options.max_step));
+        if (scale < Scalar(1)) dq *= scale;
       }
       if (!dq.allFinite()) break;  // the CP model at its singularity: keep the best point
       q_try = q + dq;

@@ -48,6 +48,8 @@ using ExtensibleBendingParametersd = ExtensibleBendingParameters<double>;
 struct ExtensibleBending {
   static constexpr const char* name() { return "extensible_bending"; }
   static constexpr int kDof = 3;
+  // The feasible set is smaller than its box of limits (a disk of bending): solvers project.
+  static constexpr bool kBoxLimits = false;
   template <class Scalar>
   using Parameters = ExtensibleBendingParameters<Scalar>;
   template <class Scalar>
@@ -81,6 +83,13 @@ struct ExtensibleBending {
     ConfigurationJacobian<Scalar, kDof> d = ConfigurationJacobian<Scalar, kDof>::Zero();
     d(0, 0) = d(1, 1) = d(2, 2) = Scalar(1);
     return d;
+  }
+
+  // A step of max_step metres: in length, or the bend that moves the tip by about that much
+  // (|delta b| * shortest length / 2).
+  template <class Scalar>
+  static Scalar step_limit(const Parameters<Scalar>& p, const Scalar& max_step, int m) noexcept {
+    return m == 2 ? max_step : Scalar(2) * max_step / p.min_length;
   }
 
   template <class Scalar>

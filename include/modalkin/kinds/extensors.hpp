@@ -20,6 +20,8 @@ namespace modalkin {
 struct Extensors {
   static constexpr const char* name() { return "extensors"; }
   static constexpr int kDof = 3;
+  // The feasible set is its box of limits (bounds()): solvers need no projection beyond clamping.
+  static constexpr bool kBoxLimits = true;
   template <class Scalar>
   using Parameters = SectionParameters<Scalar>;
   template <class Scalar>
@@ -50,6 +52,12 @@ struct Extensors {
          Scalar(0), Scalar(0), Scalar(0),
          third, third, third;
     return d;
+  }
+
+  // Largest change of joint m in one damped solver step for a step size of max_step metres.
+  template <class Scalar>
+  static Scalar step_limit(const Parameters<Scalar>&, const Scalar& max_step, int) noexcept {
+    return max_step;
   }
 
   // ---- the feasible set: the box [l_min, l_max]^3 ------------------------------------------------

@@ -41,6 +41,8 @@ using InextensibleBendingParametersd = InextensibleBendingParameters<double>;
 struct InextensibleBending {
   static constexpr const char* name() { return "inextensible_bending"; }
   static constexpr int kDof = 2;
+  // The feasible set is smaller than its box of limits (a disk of bending): solvers project.
+  static constexpr bool kBoxLimits = false;
   template <class Scalar>
   using Parameters = InextensibleBendingParameters<Scalar>;
   template <class Scalar>
@@ -68,6 +70,12 @@ struct InextensibleBending {
     ConfigurationJacobian<Scalar, kDof> d = ConfigurationJacobian<Scalar, kDof>::Zero();
     d(0, 0) = d(1, 1) = Scalar(1);
     return d;
+  }
+
+  // A step of max_step metres: the bend that moves the tip by about that much (|delta b| * length / 2).
+  template <class Scalar>
+  static Scalar step_limit(const Parameters<Scalar>& p, const Scalar& max_step, int) noexcept {
+    return Scalar(2) * max_step / p.length;
   }
 
   template <class Scalar>

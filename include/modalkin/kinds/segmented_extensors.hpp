@@ -95,6 +95,8 @@ void arcsine_ratio(const Scalar& y2, Scalar& A, Scalar& dA_over_y) noexcept {
 struct SegmentedExtensors {
   static constexpr const char* name() { return "segmented_extensors"; }
   static constexpr int kDof = 3;
+  // The feasible set is its box of limits (bounds()): solvers need no projection beyond clamping.
+  static constexpr bool kBoxLimits = true;
   template <class Scalar>
   using Parameters = SegmentedSectionParameters<Scalar>;
   template <class Scalar>
@@ -144,6 +146,11 @@ struct SegmentedExtensors {
       d(3, m) = Scalar(0);
     }
     return d;
+  }
+
+  template <class Scalar>
+  static Scalar step_limit(const Parameters<Scalar>&, const Scalar& max_step, int) noexcept {
+    return max_step;
   }
 
   template <class Scalar>

@@ -49,6 +49,8 @@ using TendonPairsParametersd = TendonPairsParameters<double>;
 struct TendonPairs {
   static constexpr const char* name() { return "tendon_pairs"; }
   static constexpr int kDof = 2;
+  // The feasible set is its box of limits (bounds()): solvers need no projection beyond clamping.
+  static constexpr bool kBoxLimits = true;
   template <class Scalar>
   using Parameters = TendonPairsParameters<Scalar>;
   template <class Scalar>
@@ -78,6 +80,11 @@ struct TendonPairs {
     ConfigurationJacobian<Scalar, kDof> d = ConfigurationJacobian<Scalar, kDof>::Zero();
     d(0, 0) = d(1, 1) = Scalar(1) / p.radius;
     return d;
+  }
+
+  template <class Scalar>
+  static Scalar step_limit(const Parameters<Scalar>&, const Scalar& max_step, int) noexcept {
+    return max_step;  // pulls are lengths
   }
 
   template <class Scalar>

@@ -1,0 +1,111 @@
+// Inverse kinematics on the configuration-space kinds: cold-start success on 1000 seeded random
+// reachable targets for 2- and 3-section arms, extensible and inextensible, bending up to 90 degrees
+// per section; every returned q inside the kind's feasible set (a disk of bending, not a box). The
+// times printed are for the record (README, issue notes), never asserted.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+#include <gtest/gtest.h>
+
+#include "modalkin/ik/pose.hpp"
+#include "test_support.hpp"
+
+namespace mk = modalkin;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr int kTargets = 1000;
+
+template <class Arm>
+Arm bending_arm(const typename Arm::Section& section) {
+  typename Arm::SectionList sections;
+  typename Arm::OffsetList offsets;
+  for (int k = 0; k < Arm::kSections; ++k) {
+    sections[k] = section;
+    offsets[k] = Eigen::Isometry3d::Identity();
+    offsets[k].linear() = Eigen::AngleAxisd(kPi / 3, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  }
+  return Arm(sections, offsets);
+}
+
+struct Tally {
+  int solved = 0;
+  double total_us = 0, worst_us = 0;
+  void add(bool ok, double us) {
+    solved += ok;
+    total_us += us;
+    worst_us = std::max(worst_us, us);
+  }
+};
+
+template <class Arm>
+void expect_solves(const Arm& arm, const char* name) {
+  std::mt19937_64 rng(2024 + Arm::kSections);
+  Tally position, pose;
+  for (int n = 0; n < kTargets; ++n) {
+    const typename Arm::Joints q_true = mk::test::random_feasible(arm, rng);
+    const auto target = arm.tip_pose(q_true);
+    const auto started = std::chrono::steady_clock::now();
+    const auto p = mk::solve_position(arm, Eigen::Vector3d(target.translation()), arm.zero_joints());
+    const auto middle = std::chrono::steady_clock::now();
+    const auto r = mk::solve_pose(arm, target, arm.zero_joints());
+    const auto done = std::chrono::steady_clock::now();
+    ASSERT_TRUE(arm.within_limits(p.q)) << name << " position q = " << p.q.transpose();
+    ASSERT_TRUE(arm.within_limits(r.q)) << name << " pose q = " << r.q.transpose();
+    position.add(p.position_error <= 1e-6, std::chrono::duration<double, std::micro>(middle - started).count());
+    pose.add(r.position_error <= 1e-6 && r.orientation_error <= 1e-5,
+             std::chrono::duration<double, std::micro>(done - middle).count());
+  }
+  std::printf("%-34s position %4d/%d (mean %6.1f us, worst %7.1f us)  pose %4d/%d (mean %6.1f us, worst %7.1f us)\n",
+              name, position.solved, kTargets, position.total_us / kTargets, position.worst_us, pose.solved, kTargets,
+              pose.total_us / kTargets, pose.worst_us);
+  EXPECT_GE(position.solved, 995) << name;
+  EXPECT_GE(pose.solved, 990) << name;
+}
+
+const auto kExtensible = mk::ExtensibleBendingParametersd{}.with_max_bend(kPi / 2).with_length_range(0.10, 0.14);
+const auto kInextensible = mk::InextensibleBendingParametersd{}.with_length(0.12).with_max_bend(kPi / 2);
+
+TEST(KindIk, ExtensibleBendingTwoSections) {
+  expect_solves(bending_arm<mk::Arm<double, 2, mk::Modal<11>, mk::ExtensibleBending>>(kExtensible),
+                "extensible_bending x2 / msf11");
+}
+TEST(KindIk, ExtensibleBendingThreeSections) {
+  expect_solves(bending_arm<mk::Arm<double, 3, mk::Modal<11>, mk::ExtensibleBending>>(kExtensible),
+                "extensible_bending x3 / msf11");
+}
+TEST(KindIk, InextensibleBendingTwoSections) {
+  expect_solves(bending_arm<mk::Arm<double, 2, mk::Modal<11>, mk::InextensibleBending>>(kInextensible),
+                "inextensible_bending x2 / msf11");
+}
+TEST(KindIk, InextensibleBendingThreeSections) {
+  expect_solves(bending_arm<mk::Arm<double, 3, mk::Modal<11>, mk::InextensibleBending>>(kInextensible),
+                "inextensible_bending x3 / msf11");
+}
+
+// Targets beyond the disk: the solvers return the closest point they find, on the disk, as unreachable.
+TEST(KindIk, TargetsBeyondTheBendingDiskGiveAFeasibleClosestPoint) {
+  const auto arm = bending_arm<mk::Arm<double, 2, mk::Exact, mk::InextensibleBending>>(kInextensible);
+  const auto wide = bending_arm<mk::Arm<double, 2, mk::Exact, mk::InextensibleBending>>(
+      mk::InextensibleBendingParametersd{}.with_length(0.12).with_max_bend(kPi));
+  std::mt19937_64 rng(5);
+  int beyond = 0;
+  for (int n = 0; n < 200; ++n) {
+    const auto q_wide = mk::test::random_feasible(wide, rng);
+    if (arm.within_limits(q_wide)) continue;
+    const auto target = wide.tip_pose(q_wide);
+    const auto p = mk::solve_position(arm, Eigen::Vector3d(target.translation()), arm.zero_joints());
+    EXPECT_TRUE(arm.within_limits(p.q));
+    const auto r = mk::solve_pose(arm, target, arm.zero_joints());
+    EXPECT_TRUE(arm.within_limits(r.q));
+    if (r.status != mk::SolveStatus::converged) {
+      EXPECT_NE(r.status, mk::SolveStatus::invalid_input);
+      ++beyond;
+    }
+  }
+  EXPECT_GT(beyond, 20);
+}
+
+}  // namespace
