@@ -180,6 +180,31 @@ def frames_study(out: pathlib.Path) -> list[str]:
     return lines
 
 
+KINDS = ("extensors", "extensible_bending", "inextensible_bending", "tendon_pairs", "segmented_extensors")
+
+
+def section_kinds(b: dict, ratio) -> list[str]:
+    """The section kinds beside the paper's (bench_kinds.cpp): 3-section arms, seeded feasible inputs."""
+    lines = ["## Section kinds: / section_htm/cp (issue 10)", "",
+             "Each kind's map to its configuration (b, s) and the model, on seeded inputs inside the kind's "
+             "feasible set; arms of 3 sections with eq. 22's offsets. Pose IK: 128 of the arm's own poses "
+             "cold from the zero joints (projected), success within 1e-7 m and 1e-6 rad.", ""]
+    rows = []
+    for kind in KINDS:
+        ik = {"extensors": "ik_pose_cold/lbfgs", "extensible_bending": "ik_pose_cold/extensible_bending",
+              "inextensible_bending": "ik_pose_cold/inextensible_bending",
+              "tendon_pairs": "ik_pose_cold/tendon_pairs_routed"}.get(kind)
+        ik_text = f"{ratio(ik):.0f} ({100 * b[ik]['success']:.0f}%)" if ik else ""
+        rows.append([kind, f"{ratio(f'section_htm/{kind}/msf/11'):.2f}", f"{ratio(f'section_htm/{kind}/msf/{FULL_ORDER}'):.2f}",
+                     f"{ratio(f'section_htm/{kind}/exact'):.2f}", f"{ratio(f'arm_fk/{kind}/msf11'):.2f}",
+                     f"{ratio(f'arm_jacobian/{kind}/msf11'):.2f}", ik_text])
+    lines += table(["kind", "section msf 11", f"section msf {FULL_ORDER}", "section exact", "arm_fk msf11",
+                    "arm_jacobian msf11", "ik_pose_cold"], rows)
+    lines += ["", "tendon_pairs' pose IK is in motor space (RoutedArm: the tendons of distal sections routed "
+              "through the proximal ones).", ""]
+    return lines
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--build", type=pathlib.Path, default=pathlib.Path("build/release"))
@@ -275,6 +300,7 @@ def main() -> int:
               f"({100 * b['ik_pose_cold/slsqp']['success']:.0f}%), mma {b['ik_pose_cold/mma']['seconds'] * 1e6:.0f} us "
               f"({100 * b['ik_pose_cold/mma']['success']:.0f}%)", ""]
 
+    lines += section_kinds(b, ratio)
     lines += table3(args.out) + frames_study(args.out) + figure15()
     text = "\n".join(lines)
     (args.out / "report.md").write_text(text + "\n")
