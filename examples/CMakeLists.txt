@@ -1,7 +1,8 @@
 # The paper's simulations as programs: each writes CSV into the folder it is given and checks its own
 # result (exit code). `--short` runs a reduced version, as the tests do.
-set(examples quickstart forward_motions tracking workspace resolved_rate msf_accuracy)
-set(nlopt_examples orientation_tracking inspection whole_arm_manipulation error_accumulation figure19_frames)
+set(examples quickstart forward_motions tracking workspace resolved_rate msf_accuracy shape_conversion)
+set(nlopt_examples orientation_tracking inspection whole_arm_manipulation error_accumulation figure19_frames
+    tendon_arm)
 if(NOT MODALKIN_WITH_NLOPT)
   set(nlopt_examples)
 endif()

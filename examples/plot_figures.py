@@ -247,19 +247,85 @@ def resolved_rate(out, made):
     save(fig, out, "resolved_rate.png", made)
 
 
+def tendon_arm(out, made):
+    data = rows(out / "tendon_arm.csv")
+    f = frames(out / "tendon_arm_frames.csv")
+    t = [float(r["t"]) for r in data]
+    fig = plt.figure(figsize=(14, 4.4))
+    ax = fig.add_subplot(1, 3, 1, projection="3d")
+    ax.plot([float(r["target_x"]) for r in data], [float(r["target_y"]) for r in data],
+            [float(r["target_z"]) for r in data], "k--", lw=1, label="pose path (tip)")
+    for i, (label, arm) in enumerate(sorted(f.items(), key=lambda kv: int(kv[0][1:]))):
+        draw_arm(ax, arm, color=plt.cm.viridis(i / max(1, len(f) - 1)), axes_length=0.02)
+    ax.legend(fontsize=8)
+    style(ax, "two tendon-driven sections following the path")
+    a = fig.add_subplot(1, 3, 2)
+    for m, c in zip(range(1, 5), ("tab:blue", "tab:orange", "tab:green", "tab:red")):
+        a.plot(t, [1e3 * float(r[f"mu{m}"]) for r in data], color=c, label=f"motor {m} (solved)")
+        a.plot(t, [1e3 * float(r[f"true_mu{m}"]) for r in data], color=c, ls=":", lw=2)
+    a.set_xlabel("path parameter t")
+    a.set_ylabel("tendon pull (mm)")
+    a.set_title("tendon commands from pose IK in motor space (dotted: the trajectory that traced the path)",
+                fontsize=8)
+    a.legend(fontsize=7)
+    b = fig.add_subplot(1, 3, 3)
+    b.semilogy(t, [max(float(r["position_error"]), 1e-16) for r in data], label="position (m)")
+    b.semilogy(t, [max(float(r["orientation_error"]), 1e-16) for r in data], label="orientation (rad)")
+    b.set_xlabel("path parameter t")
+    b.set_title("pose reached by the commanded motors: error")
+    b.legend(fontsize=8)
+    save(fig, out, "tendon_arm.png", made)
+
+
+def shape_conversion(out, made):
+    data = rows(out / "shape_conversion.csv")
+    f = frames(out / "shape_conversion_frames.csv")
+    fig = plt.figure(figsize=(14, 4.4))
+    ax = fig.add_subplot(1, 3, 1, projection="3d")
+    draw_arm(ax, f["recorded"], color="0.6", axes_length=0.0)
+    draw_arm(ax, f["noisy_fit"], color="tab:red", axes_length=0.02)
+    shift = np.array([0.06, 0, 0])
+    ax.plot(*(f["recorded"][:, :3] + shift).T, color="0.6", lw=2.5)
+    ax.plot(*(f["exact_fit"][:, :3] + shift).T, color="tab:blue", lw=1.2, ls="--")
+    for k in (20, 40, 60):
+        ax.scatter(*f["recorded"][k, :3], color="k", s=20)
+    style(ax, "recorded shape (grey, trackers black), read back\nwith tracker noise (red) and without (blue, shifted)")
+    a = fig.add_subplot(1, 3, 2)
+    for k, c in zip((1, 2, 3), ("tab:blue", "tab:orange", "tab:green")):
+        exact = [r for r in data if r["recording"] == "exact" and int(r["section"]) == k]
+        noisy = [r for r in data if r["recording"] == "noisy" and int(r["section"]) == k]
+        a.plot([int(r["sample"]) for r in exact], [float(r["kappa"]) for r in exact], color=c, label=f"section {k}")
+        a.plot([int(r["sample"]) for r in noisy], [float(r["kappa"]) for r in noisy], ".", color=c, ms=4)
+    a.set_xlabel("sample")
+    a.set_ylabel("curvature kappa (1/m)")
+    a.set_title("(kappa, phi, ell) read back: kappa (dots: with tracker noise)", fontsize=9)
+    a.legend(fontsize=8)
+    b = fig.add_subplot(1, 3, 3)
+    exact = [r for r in data if r["recording"] == "exact" and int(r["section"]) == 1]
+    for m in range(1, 5):
+        b.plot([int(r["sample"]) for r in exact], [1e3 * float(r[f"d{m}"]) for r in exact], label=f"tendon {m}")
+    b.set_xlabel("sample")
+    b.set_ylabel("displacement (mm)")
+    b.set_title("section 1 as four tendons at 90 degrees", fontsize=9)
+    b.legend(fontsize=8)
+    save(fig, out, "shape_conversion.png", made)
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("out", type=pathlib.Path)
     parser.add_argument("--check", action="store_true", help="fail unless every figure exists and is not blank")
     args = parser.parse_args()
     made: list[str] = []
-    for draw in (fig04, fig10_11, error_accumulation, fig12, fig16, fig17_18, fig19, fig20, resolved_rate):
+    for draw in (fig04, fig10_11, error_accumulation, fig12, fig16, fig17_18, fig19, fig20, resolved_rate, tendon_arm,
+                 shape_conversion):
         draw(args.out, made)
     print("figures:", ", ".join(made))
     if args.check:
         expected = {"fig04_workspace.png", "fig10_11_error_vs_order.png", "fig16_forward_motions.png",
                     "fig17_tracking.png", "fig18_solve_times.png", "fig19_orientation_tracking.png",
-                    "fig20_applications.png", "resolved_rate.png", "fig_error_accumulation.png"}
+                    "fig20_applications.png", "resolved_rate.png", "fig_error_accumulation.png", "tendon_arm.png",
+                    "shape_conversion.png"}
         problems = [name for name in sorted(expected) if not (args.out / name).exists()]
         for name in sorted(expected - set(problems)):
             pixels = plt.imread(args.out / name)[..., :3]

@@ -217,6 +217,26 @@ TEST(SectionKinds, ConversionsToAndFromCurvatureCoordinatesRoundTrip) {
   EXPECT_EQ(mk::bending_vector(mk::CurvatureCoordinates<double>{0.0, 1.3, 0.1}), Eigen::Vector2d(0, 0));
 }
 
+TEST(SectionKinds, SectionConfigurationReadsBackAConstantCurvatureTransform) {
+  std::mt19937_64 rng(6);
+  std::uniform_real_distribution<double> bend(-2.0, 2.0), length(0.05, 0.3);
+  for (int n = 0; n < 500; ++n) {
+    Eigen::Vector2d b(bend(rng), bend(rng));
+    if (n % 50 == 0) b *= 1e-10 * (n / 50);  // at and next to straight
+    if (b.norm() >= 3.1) continue;            // the z axis tells bends below 180 degrees
+    const double s = length(rng);
+    const auto fit = mk::section_configuration(webster_jones_b(b, s, 1.0));
+    EXPECT_LT((fit.b - b).norm(), 1e-12) << b.transpose();
+    EXPECT_NEAR(fit.s, s, 1e-13);
+    EXPECT_LT(fit.position_residual, 1e-15);
+    EXPECT_LT(fit.rotation_residual, 1e-12);
+  }
+  // A transform no section has (twisted about its own axis) is read with its residual.
+  Eigen::Isometry3d twisted = webster_jones_b(Eigen::Vector2d(0.3, 0.1), 0.12, 1.0);
+  twisted.linear() = (twisted.linear() * Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitZ())).eval();
+  EXPECT_NEAR(mk::section_configuration(twisted).rotation_residual, 0.2, 1e-12);
+}
+
 TEST(ActuatorLayouts, ThreeExtensorsAreThePapersMapBothWays) {
   const auto p = mk::prototype_section<double>();
   const auto layout = mk::ActuatorLayout<double>::evenly_spaced(3, p.radius);
