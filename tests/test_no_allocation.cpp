@@ -76,6 +76,45 @@ void expect_allocation_free() {
   EXPECT_GT(count_allocations([] { std::vector<double> v(10); asm volatile("" : : "r"(v.data())); }), 0);
 }
 
+// Every section kind, and the tendon-routed arm in motor space.
+template <class Arm>
+void expect_kind_allocation_free(const Arm& arm) {
+  std::mt19937_64 rng(6);
+  const auto q = mk::test::random_feasible(arm, rng);
+  const Eigen::Vector3d target = arm.tip_pose(mk::test::random_feasible(arm, rng)).translation();
+  typename Arm::Transform T;
+  typename Arm::Jacobian J;
+  typename Arm::Transform frames[20];
+  typename Arm::PoseDerivatives D;
+  EXPECT_EQ(count_allocations([&] { arm.try_pose(q, 1.5, T); }), 0) << "pose";
+  EXPECT_EQ(count_allocations([&] { arm.try_backbone(q, frames, 20); }), 0) << "backbone";
+  EXPECT_EQ(count_allocations([&] { arm.try_jacobian(q, 2.0, J, &T); }), 0) << "jacobian";
+  EXPECT_EQ(count_allocations([&] { arm.try_pose_derivatives(q, 2.0, D, &T); }), 0) << "pose derivatives";
+  int converged = 0;
+  const long ik = count_allocations([&] {
+    for (int n = 0; n < 10; ++n) converged += mk::solve_position(arm, target, arm.zero_joints()).ok() ? 1 : 0;
+  });
+  EXPECT_EQ(ik, 0) << "position IK";
+  EXPECT_GT(converged, 0);
+}
+
+TEST(NoAllocation, EverySectionKindAndTheRoutedArm) {
+  constexpr double pi = 3.14159265358979323846;
+  using Ext = mk::Arm<double, 2, mk::Modal<11>, mk::ExtensibleBending>;
+  using Inext = mk::Arm<double, 2, mk::Modal<11>, mk::InextensibleBending>;
+  using Pairs = mk::Arm<double, 2, mk::Modal<11>, mk::TendonPairs>;
+  using Seg = mk::Arm<double, 2, mk::Modal<11>, mk::SegmentedExtensors>;
+  const auto e = mk::ExtensibleBendingParametersd{}.with_max_bend(pi / 2).with_length_range(0.1, 0.14);
+  const auto i = mk::InextensibleBendingParametersd{}.with_length(0.12).with_max_bend(pi / 2);
+  const auto t = mk::TendonPairsParametersd{}.with_length(0.12).with_radius(0.008).with_max_pull(0.012);
+  const auto g = mk::SegmentedSectionParametersd{}.with_rest_length(0.15).with_radius(0.0125).with_limits(0, 0.06).with_segments(3);
+  expect_kind_allocation_free(Ext({e, e}));
+  expect_kind_allocation_free(Inext({i, i}));
+  expect_kind_allocation_free(Pairs({t, t}));
+  expect_kind_allocation_free(Seg({g, g}));
+  expect_kind_allocation_free(mk::RoutedArm<Pairs>(Pairs({t, t})));
+}
+
 TEST(NoAllocation, ModalThreeSections) { expect_allocation_free<mk::Modal<11>, 3>(); }
 TEST(NoAllocation, ExactFourSections) { expect_allocation_free<mk::Exact, 4>(); }
 TEST(NoAllocation, FullPrecisionOneSection) { expect_allocation_free<mk::ModalFull, 1>(); }
