@@ -85,6 +85,26 @@ TEST(KindIk, InextensibleBendingThreeSections) {
                 "inextensible_bending x3 / msf11");
 }
 
+// Sections that differ in kind, described in configuration space (README): a fixed-length section is
+// an extensible one with min_length == max_length, and the solvers hold its length.
+TEST(KindIk, AFixedLengthSectionAmongExtensibleOnesKeepsItsLength) {
+  using Arm = mk::Arm<double, 2, mk::Modal<11>, mk::ExtensibleBending>;
+  const auto fixed = mk::ExtensibleBendingParametersd{}.with_max_bend(kPi / 2).with_length_range(0.12, 0.12);
+  const Arm arm({fixed, kExtensible});
+  std::mt19937_64 rng(9);
+  for (int n = 0; n < 100; ++n) {
+    const Arm::Joints q = mk::test::random_feasible(arm, rng);
+    ASSERT_EQ(q[2], 0.12);
+    const auto target = arm.tip_pose(q);
+    const auto p = mk::solve_position(arm, Eigen::Vector3d(target.translation()), arm.zero_joints());
+    EXPECT_EQ(p.status, mk::SolveStatus::converged);
+    EXPECT_EQ(p.q[2], 0.12);
+    const auto r = mk::solve_pose(arm, target, arm.zero_joints());
+    EXPECT_EQ(r.status, mk::SolveStatus::converged);
+    EXPECT_EQ(r.q[2], 0.12);
+  }
+}
+
 // Targets beyond the disk: the solvers return the closest point they find, on the disk, as unreachable.
 TEST(KindIk, TargetsBeyondTheBendingDiskGiveAFeasibleClosestPoint) {
   const auto arm = bending_arm<mk::Arm<double, 2, mk::Exact, mk::InextensibleBending>>(kInextensible);
