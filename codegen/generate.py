@@ -329,8 +329,7 @@ def emit_order(order: int, sympy_version: str) -> str:
 
     values = [f"  const Scalar {s.name} = {cxx(e)};" for s, e in intermediates if s in needed_by_values]
     values += [f"  e[{i}] = {cxx(expr)};  // {ELEMENT_NAMES[i]}" for i, expr in enumerate(elements)]
-    value_inputs = used_symbols([e for s, e in intermediates if s in needed_by_values])
-    all_inputs = value_inputs | used_symbols([e for s, e in intermediates if s in needed_by_partials])
+    all_inputs = used_symbols([e for s, e in intermediates if s in needed_by_values | needed_by_partials])
     lines = [
         _banner(sympy_version),
         f"// Mode shape functions of order {order} in configuration coordinates: the nine distinct elements of",
@@ -343,14 +342,8 @@ def emit_order(order: int, sympy_version: str) -> str:
         "",
         "namespace modalkin::generated {",
         "",
-        "// e = [R11 R12 R13 R22 R23 R33 px py pz].",
-        "template <class Scalar>",
-        f"inline void {name}({inputs},",
-        "    Eigen::Matrix<Scalar, 9, 1>& e) noexcept {",
-    ]
-    lines += unused(value_inputs) + values + ["}", ""]
-    lines += [
-        "// The same, and de(i, m) = sum_c (d e_i / d c) dc(c, m) for c = bx, by, s_rest, s_ext.",
+        "// e = [R11 R12 R13 R22 R23 R33 px py pz], and de(i, m) = sum_c (d e_i / d c) dc(c, m) for",
+        "// c = bx, by, s_rest, s_ext. With Cols = 0 (the overload below) only e: the compiler drops the rest.",
         "template <class Scalar, int Cols>",
         f"inline void {name}({inputs},",
         "    Eigen::Matrix<Scalar, 9, 1>& e, const Eigen::Matrix<Scalar, 4, Cols>& dc,",
@@ -362,7 +355,16 @@ def emit_order(order: int, sympy_version: str) -> str:
     lines.append("  for (int m = 0; m < dc.cols(); ++m) {")
     lines += [f"    const Scalar {s.name} = {cxx(e)};" for s, e in column_intermediates if s in needed_by_columns]
     lines += [f"    de({i}, m) = {cxx(expr)};  // d{ELEMENT_NAMES[i]}" for i, expr in enumerate(partials)]
-    lines += ["  }", "}", "", "}  // namespace modalkin::generated", ""]
+    lines += ["  }", "}", ""]
+    lines += [
+        "template <class Scalar>",
+        f"inline void {name}({inputs},",
+        "    Eigen::Matrix<Scalar, 9, 1>& e) noexcept {",
+        "  const Eigen::Matrix<Scalar, 4, 0> no_columns;",
+        "  Eigen::Matrix<Scalar, 9, 0> none;",
+        f"  {name}(xi, bx, by, s_rest, s_ext, e, no_columns, none);",
+    ]
+    lines += ["}", "", "}  // namespace modalkin::generated", ""]
     return "\n".join(lines)
 
 

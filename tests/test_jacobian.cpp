@@ -7,8 +7,8 @@
 
 #include <Eigen/Core>
 #include <gtest/gtest.h>
-#include <unsupported/Eigen/AutoDiff>
 
+#include "jacobian_checks.hpp"
 #include "test_support.hpp"
 
 namespace mk = modalkin;
@@ -28,46 +28,8 @@ std::vector<typename Arm::Joints> check_points(const Arm& arm, std::mt19937_64& 
   return points;
 }
 
-// Spatial velocity of the frame at xi by central differences: v = dp/dq, w = vee(dR/dq R^T).
-template <class Arm>
-typename Arm::Jacobian central_differences(const Arm& arm, const typename Arm::Joints& q, double xi, double h) {
-  typename Arm::Jacobian J(6, arm.num_joints());
-  const Eigen::Matrix3d R = arm.pose(q, xi).linear();
-  for (int j = 0; j < arm.num_joints(); ++j) {
-    auto qp = q, qm = q;
-    qp[j] += h;
-    qm[j] -= h;
-    const auto Tp = arm.pose(qp, xi), Tm = arm.pose(qm, xi);
-    J.col(j).template head<3>() = (Tp.translation() - Tm.translation()) / (2 * h);
-    const Eigen::Matrix3d W = (Tp.linear() - Tm.linear()) / (2 * h) * R.transpose();
-    J.col(j).template tail<3>() = 0.5 * Eigen::Vector3d(W(2, 1) - W(1, 2), W(0, 2) - W(2, 0), W(1, 0) - W(0, 1));
-  }
-  return J;
-}
-
-template <class Arm>
-typename Arm::Jacobian autodiff_jacobian(const Arm& arm, const typename Arm::Joints& q, double xi) {
-  // Fixed-size derivatives, so that constants carry zero derivatives of the right size; one size (12,
-  // the largest arm here) for every arm, so that each model's code is instantiated once.
-  using AD = Eigen::AutoDiffScalar<Eigen::Matrix<double, 12, 1>>;
-  const auto arm_ad = arm.template cast<AD>();
-  typename decltype(arm_ad)::Joints q_ad(arm.num_joints());
-  for (int j = 0; j < arm.num_joints(); ++j) q_ad[j] = AD(q[j], 12, j);
-  const auto T = arm_ad.pose(q_ad, AD(xi));
-  typename Arm::Jacobian J(6, arm.num_joints());
-  Eigen::Matrix3d R, dR;
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) R(r, c) = T.linear()(r, c).value();
-  for (int j = 0; j < arm.num_joints(); ++j) {
-    for (int r = 0; r < 3; ++r) {
-      J(r, j) = T.translation()[r].derivatives()[j];
-      for (int c = 0; c < 3; ++c) dR(r, c) = T.linear()(r, c).derivatives()[j];
-    }
-    const Eigen::Matrix3d W = dR * R.transpose();
-    J.col(j).template tail<3>() = 0.5 * Eigen::Vector3d(W(2, 1) - W(1, 2), W(0, 2) - W(2, 0), W(1, 0) - W(0, 1));
-  }
-  return J;
-}
+using mk::test::autodiff_jacobian;
+using mk::test::central_differences;
 
 template <class Model, int Sections>
 void check_model_and_size() {
@@ -81,7 +43,7 @@ void check_model_and_size() {
       EXPECT_LT((J - J_fd).cwiseAbs().maxCoeff(), 1e-6 * scale) << Model::name() << " N=" << Sections << " xi=" << xi
                                                                 << " q=" << q.transpose();
 #ifndef MODALKIN_SANITIZED  // AutoDiff through the generated MSFs takes the sanitizers' compiler ~10 min
-      const auto J_ad = autodiff_jacobian(arm, q, xi);
+      const auto J_ad = autodiff_jacobian<12>(arm, q, xi);
       EXPECT_LT((J - J_ad).cwiseAbs().maxCoeff(), 1e-12 * scale) << Model::name() << " N=" << Sections << " xi=" << xi
                                                                  << " q=" << q.transpose();
 #endif
@@ -112,7 +74,7 @@ TEST(Jacobian, CurveParametricMatchesAwayFromStraightAndFailsNearIt) {
     const auto q = mk::test::random_joints(cp, rng);
     const auto J = cp.jacobian(q, 3.0);
 #ifndef MODALKIN_SANITIZED
-    EXPECT_LT((J - autodiff_jacobian(cp, q, 3.0)).cwiseAbs().maxCoeff(), 1e-9 * J.cwiseAbs().maxCoeff());
+    EXPECT_LT((J - autodiff_jacobian<12>(cp, q, 3.0)).cwiseAbs().maxCoeff(), 1e-9 * J.cwiseAbs().maxCoeff());
 #endif
     EXPECT_LT((J - exact.jacobian(q, 3.0)).cwiseAbs().maxCoeff(), 1e-8 * J.cwiseAbs().maxCoeff());
   }

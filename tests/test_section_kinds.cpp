@@ -11,8 +11,8 @@
 
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
-#include <unsupported/Eigen/AutoDiff>
 
+#include "jacobian_checks.hpp"
 #include "test_support.hpp"
 
 namespace mk = modalkin;
@@ -357,43 +357,8 @@ TEST(SegmentedSections, DiscsAreTheProductOfRigidSegmentsAndTendonLengthsAreEqA1
 }
 
 // ---- Jacobians of every kind -------------------------------------------------------------------------
-template <class Arm>
-typename Arm::Jacobian central_differences(const Arm& arm, const typename Arm::Joints& q, double xi, double h) {
-  typename Arm::Jacobian J(6, arm.num_joints());
-  const Eigen::Matrix3d R = arm.pose(q, xi).linear();
-  for (int j = 0; j < arm.num_joints(); ++j) {
-    auto qp = q, qm = q;
-    qp[j] += h;
-    qm[j] -= h;
-    const auto Tp = arm.pose(qp, xi), Tm = arm.pose(qm, xi);
-    J.col(j).template head<3>() = (Tp.translation() - Tm.translation()) / (2 * h);
-    const Eigen::Matrix3d W = (Tp.linear() - Tm.linear()) / (2 * h) * R.transpose();
-    J.col(j).template tail<3>() = 0.5 * Eigen::Vector3d(W(2, 1) - W(1, 2), W(0, 2) - W(2, 0), W(1, 0) - W(0, 1));
-  }
-  return J;
-}
-
-template <class Arm>
-typename Arm::Jacobian autodiff_jacobian(const Arm& arm, const typename Arm::Joints& q, double xi) {
-  using AD = Eigen::AutoDiffScalar<Eigen::Matrix<double, 6, 1>>;
-  const auto arm_ad = arm.template cast<AD>();
-  typename decltype(arm_ad)::Joints q_ad(arm.num_joints());
-  for (int j = 0; j < arm.num_joints(); ++j) q_ad[j] = AD(q[j], 6, j);
-  const auto T = arm_ad.pose(q_ad, AD(xi));
-  typename Arm::Jacobian J(6, arm.num_joints());
-  Eigen::Matrix3d R, dR;
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) R(r, c) = T.linear()(r, c).value();
-  for (int j = 0; j < arm.num_joints(); ++j) {
-    for (int r = 0; r < 3; ++r) {
-      J(r, j) = T.translation()[r].derivatives()[j];
-      for (int c = 0; c < 3; ++c) dR(r, c) = T.linear()(r, c).derivatives()[j];
-    }
-    const Eigen::Matrix3d W = dR * R.transpose();
-    J.col(j).template tail<3>() = 0.5 * Eigen::Vector3d(W(2, 1) - W(1, 2), W(0, 2) - W(2, 0), W(1, 0) - W(0, 1));
-  }
-  return J;
-}
+using mk::test::autodiff_jacobian;
+using mk::test::central_differences;
 
 template <class Kind, class Model>
 void expect_jacobians(const typename Kind::template Parameters<double>& p,
@@ -418,7 +383,7 @@ void expect_jacobians(const typename Kind::template Parameters<double>& p,
       EXPECT_LT((J - central_differences(arm, point, xi, 1e-7)).cwiseAbs().maxCoeff(), 1e-6 * scale)
           << Kind::name() << " / " << Model::name() << " xi = " << xi << " q = " << point.transpose();
 #ifndef MODALKIN_SANITIZED  // AutoDiff through the generated MSFs takes the sanitizers' compiler minutes
-      EXPECT_LT((J - autodiff_jacobian(arm, point, xi)).cwiseAbs().maxCoeff(), 1e-12 * scale)
+      EXPECT_LT((J - autodiff_jacobian<6>(arm, point, xi)).cwiseAbs().maxCoeff(), 1e-12 * scale)
           << Kind::name() << " / " << Model::name() << " xi = " << xi << " q = " << point.transpose();
 #endif
     }

@@ -70,7 +70,16 @@ class RoutedArm {
         }
       }
     }
-    M_inverse_ = M_.inverse();  // unit block lower-triangular: exact in structure, well conditioned
+    // M is unit lower-triangular: its inverse by forward substitution, column by column (written out:
+    // Eigen's general inverse goes through GEMM kernels that GCC 12 warns about under AVX-512).
+    M_inverse_ = MotorMap::Identity(n, n);
+    for (int c = 0; c < n; ++c) {
+      for (int i = c + 1; i < n; ++i) {
+        Scalar v(0);
+        for (int k = c; k < i; ++k) v -= M_(i, k) * M_inverse_(k, c);
+        M_inverse_(i, c) = v;
+      }
+    }
   }
 
   const Arm& arm() const noexcept { return arm_; }

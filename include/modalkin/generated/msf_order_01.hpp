@@ -10,28 +10,8 @@
 
 namespace modalkin::generated {
 
-// e = [R11 R12 R13 R22 R23 R33 px py pz].
-template <class Scalar>
-inline void msf_order_01(const Scalar& xi, const Scalar& bx, const Scalar& by, const Scalar& s_rest, const Scalar& s_ext,
-    Eigen::Matrix<Scalar, 9, 1>& e) noexcept {
-  const Scalar a = bx * xi;
-  const Scalar b = by * xi;
-  const Scalar arc0 = s_rest * xi;
-  const Scalar arc1 = s_ext * xi;
-  const Scalar g0 = Scalar(0.5);
-  const Scalar s0 = Scalar(1);
-  e[0] = Scalar(1);  // R11
-  e[1] = Scalar(0);  // R12
-  e[2] = s0 * a;  // R13
-  e[3] = Scalar(1);  // R22
-  e[4] = s0 * b;  // R23
-  e[5] = Scalar(1);  // R33
-  e[6] = g0 * a * arc0;  // px
-  e[7] = g0 * arc0 * b;  // py
-  e[8] = s0 * (arc0 + arc1);  // pz
-}
-
-// The same, and de(i, m) = sum_c (d e_i / d c) dc(c, m) for c = bx, by, s_rest, s_ext.
+// e = [R11 R12 R13 R22 R23 R33 px py pz], and de(i, m) = sum_c (d e_i / d c) dc(c, m) for
+// c = bx, by, s_rest, s_ext. With Cols = 0 (the overload below) only e: the compiler drops the rest.
 template <class Scalar, int Cols>
 inline void msf_order_01(const Scalar& xi, const Scalar& bx, const Scalar& by, const Scalar& s_rest, const Scalar& s_ext,
     Eigen::Matrix<Scalar, 9, 1>& e, const Eigen::Matrix<Scalar, 4, Cols>& dc,
@@ -66,6 +46,14 @@ inline void msf_order_01(const Scalar& xi, const Scalar& bx, const Scalar& by, c
     de(7, m) = g0 * (arc0 * db + b * darc0);  // dpy
     de(8, m) = s0 * (darc0 + darc1);  // dpz
   }
+}
+
+template <class Scalar>
+inline void msf_order_01(const Scalar& xi, const Scalar& bx, const Scalar& by, const Scalar& s_rest, const Scalar& s_ext,
+    Eigen::Matrix<Scalar, 9, 1>& e) noexcept {
+  const Eigen::Matrix<Scalar, 4, 0> no_columns;
+  Eigen::Matrix<Scalar, 9, 0> none;
+  msf_order_01(xi, bx, by, s_rest, s_ext, e, no_columns, none);
 }
 
 }  // namespace modalkin::generated

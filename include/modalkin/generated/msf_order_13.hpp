@@ -10,30 +10,8 @@
 
 namespace modalkin::generated {
 
-// e = [R11 R12 R13 R22 R23 R33 px py pz].
-template <class Scalar>
-inline void msf_order_13(const Scalar& xi, const Scalar& bx, const Scalar& by, const Scalar& s_rest, const Scalar& s_ext,
-    Eigen::Matrix<Scalar, 9, 1>& e) noexcept {
-  const Scalar a = bx * xi;
-  const Scalar b = by * xi;
-  const Scalar w = a * a + b * b;
-  const Scalar arc0 = s_rest * xi;
-  const Scalar arc1 = s_ext * xi;
-  const Scalar g5 = Scalar(0.5) + w * (Scalar(-0.041666666666666664) + w * (Scalar(0.001388888888888889) + w * (Scalar(-2.48015873015873e-05) + w * (Scalar(2.755731922398589e-07) + w * Scalar(-2.08767569878681e-09)))));
-  const Scalar g6 = Scalar(0.5) + w * (Scalar(-0.041666666666666664) + w * (Scalar(0.001388888888888889) + w * (Scalar(-2.48015873015873e-05) + w * (Scalar(2.755731922398589e-07) + w * (Scalar(-2.08767569878681e-09) + w * Scalar(1.1470745597729725e-11))))));
-  const Scalar s6 = Scalar(1) + w * (Scalar(-0.16666666666666666) + w * (Scalar(0.008333333333333333) + w * (Scalar(-0.0001984126984126984) + w * (Scalar(2.7557319223985893e-06) + w * (Scalar(-2.505210838544172e-08) + w * Scalar(1.6059043836821613e-10))))));
-  e[0] = Scalar(1) - g5 * a * a;  // R11
-  e[1] = -g5 * a * b;  // R12
-  e[2] = s6 * a;  // R13
-  e[3] = Scalar(1) - g5 * b * b;  // R22
-  e[4] = s6 * b;  // R23
-  e[5] = Scalar(1) - g5 * w;  // R33
-  e[6] = a * (g6 * arc0 + g5 * arc1);  // px
-  e[7] = b * (g6 * arc0 + g5 * arc1);  // py
-  e[8] = s6 * (arc0 + arc1);  // pz
-}
-
-// The same, and de(i, m) = sum_c (d e_i / d c) dc(c, m) for c = bx, by, s_rest, s_ext.
+// e = [R11 R12 R13 R22 R23 R33 px py pz], and de(i, m) = sum_c (d e_i / d c) dc(c, m) for
+// c = bx, by, s_rest, s_ext. With Cols = 0 (the overload below) only e: the compiler drops the rest.
 template <class Scalar, int Cols>
 inline void msf_order_13(const Scalar& xi, const Scalar& bx, const Scalar& by, const Scalar& s_rest, const Scalar& s_ext,
     Eigen::Matrix<Scalar, 9, 1>& e, const Eigen::Matrix<Scalar, 4, Cols>& dc,
@@ -74,6 +52,14 @@ inline void msf_order_13(const Scalar& xi, const Scalar& bx, const Scalar& by, c
     de(7, m) = db * (g6 * arc0 + g5 * arc1) + g6 * b * darc0 + g5 * b * darc1 + dg6 * arc0 * b * dw + dg5 * arc1 * b * dw;  // dpy
     de(8, m) = s6 * darc0 + s6 * darc1 + ds6 * dw * (arc0 + arc1);  // dpz
   }
+}
+
+template <class Scalar>
+inline void msf_order_13(const Scalar& xi, const Scalar& bx, const Scalar& by, const Scalar& s_rest, const Scalar& s_ext,
+    Eigen::Matrix<Scalar, 9, 1>& e) noexcept {
+  const Eigen::Matrix<Scalar, 4, 0> no_columns;
+  Eigen::Matrix<Scalar, 9, 0> none;
+  msf_order_13(xi, bx, by, s_rest, s_ext, e, no_columns, none);
 }
 
 }  // namespace modalkin::generated

@@ -10,32 +10,8 @@
 
 namespace modalkin::generated {
 
-// e = [R11 R12 R13 R22 R23 R33 px py pz].
-template <class Scalar>
-inline void msf_order_38(const Scalar& xi, const Scalar& bx, const Scalar& by, const Scalar& s_rest, const Scalar& s_ext,
-    Eigen::Matrix<Scalar, 9, 1>& e) noexcept {
-  const Scalar a = bx * xi;
-  const Scalar b = by * xi;
-  const Scalar w = a * a + b * b;
-  const Scalar arc0 = s_rest * xi;
-  const Scalar arc1 = s_ext * xi;
-  const Scalar w2 = w * w;
-  const Scalar w4 = w2 * w2;
-  const Scalar g18 = w2 * (w * (Scalar(-2.48015873015873e-05) + w4 * (Scalar(-4.779477332387385e-14) + w4 * (Scalar(-1.6117375710961184e-24) + w4 * Scalar(-3.8003907548547434e-36)))) + Scalar(0.001388888888888889) + w4 * (Scalar(1.1470745597729725e-11) + w4 * (Scalar(8.896791392450574e-22) + w4 * (Scalar(3.7699876288159054e-33) + w4 * Scalar(1.911963205040282e-45))))) + w * (Scalar(-0.041666666666666664) + w4 * (Scalar(-2.08767569878681e-09) + w4 * (Scalar(-4.110317623312165e-19) + w4 * (Scalar(-3.279889237069838e-30) + w4 * Scalar(-2.6882202662866363e-42))))) + Scalar(0.5) + w4 * (Scalar(2.755731922398589e-07) + w4 * (Scalar(1.5619206968586225e-16) + w4 * (Scalar(2.4795962632247976e-27) + w4 * Scalar(3.387157535521162e-39))));
-  const Scalar s18 = w2 * (w * (Scalar(-0.0001984126984126984) + w4 * (Scalar(-7.647163731819816e-13) + w4 * (Scalar(-3.868170170630684e-23) + w4 * Scalar(-1.216125041553518e-34)))) + Scalar(0.008333333333333333) + w4 * (Scalar(1.6059043836821613e-10) + w4 * (Scalar(1.9572941063391263e-20) + w4 * (Scalar(1.1309962886447716e-31) + w4 * Scalar(7.265460179153071e-44))))) + w * (Scalar(-0.16666666666666666) + w4 * (Scalar(-2.505210838544172e-08) + w4 * (Scalar(-8.22063524662433e-18) + w4 * (Scalar(-9.183689863795546e-29) + w4 * Scalar(-9.67759295863189e-41))))) + Scalar(1) + w4 * (Scalar(2.7557319223985893e-06) + w4 * (Scalar(2.8114572543455206e-15) + w4 * (Scalar(6.446950284384474e-26) + w4 * Scalar(1.151633562077195e-37))));
-  const Scalar s19 = w2 * (w * (Scalar(-0.0001984126984126984) + w4 * (Scalar(-7.647163731819816e-13) + w4 * (Scalar(-3.868170170630684e-23) + w4 * (Scalar(-1.216125041553518e-34) + w4 * Scalar(-4.902469756513544e-47))))) + Scalar(0.008333333333333333) + w4 * (Scalar(1.6059043836821613e-10) + w4 * (Scalar(1.9572941063391263e-20) + w4 * (Scalar(1.1309962886447716e-31) + w4 * Scalar(7.265460179153071e-44))))) + w * (Scalar(-0.16666666666666666) + w4 * (Scalar(-2.505210838544172e-08) + w4 * (Scalar(-8.22063524662433e-18) + w4 * (Scalar(-9.183689863795546e-29) + w4 * Scalar(-9.67759295863189e-41))))) + Scalar(1) + w4 * (Scalar(2.7557319223985893e-06) + w4 * (Scalar(2.8114572543455206e-15) + w4 * (Scalar(6.446950284384474e-26) + w4 * Scalar(1.151633562077195e-37))));
-  e[0] = Scalar(1) - g18 * a * a;  // R11
-  e[1] = -g18 * a * b;  // R12
-  e[2] = s18 * a;  // R13
-  e[3] = Scalar(1) - g18 * b * b;  // R22
-  e[4] = s18 * b;  // R23
-  e[5] = Scalar(1) - g18 * w;  // R33
-  e[6] = g18 * a * (arc0 + arc1);  // px
-  e[7] = g18 * b * (arc0 + arc1);  // py
-  e[8] = s19 * arc0 + s18 * arc1;  // pz
-}
-
-// The same, and de(i, m) = sum_c (d e_i / d c) dc(c, m) for c = bx, by, s_rest, s_ext.
+// e = [R11 R12 R13 R22 R23 R33 px py pz], and de(i, m) = sum_c (d e_i / d c) dc(c, m) for
+// c = bx, by, s_rest, s_ext. With Cols = 0 (the overload below) only e: the compiler drops the rest.
 template <class Scalar, int Cols>
 inline void msf_order_38(const Scalar& xi, const Scalar& bx, const Scalar& by, const Scalar& s_rest, const Scalar& s_ext,
     Eigen::Matrix<Scalar, 9, 1>& e, const Eigen::Matrix<Scalar, 4, Cols>& dc,
@@ -78,6 +54,14 @@ inline void msf_order_38(const Scalar& xi, const Scalar& bx, const Scalar& by, c
     de(7, m) = g18 * b * darc0 + g18 * b * darc1 + g18 * db * (arc0 + arc1) + dg18 * b * dw * (arc0 + arc1);  // dpy
     de(8, m) = s19 * darc0 + s18 * darc1 + ds19 * arc0 * dw + ds18 * arc1 * dw;  // dpz
   }
+}
+
+template <class Scalar>
+inline void msf_order_38(const Scalar& xi, const Scalar& bx, const Scalar& by, const Scalar& s_rest, const Scalar& s_ext,
+    Eigen::Matrix<Scalar, 9, 1>& e) noexcept {
+  const Eigen::Matrix<Scalar, 4, 0> no_columns;
+  Eigen::Matrix<Scalar, 9, 0> none;
+  msf_order_38(xi, bx, by, s_rest, s_ext, e, no_columns, none);
 }
 
 }  // namespace modalkin::generated

@@ -178,7 +178,11 @@ struct PoseProblem {
     Residual r;
     ResidualJacobian Jr(12, arm.num_joints());
     if (!residual(q, r, &Jr)) return false;
-    const Scalar size = Jr.norm();
+    Scalar size2(0);  // |dr/dq|_F, by a plain loop (Eigen's packet reduction trips GCC 12 under AVX-512)
+    for (int j = 0; j < arm.num_joints(); ++j) {
+      for (int i = 0; i < 12; ++i) size2 += Jr(i, j) * Jr(i, j);
+    }
+    const Scalar size = std::sqrt(size2);
     Joints g = Scalar(2) * Jr.transpose().lazyProduct(r);
     arm.hold_at_limits(q, Joints(-g), Jr);  // the projected gradient: held directions out
     g = Scalar(2) * Jr.transpose().lazyProduct(r);
