@@ -17,6 +17,7 @@
 
 #include "modalkin/configuration.hpp"
 #include "modalkin/kinds/bending_disk.hpp"
+#include "modalkin/kinds/box_limits.hpp"
 #include "modalkin/section_parameters.hpp"
 
 namespace modalkin {
@@ -108,6 +109,8 @@ struct ExtensibleBending {
                       Eigen::Matrix<Scalar, kDof, kDof>* jacobian = nullptr) noexcept {
     if (jacobian != nullptr) jacobian->setIdentity();
     detail::project_to_disk(p.max_bend, q, jacobian);
+    // The length by hand: with detail::project_to_box(..., 2, 1) here, GCC 12.2 at -O3 lost the store
+    // to q[2] inside Arm::project_to_limits (right at -O2 and under the sanitizers; not reduced further).
     if (!(q[2] >= p.min_length) || !(q[2] <= p.max_length)) {
       q[2] = q[2] < p.min_length ? p.min_length : p.max_length;
       if (jacobian != nullptr) (*jacobian)(2, 2) = Scalar(0);
@@ -119,9 +122,7 @@ struct ExtensibleBending {
                                                            const Joints<Scalar>& descent) noexcept {
     Eigen::Matrix<Scalar, kDof, kDof> P = Eigen::Matrix<Scalar, kDof, kDof>::Identity();
     detail::hold_on_circle(p.max_bend, q, descent, P);
-    if ((q[2] <= p.min_length && descent[2] < Scalar(0)) || (q[2] >= p.max_length && descent[2] > Scalar(0))) {
-      P(2, 2) = Scalar(0);
-    }
+    detail::hold_in_box(p.min_length, p.max_length, q, descent, P, 2, 1);
     return P;
   }
 };

@@ -13,6 +13,7 @@
 #include <Eigen/Core>
 
 #include "modalkin/configuration.hpp"
+#include "modalkin/kinds/box_limits.hpp"
 #include "modalkin/section_parameters.hpp"
 
 namespace modalkin {
@@ -77,12 +78,7 @@ struct Extensors {
   static void project(const Parameters<Scalar>& p, Joints<Scalar>& q,
                       Eigen::Matrix<Scalar, kDof, kDof>* jacobian = nullptr) noexcept {
     if (jacobian != nullptr) jacobian->setIdentity();
-    for (int m = 0; m < kDof; ++m) {
-      if (!(q[m] >= p.l_min) || !(q[m] <= p.l_max)) {
-        q[m] = q[m] < p.l_min ? p.l_min : p.l_max;
-        if (jacobian != nullptr) (*jacobian)(m, m) = Scalar(0);
-      }
-    }
+    detail::project_to_box(p.l_min, p.l_max, q, jacobian, 0, kDof);
   }
 
   // The projector onto the directions a solver may move in from q along `descent`: an actuator on a
@@ -91,9 +87,7 @@ struct Extensors {
   static Eigen::Matrix<Scalar, kDof, kDof> free_directions(const Parameters<Scalar>& p, const Joints<Scalar>& q,
                                                            const Joints<Scalar>& descent) noexcept {
     Eigen::Matrix<Scalar, kDof, kDof> P = Eigen::Matrix<Scalar, kDof, kDof>::Identity();
-    for (int m = 0; m < kDof; ++m) {
-      if ((q[m] <= p.l_min && descent[m] < Scalar(0)) || (q[m] >= p.l_max && descent[m] > Scalar(0))) P(m, m) = Scalar(0);
-    }
+    detail::hold_in_box(p.l_min, p.l_max, q, descent, P, 0, kDof);
     return P;
   }
 };

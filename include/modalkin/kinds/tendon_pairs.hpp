@@ -15,6 +15,7 @@
 #include <Eigen/Core>
 
 #include "modalkin/configuration.hpp"
+#include "modalkin/kinds/box_limits.hpp"
 #include "modalkin/section_parameters.hpp"
 
 namespace modalkin {
@@ -102,23 +103,14 @@ struct TendonPairs {
   static void project(const Parameters<Scalar>& p, Joints<Scalar>& q,
                       Eigen::Matrix<Scalar, kDof, kDof>* jacobian = nullptr) noexcept {
     if (jacobian != nullptr) jacobian->setIdentity();
-    for (int m = 0; m < kDof; ++m) {
-      if (!(q[m] >= -p.max_pull) || !(q[m] <= p.max_pull)) {
-        q[m] = q[m] < -p.max_pull ? Scalar(-p.max_pull) : p.max_pull;
-        if (jacobian != nullptr) (*jacobian)(m, m) = Scalar(0);
-      }
-    }
+    detail::project_to_box(Scalar(-p.max_pull), p.max_pull, q, jacobian, 0, kDof);
   }
 
   template <class Scalar>
   static Eigen::Matrix<Scalar, kDof, kDof> free_directions(const Parameters<Scalar>& p, const Joints<Scalar>& q,
                                                            const Joints<Scalar>& descent) noexcept {
     Eigen::Matrix<Scalar, kDof, kDof> P = Eigen::Matrix<Scalar, kDof, kDof>::Identity();
-    for (int m = 0; m < kDof; ++m) {
-      if ((q[m] <= -p.max_pull && descent[m] < Scalar(0)) || (q[m] >= p.max_pull && descent[m] > Scalar(0))) {
-        P(m, m) = Scalar(0);
-      }
-    }
+    detail::hold_in_box(Scalar(-p.max_pull), p.max_pull, q, descent, P, 0, kDof);
     return P;
   }
 };
