@@ -13,6 +13,11 @@ namespace {
 std::atomic<long> allocations{0};
 }  // namespace
 
+// These replacements allocate with malloc, so free is the matching release; GCC 12 at -O1 sees the
+// replaced operator new inlined next to a std::free and warns (-Wmismatched-new-delete) regardless.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+#endif
 void* operator new(std::size_t size) {
   allocations.fetch_add(1, std::memory_order_relaxed);
   if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
