@@ -11,7 +11,8 @@ cmake --preset release -DMODALKIN_BUILD_TESTS=OFF >/dev/null
 cmake --build --preset release -j "$(nproc)"
 
 for example in msf_accuracy quickstart forward_motions tracking orientation_tracking inspection \
-               whole_arm_manipulation workspace resolved_rate error_accumulation figure19_frames; do
+               whole_arm_manipulation workspace resolved_rate error_accumulation figure19_frames \
+               tendon_arm shape_conversion; do
   "build/release/examples/$example" "$out"
 done
 .venv/bin/python3 bench/report.py --build build/release --out "$out"  # reads the examples' CSV too

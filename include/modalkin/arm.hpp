@@ -135,16 +135,16 @@ class Arm {
   // The same: for a box of actuator limits, projecting is clamping.
   void clamp_to_limits(Joints& q) const noexcept { project_to_limits(q); }
 
-  // The largest s <= 1 with every |s dq_j| within joint j's step limit for max_step metres (kinds/*.hpp):
-  // how a solver step is scaled down.
-  Scalar step_scale(const Joints& dq, const Scalar& max_step) const noexcept {
+  // The size of a solver step dq in metres, max_j |dq_j| * (joint j's metres per unit, kinds/*.hpp):
+  // what options.max_step limits.
+  Scalar step_size(const Joints& dq) const noexcept {
     using std::abs;
-    Scalar scale(1);
+    Scalar largest(0);
     for (int j = 0; j < num_joints(); ++j) {
-      const Scalar allowed = Kind::step_limit(sections_[j / kDof], max_step, j % kDof) / abs(dq[j]);
-      if (allowed < scale) scale = allowed;
+      const Scalar size = abs(dq[j]) * Kind::step_length(sections_[j / kDof], j % kDof);
+      if (size > largest) largest = size;
     }
-    return scale;
+    return largest;
   }
 
   // g <- (d project / dq at x)^T g: the gradient of f(project(x)) from the gradient of f at project(x).

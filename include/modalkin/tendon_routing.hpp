@@ -146,7 +146,7 @@ class RoutedArm {
   bool within_limits(const Joints& mu) const noexcept { return arm_.within_limits(mu); }
   void project_to_limits(Joints& mu) const noexcept { arm_.project_to_limits(mu); }
   void clamp_to_limits(Joints& mu) const noexcept { arm_.project_to_limits(mu); }
-  Scalar step_scale(const Joints& dmu, const Scalar& max_step) const noexcept { return arm_.step_scale(dmu, max_step); }
+  Scalar step_size(const Joints& dmu) const noexcept { return arm_.step_size(dmu); }
   template <class Gradient>
   void pull_back_through_projection(const Joints& x, Gradient& g) const noexcept {
     arm_.pull_back_through_projection(x, g);

@@ -105,8 +105,8 @@ struct PositionProblem {
       dq.noalias() = Jf.transpose() * y;
       dq *= Scalar(options.gain);
       if (damped) {
-        const Scalar scale = arm.step_scale(dq, Scalar(options.max_step));
-        if (scale < Scalar(1)) dq *= scale;
+        const Scalar size = arm.step_size(dq);
+        if (size > Scalar(options.max_step)) dq *= Scalar(options.max_step) / size;
       }
       if (!dq.allFinite()) break;  // the CP model at its singularity: keep the best point
       q_try = q + dq;

@@ -86,11 +86,11 @@ struct ExtensibleBending {
     return d;
   }
 
-  // A step of max_step metres: in length, or the bend that moves the tip by about that much
-  // (|delta b| * shortest length / 2).
+  // Metres of motion per unit of joint m, for the solvers' step limit: 1 for the length; a bend of
+  // |delta b| moves the tip by about |delta b| * length / 2.
   template <class Scalar>
-  static Scalar step_limit(const Parameters<Scalar>& p, const Scalar& max_step, int m) noexcept {
-    return m == 2 ? max_step : Scalar(2) * max_step / p.min_length;
+  static Scalar step_length(const Parameters<Scalar>& p, int m) noexcept {
+    return m == 2 ? Scalar(1) : p.min_length / Scalar(2);
   }
 
   template <class Scalar>

@@ -55,10 +55,11 @@ struct Extensors {
     return d;
   }
 
-  // Largest change of joint m in one damped solver step for a step size of max_step metres.
+  // Metres of motion per unit of joint m, for the solvers' step limit (options.max_step): the joints
+  // are lengths.
   template <class Scalar>
-  static Scalar step_limit(const Parameters<Scalar>&, const Scalar& max_step, int) noexcept {
-    return max_step;
+  static Scalar step_length(const Parameters<Scalar>&, int) noexcept {
+    return Scalar(1);
   }
 
   // ---- the feasible set: the box [l_min, l_max]^3 ------------------------------------------------

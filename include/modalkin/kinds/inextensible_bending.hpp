@@ -72,10 +72,11 @@ struct InextensibleBending {
     return d;
   }
 
-  // A step of max_step metres: the bend that moves the tip by about that much (|delta b| * length / 2).
+  // Metres of motion per unit of joint m, for the solvers' step limit: a bend of |delta b| moves the
+  // tip by about |delta b| * length / 2.
   template <class Scalar>
-  static Scalar step_limit(const Parameters<Scalar>& p, const Scalar& max_step, int) noexcept {
-    return Scalar(2) * max_step / p.length;
+  static Scalar step_length(const Parameters<Scalar>& p, int) noexcept {
+    return p.length / Scalar(2);
   }
 
   template <class Scalar>

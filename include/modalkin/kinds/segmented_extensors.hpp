@@ -149,8 +149,8 @@ struct SegmentedExtensors {
   }
 
   template <class Scalar>
-  static Scalar step_limit(const Parameters<Scalar>& p, const Scalar& max_step, int m) noexcept {
-    return Extensors::step_limit(p.as_continuum(), max_step, m);
+  static Scalar step_length(const Parameters<Scalar>& p, int m) noexcept {
+    return Extensors::step_length(p.as_continuum(), m);
   }
 
   template <class Scalar>

@@ -84,8 +84,8 @@ struct TendonPairs {
   }
 
   template <class Scalar>
-  static Scalar step_limit(const Parameters<Scalar>&, const Scalar& max_step, int) noexcept {
-    return max_step;  // pulls are lengths
+  static Scalar step_length(const Parameters<Scalar>&, int) noexcept {
+    return Scalar(1);  // pulls are lengths
   }
 
   template <class Scalar>
