@@ -55,7 +55,12 @@ class ActuatorLayout {
       }
     }
     // The bending is determined when the (cos a_m, sin a_m) r_m span the plane.
-    const Eigen::Matrix<Scalar, 2, 2> N = map().template leftCols<2>().transpose() * map().template leftCols<2>();
+    Eigen::Matrix<Scalar, 2, 2> N = Eigen::Matrix<Scalar, 2, 2>::Zero();
+    const Map A = map();
+    for (int m = 0; m < size(); ++m) {
+      for (int i = 0; i < 2; ++i)
+        for (int j = 0; j < 2; ++j) N(i, j) += A(m, i) * A(m, j);
+    }
     if (!(N.determinant() > Scalar(1e-12) * N.trace() * N.trace())) {
       throw std::invalid_argument("modalkin: ActuatorLayout: the actuators lie on one line through the axis; "
                                   "they cannot tell the bending direction");
@@ -92,7 +97,11 @@ class ActuatorLayout {
 
   // Displacements of every actuator for bending b and extension s - L (0 for an inextensible section).
   Vector displacements(const Bending& b, const Scalar& extension = Scalar(0)) const {
-    return map() * Eigen::Matrix<Scalar, 3, 1>(b[0], b[1], extension);
+    using std::cos;
+    using std::sin;
+    Vector d(size());
+    for (int m = 0; m < size(); ++m) d[m] = extension - radii_[m] * (b[0] * cos(angles_[m]) + b[1] * sin(angles_[m]));
+    return d;
   }
 
   struct Fit {
@@ -109,15 +118,29 @@ class ActuatorLayout {
                                   " displacements for " + std::to_string(size()) + " actuators");
     }
     if (!d.allFinite()) throw std::invalid_argument("modalkin: ActuatorLayout::fit: displacements must be finite");
+    // The normal equations, 3 x 3 (2 x 2 inextensible), summed by hand: Eigen's dynamic-size products
+    // trip GCC 12's AVX-512 -Wmaybe-uninitialized false positive at -march=native.
     const Map A = map();
+    Eigen::Matrix<Scalar, 3, 3> N = Eigen::Matrix<Scalar, 3, 3>::Zero();
+    Eigen::Matrix<Scalar, 3, 1> rhs = Eigen::Matrix<Scalar, 3, 1>::Zero();
+    for (int m = 0; m < size(); ++m) {
+      for (int i = 0; i < 3; ++i) {
+        rhs[i] += A(m, i) * d[m];
+        for (int j = 0; j < 3; ++j) N(i, j) += A(m, i) * A(m, j);
+      }
+    }
     Eigen::Matrix<Scalar, 3, 1> x = Eigen::Matrix<Scalar, 3, 1>::Zero();
     if (extensible) {
-      x = (A.transpose() * A).eval().ldlt().solve((A.transpose() * d).eval());
+      x = N.ldlt().solve(rhs);
     } else {
-      const Eigen::Matrix<Scalar, Eigen::Dynamic, 2> B = A.template leftCols<2>();
-      x.template head<2>() = (B.transpose() * B).eval().ldlt().solve((B.transpose() * d).eval());
+      x.template head<2>() = N.template topLeftCorner<2, 2>().ldlt().solve(rhs.template head<2>());
     }
-    const Scalar residual = (A * x - d).cwiseAbs().maxCoeff();
+    Scalar residual(0);
+    for (int m = 0; m < size(); ++m) {
+      using std::abs;
+      const Scalar misfit = abs(A(m, 0) * x[0] + A(m, 1) * x[1] + A(m, 2) * x[2] - d[m]);
+      if (misfit > residual) residual = misfit;
+    }
     return {x.template head<2>(), x[2], residual};
   }
 
