@@ -338,16 +338,17 @@ def emit_order(order: int, sympy_version: str) -> str:
         f"// dc = d(bx, by, s_rest, s_ext)/dq. Weighted degree <= {order}: b and s_ext of degree 1, s_rest of 0.",
         "#pragma once",
         "",
-        "#include <Eigen/Core>",
+        '#include "modalkin/detail/no_columns.hpp"',
         "",
         "namespace modalkin::generated {",
         "",
         "// e = [R11 R12 R13 R22 R23 R33 px py pz], and de(i, m) = sum_c (d e_i / d c) dc(c, m) for",
-        "// c = bx, by, s_rest, s_ext. With Cols = 0 (the overload below) only e: the compiler drops the rest.",
-        "template <class Scalar, int Cols>",
+        "// c = bx, by, s_rest, s_ext. Any scalar with + - * (a double, an autodiff scalar, a lane type of",
+        "// one value per configuration); e[i], dc(c, m), dc.cols() and de(i, m) as Eigen's matrices have",
+        "// them. Without columns (the overload below) only e: the compiler drops the rest.",
+        "template <class Scalar, class Elements, class Columns, class Partials>",
         f"inline void {name}({inputs},",
-        "    Eigen::Matrix<Scalar, 9, 1>& e, const Eigen::Matrix<Scalar, 4, Cols>& dc,",
-        "    Eigen::Matrix<Scalar, 9, Cols>& de) noexcept {",
+        "    Elements& e, const Columns& dc, Partials& de) noexcept {",
     ]
     lines += unused(all_inputs) + values
     lines += [f"  const Scalar {s.name} = {cxx(e)};" for s, e in intermediates
@@ -357,11 +358,10 @@ def emit_order(order: int, sympy_version: str) -> str:
     lines += [f"    de({i}, m) = {cxx(expr)};  // d{ELEMENT_NAMES[i]}" for i, expr in enumerate(partials)]
     lines += ["  }", "}", ""]
     lines += [
-        "template <class Scalar>",
-        f"inline void {name}({inputs},",
-        "    Eigen::Matrix<Scalar, 9, 1>& e) noexcept {",
-        "  const Eigen::Matrix<Scalar, 4, 0> no_columns;",
-        "  Eigen::Matrix<Scalar, 9, 0> none;",
+        "template <class Scalar, class Elements>",
+        f"inline void {name}({inputs}, Elements& e) noexcept {{",
+        "  const detail::NoColumns<Scalar> no_columns;",
+        "  detail::NoPartials none;",
         f"  {name}(xi, bx, by, s_rest, s_ext, e, no_columns, none);",
     ]
     lines += ["}", "", "}  // namespace modalkin::generated", ""]
@@ -410,15 +410,14 @@ def emit_index(orders: list, full_order: int, sympy_version: str) -> str:
         lines += [
             "template <>",
             f"struct Msf<{o}> {{",
-            "  template <class Scalar>",
+            "  template <class Scalar, class Elements>",
             "  static void evaluate(const Scalar& xi, const Scalar& bx, const Scalar& by, const Scalar& s_rest,",
-            "      const Scalar& s_ext, Eigen::Matrix<Scalar, 9, 1>& e) noexcept {",
+            "      const Scalar& s_ext, Elements& e) noexcept {",
             f"    msf_order_{o:02d}(xi, bx, by, s_rest, s_ext, e);",
             "  }",
-            "  template <class Scalar, int Cols>",
+            "  template <class Scalar, class Elements, class Columns, class Partials>",
             "  static void evaluate(const Scalar& xi, const Scalar& bx, const Scalar& by, const Scalar& s_rest,",
-            "      const Scalar& s_ext, Eigen::Matrix<Scalar, 9, 1>& e, const Eigen::Matrix<Scalar, 4, Cols>& dc,",
-            "      Eigen::Matrix<Scalar, 9, Cols>& de) noexcept {",
+            "      const Scalar& s_ext, Elements& e, const Columns& dc, Partials& de) noexcept {",
             f"    msf_order_{o:02d}(xi, bx, by, s_rest, s_ext, e, dc, de);",
             "  }",
             "};",

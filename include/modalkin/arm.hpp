@@ -27,6 +27,8 @@
 #include <Eigen/StdVector>
 
 #include "modalkin/configuration.hpp"
+#include "modalkin/detail/configuration_map.hpp"
+#include "modalkin/detail/frame_product.hpp"
 #include "modalkin/detail/inline.hpp"
 #include "modalkin/detail/joint_offset.hpp"
 #include "modalkin/kinds/extensors.hpp"
@@ -51,6 +53,7 @@ class Arm {
   static constexpr int kJoints = Sections == Eigen::Dynamic ? Eigen::Dynamic : kDof * Sections;
 
   using Section = typename Kind::template Parameters<Scalar>;
+  using ConfigurationMap = detail::ConfigurationMapOf_t<Kind, Scalar>;  // Section with its constants computed
   using SectionJoints = Eigen::Matrix<Scalar, kDof, 1>;
   using Transform = Eigen::Transform<Scalar, 3, Eigen::Isometry>;
   using Joints = Eigen::Matrix<Scalar, kJoints, 1>;
@@ -64,8 +67,11 @@ class Arm {
                                         std::array<Transform, (Sections > 0 ? Sections : 1)>>;
 
  private:
-  using RotationPartials = std::conditional_t<kJoints == Eigen::Dynamic, std::vector<Matrix3<Scalar>>,
-                                              std::array<Matrix3<Scalar>, (kJoints > 0 ? kJoints : 1)>>;
+  using Frame = detail::Frame<Scalar>;
+  using FramePartials = std::conditional_t<kJoints == Eigen::Dynamic, std::vector<Frame, Eigen::aligned_allocator<Frame>>,
+                                           std::array<Frame, (kJoints > 0 ? kJoints : 1)>>;
+  using ConfigurationMaps = std::conditional_t<Sections == Eigen::Dynamic, std::vector<ConfigurationMap>,
+                                               std::array<ConfigurationMap, (Sections > 0 ? Sections : 1)>>;
   using PreparedOffsets =
       std::conditional_t<Sections == Eigen::Dynamic, std::vector<detail::JointOffset<Scalar>>,
                          std::array<detail::JointOffset<Scalar>, (Sections > 0 ? Sections : 1)>>;
@@ -77,7 +83,7 @@ class Arm {
   // finite rigid transform. joint_offsets[k] follows section k (so the last one is a tool offset); the
   // base mount places the arm's base in the world.
   Arm(const SectionList& sections, const OffsetList& joint_offsets, const Transform& base = Transform::Identity())
-      : sections_(sections), offsets_(joint_offsets), base_(base) {
+      : sections_(sections), offsets_(joint_offsets), maps_(make_maps(sections)), base_(base) {
     if (num_sections() < 1) throw std::invalid_argument("modalkin: an arm needs at least one section");
     if (static_cast<int>(offsets_.size()) != num_sections()) {
       throw std::invalid_argument("modalkin: " + std::to_string(offsets_.size()) + " joint offsets for " +
@@ -105,6 +111,12 @@ class Arm {
   const Transform& base() const noexcept { return base_; }
 
   Joints zero_joints() const { return Joints::Zero(num_joints()); }
+
+  // What the hot path multiplies by, for algorithms outside the class (batch.hpp): section k's
+  // joints-to-configuration map and its prepared joint offset, and whether there is a base mount.
+  const ConfigurationMap& configuration_map(int k) const noexcept { return maps_[k]; }
+  const detail::JointOffset<Scalar>& prepared_offset(int k) const noexcept { return prepared_[k]; }
+  bool has_base() const noexcept { return has_base_; }
 
   // ---- the feasible set: each section's, by its kind (a box of actuator limits, a disk of bending) --
   // lower_limits() and upper_limits() bound it by a box (the set itself when it is one).
@@ -190,11 +202,12 @@ class Arm {
   // Optionally the pose at xi too (it comes for free).
   MODALKIN_FLATTEN Status try_jacobian(const Joints& q, const Scalar& xi, Jacobian& J, Transform* pose = nullptr,
                                         JointFrame frame = JointFrame::after_offset) const noexcept {
-    return differentiate<0>(q, xi, frame, J, pose, [&J](int j, const Matrix3<Scalar>& D, const Matrix3<Scalar>& Theta) {
-      // (dTheta Theta^T)^vee, skew part, entry by entry
-      J(3, j) = (D.row(2).dot(Theta.row(1)) - D.row(1).dot(Theta.row(2))) / Scalar(2);
-      J(4, j) = (D.row(0).dot(Theta.row(2)) - D.row(2).dot(Theta.row(0))) / Scalar(2);
-      J(5, j) = (D.row(1).dot(Theta.row(0)) - D.row(0).dot(Theta.row(1))) / Scalar(2);
+    return differentiate<0>(q, xi, frame, J, pose, [&J](int j, const Frame& D, const Frame& Theta) {
+      // (dTheta Theta^T)^vee, skew part, entry by entry: (D Theta^T)(a, b) = sum_c D(a, c) Theta(b, c)
+      const auto product = [&](int a, int b) { return D(a, 0) * Theta(b, 0) + D(a, 1) * Theta(b, 1) + D(a, 2) * Theta(b, 2); };
+      J(3, j) = (product(2, 1) - product(1, 2)) / Scalar(2);
+      J(4, j) = (product(0, 2) - product(2, 0)) / Scalar(2);
+      J(5, j) = (product(1, 0) - product(0, 1)) / Scalar(2);
     });
   }
 
@@ -205,8 +218,8 @@ class Arm {
   MODALKIN_FLATTEN Status try_pose_derivatives(const Joints& q, const Scalar& xi, PoseDerivatives& D,
                                                 Transform* pose = nullptr,
                                                 JointFrame frame = JointFrame::after_offset) const noexcept {
-    return differentiate<9>(q, xi, frame, D, pose, [&D](int j, const Matrix3<Scalar>& dR, const Matrix3<Scalar>&) {
-      D.template block<9, 1>(0, j) = Eigen::Map<const Eigen::Matrix<Scalar, 9, 1>>(dR.data());
+    return differentiate<9>(q, xi, frame, D, pose, [&D](int j, const Frame& dT, const Frame&) {
+      for (int c = 0; c < 3; ++c) D.template block<3, 1>(3 * c, j) = dT.template block<3, 1>(0, c);
     });
   }
 
@@ -287,21 +300,27 @@ class Arm {
   Status pose_impl(const Joints& q, const Scalar& xi, JointFrame frame, Transform& out) const noexcept {
     XiLocation<Scalar> at;
     if (!valid(q) || !locate_xi(xi, num_sections(), at)) return Status::invalid_input;
-    Matrix3<Scalar> Theta = Matrix3<Scalar>::Identity();
-    Vector3<Scalar> Psi = Vector3<Scalar>::Zero();
-    ElementVector<Scalar> e;
-    for (int k = 0; k <= at.section; ++k) {
-      const Scalar local = k < at.section ? Scalar(1) : at.local;
-      Model::evaluate(configuration_of(q, k), local, e);
-      Psi += Theta * translation_from_elements(e);  // eq. (13)
-      Theta = Theta * rotation_from_elements(e);     // eq. (11)
-      if (offset_applies(k, at, frame)) apply_offset(k, Theta, Psi);
+    // Every section first, then their product: the sections are independent, and evaluating them in
+    // one pass lets the CPU overlap their polynomial chains instead of waiting on each product.
+    // (A runtime section count interleaves them: it must not allocate the elements.)
+    Frame T = Frame::Identity();
+    if constexpr (Sections == Eigen::Dynamic) {
+      ElementVector<Scalar> e;
+      for (int k = 0; k <= at.section; ++k) {
+        Model::evaluate(configuration_of(q, k), k < at.section ? Scalar(1) : at.local, e);
+        detail::right_multiply(T, section_transform(k, e, offset_applies(k, at, frame)));
+      }
+    } else {
+      std::array<ElementVector<Scalar>, Sections> e;
+      for (int k = 0; k < at.section; ++k) Model::evaluate(configuration_of(q, k), Scalar(1), e[k]);
+      Model::evaluate(configuration_of(q, at.section), at.local, e[at.section]);
+      for (int k = 0; k <= at.section; ++k) {
+        detail::right_multiply(T, section_transform(k, e[k], offset_applies(k, at, frame)));  // eq. (11), (13)
+      }
     }
-    apply_base(Theta, Psi);
-    if (!finite_result(Theta, Psi)) return Status::invalid_input;
-    out.linear() = Theta;
-    out.translation() = Psi;
-    out.makeAffine();
+    apply_base(T);
+    if (!finite_result(T)) return Status::invalid_input;
+    out.matrix() = T;
     return Status::ok;
   }
 
@@ -309,7 +328,7 @@ class Arm {
   // simplify with R_i R_i^T = I, which the exact model satisfies but a truncated MSF only to its
   // truncation error, so the recursion is kept in the form before that step (eq. 20 and
   // Theta_i,q = Theta_(i-1),q R_i): the derivatives are exact for whichever model the arm uses.
-  // Out holds dPsi/dq_j in rows LinearRow..LinearRow+2; finish(j, dTheta_j, Theta) fills the rest of
+  // Out holds dPsi/dq_j in rows LinearRow..LinearRow+2; finish(j, dT/dq_j, T) fills the rest of
   // column j (the Jacobian's angular velocity, or vec(dTheta_j)).
   template <int LinearRow, class Out, class FinishColumn>
   Status differentiate(const Joints& q, const Scalar& xi, JointFrame frame, Out& out, Transform* pose,
@@ -320,92 +339,73 @@ class Arm {
       if (out.cols() != num_joints()) out.resize(Out::RowsAtCompileTime, num_joints());  // a runtime count only
     }
     out.setZero();
-    RotationPartials dTheta{};
-    if constexpr (kJoints == Eigen::Dynamic) dTheta.resize(static_cast<std::size_t>(num_joints()));
-    Matrix3<Scalar> Theta = Matrix3<Scalar>::Identity();
-    Vector3<Scalar> Psi = Vector3<Scalar>::Zero();
+    FramePartials dT{};  // dT/dq_j for the joints so far, [dTheta dPsi; 0 0]
+    if constexpr (kJoints == Eigen::Dynamic) dT.resize(static_cast<std::size_t>(num_joints()));
+    Frame T = Frame::Identity();
     ElementVector<Scalar> e;
     ElementPartials<Scalar, kDof> de;
     for (int k = 0; k <= at.section; ++k) {
-      const Scalar local = k < at.section ? Scalar(1) : at.local;
       const SectionJoints qk = joints_of(q, k);
-      Model::evaluate(Kind::configuration(sections_[k], qk), local, e, Kind::configuration_jacobian(sections_[k], qk), de);
-      const detail::JointOffset<Scalar>& offset = prepared_[k];
-      const bool offset_here = offset_applies(k, at, frame) && !offset.is_identity();
-      // Section transform with its joint offset folded in: M = R R_J, p' = p + R t_J.
-      Matrix3<Scalar> M = rotation_from_elements(e);
-      Vector3<Scalar> p = translation_from_elements(e);
-      if (offset_here) {
-        if (offset.has_translation()) p += M * offset.translation();
-        offset.right_multiply(M);
+      Model::evaluate(Kind::configuration(maps_[k], qk), k < at.section ? Scalar(1) : at.local, e,
+                      Kind::configuration_jacobian(maps_[k], qk), de);
+      const bool offset_here = offset_applies(k, at, frame);
+      const detail::LocalTransform<Scalar> L = section_transform(k, e, offset_here);
+      for (int j = 0; j < kDof * k; ++j) detail::right_multiply(dT[j], L);  // earlier joints: carried through
+      for (int m = 0; m < kDof; ++m) {  // this section's joints: d(T L)/dq = T dL
+        detail::times_derivative(T, section_transform(k, de.col(m), offset_here), dT[kDof * k + m]);
       }
-      for (int j = 0; j < kDof * k; ++j) {  // earlier joints: carried through this section
-        out.template block<3, 1>(LinearRow, j) += dTheta[j] * p;
-        dTheta[j] = dTheta[j] * M;
-      }
-      for (int m = 0; m < kDof; ++m) {  // this section's joints
-        const int j = kDof * k + m;
-        Matrix3<Scalar> dR = rotation_from_elements(de.col(m));
-        Vector3<Scalar> dp = translation_from_elements(de.col(m));
-        if (offset_here) {
-          if (offset.has_translation()) dp += dR * offset.translation();
-          offset.right_multiply(dR);
-        }
-        dTheta[j] = Theta * dR;
-        out.template block<3, 1>(LinearRow, j) = Theta * dp;
-      }
-      Psi += Theta * p;  // eq. (13)
-      Theta = Theta * M;  // eq. (11)
+      detail::right_multiply(T, L);  // eq. (11), (13)
     }
     const int active = kDof * (at.section + 1);
     if (has_base_) {  // everything into the world frame: d(T_B T)/dq = T_B dT/dq
-      const Matrix3<Scalar> Rb = base_.linear();
-      for (int j = 0; j < active; ++j) {
-        out.template block<3, 1>(LinearRow, j) = (Rb * out.template block<3, 1>(LinearRow, j)).eval();
-        dTheta[j] = (Rb * dTheta[j]).eval();
-      }
-      apply_base(Theta, Psi);
+      for (int j = 0; j < active; ++j) dT[j] = (base_.matrix() * dT[j]).eval();
+      apply_base(T);
     }
-    for (int j = 0; j < active; ++j) finish(j, dTheta[j], Theta);
-    if (!finite_result(Theta, Psi) || (Model::singularity_free && !out.allFinite())) {
+    for (int j = 0; j < active; ++j) {
+      out.template block<3, 1>(LinearRow, j) = dT[j].template block<3, 1>(0, 3);
+      finish(j, dT[j], T);
+    }
+    if (!finite_result(T) || (Model::singularity_free && !out.allFinite())) {
       out.setZero();
       return Status::invalid_input;
     }
-    if (pose != nullptr) {
-      pose->linear() = Theta;
-      pose->translation() = Psi;
-      pose->makeAffine();
-    }
+    if (pose != nullptr) pose->matrix() = T;
     return Status::ok;
   }
 
   Status backbone_impl(const Joints& q, Transform* frames, int count) const noexcept {
     if (!valid(q) || frames == nullptr || count < 2) return Status::invalid_input;
-    Matrix3<Scalar> Theta = Matrix3<Scalar>::Identity();
-    Vector3<Scalar> Psi = Vector3<Scalar>::Zero();
+    Frame T = Frame::Identity();
     ElementVector<Scalar> e;
-    int whole = 0;  // sections folded into (Theta, Psi) so far
+    int whole = 0;  // sections folded into T so far
     for (int m = 0; m < count; ++m) {
       const Scalar xi = Scalar(num_sections()) * Scalar(m) / Scalar(count - 1);
       XiLocation<Scalar> at{0, Scalar(0)};
       locate_xi(xi, num_sections(), at);  // always in range here
       for (; whole < at.section; ++whole) {
         Model::evaluate(configuration_of(q, whole), Scalar(1), e);
-        Psi += Theta * translation_from_elements(e);
-        Theta = Theta * rotation_from_elements(e);
-        apply_offset(whole, Theta, Psi);
+        detail::right_multiply(T, section_transform(whole, e, true));
       }
       Model::evaluate(configuration_of(q, at.section), at.local, e);
-      Matrix3<Scalar> R = Theta * rotation_from_elements(e);
-      Vector3<Scalar> p = Psi + Theta * translation_from_elements(e);
-      if (at.local == Scalar(1)) apply_offset(at.section, R, p);
-      apply_base(R, p);
-      if (!finite_result(R, p)) return Status::invalid_input;  // frames before m are written
-      frames[m].linear() = R;
-      frames[m].translation() = p;
-      frames[m].makeAffine();
+      Frame point = T;
+      detail::right_multiply(point, section_transform(at.section, e, at.local == Scalar(1)));
+      apply_base(point);
+      if (!finite_result(point)) return Status::invalid_input;  // frames before m are written
+      frames[m].matrix() = point;
     }
     return Status::ok;
+  }
+
+  static ConfigurationMaps make_maps(const SectionList& sections) {
+    if constexpr (Sections == Eigen::Dynamic) {
+      return ConfigurationMaps(sections.begin(), sections.end());
+    } else {
+      return make_fixed_maps(sections, std::make_index_sequence<static_cast<std::size_t>(Sections)>{});
+    }
+  }
+  template <std::size_t... I>
+  static ConfigurationMaps make_fixed_maps(const SectionList& sections, std::index_sequence<I...>) {
+    return {ConfigurationMap(sections[I])...};
   }
 
   static OffsetList identity_offsets(const SectionList& sections) {
@@ -417,27 +417,28 @@ class Arm {
 
   bool valid(const Joints& q) const noexcept { return q.size() == num_joints() && q.allFinite(); }
 
-  static bool finite_result(const Matrix3<Scalar>& R, const Vector3<Scalar>& p) noexcept {
-    return !Model::singularity_free || (R.allFinite() && p.allFinite());
-  }
+  static bool finite_result(const Frame& T) noexcept { return !Model::singularity_free || T.allFinite(); }
 
   static SectionJoints joints_of(const Joints& q, int k) noexcept {
     return q.template segment<kDof>(kDof * k);
   }
 
   Configuration<Scalar> configuration_of(const Joints& q, int k) const noexcept {
-    return Kind::configuration(sections_[k], joints_of(q, k));
+    return Kind::configuration(maps_[k], joints_of(q, k));
   }
 
-  void apply_offset(int k, Matrix3<Scalar>& Theta, Vector3<Scalar>& Psi) const noexcept {
-    prepared_[k].apply(Theta, Psi);
+  // Section k's transform from its elements (or a derivative of it from their partials), times its
+  // joint offset when that applies here.
+  template <class Elements>
+  detail::LocalTransform<Scalar> section_transform(int k, const Elements& e, bool with_offset) const noexcept {
+    detail::LocalTransform<Scalar> L = detail::LocalTransform<Scalar>::from_elements(e);
+    if (with_offset) prepared_[k].right_multiply(L);
+    return L;
   }
 
-  // (Theta, Psi) <- T_B (Theta, Psi); nothing for an arm without a base mount.
-  void apply_base(Matrix3<Scalar>& Theta, Vector3<Scalar>& Psi) const noexcept {
-    if (!has_base_) return;
-    Psi = (base_.linear() * Psi + base_.translation()).eval();
-    Theta = (base_.linear() * Theta).eval();
+  // T <- T_B T; nothing for an arm without a base mount.
+  void apply_base(Frame& T) const noexcept {
+    if (has_base_) T = (base_.matrix() * T).eval();
   }
 
   static void require_rigid(const Transform& T, const std::string& what) {
@@ -477,6 +478,7 @@ class Arm {
   SectionList sections_;
   OffsetList offsets_;
   PreparedOffsets prepared_{};  // the offsets in the form the hot path multiplies by
+  ConfigurationMaps maps_;      // each section's joints-to-configuration map, constants computed once
   Transform base_ = Transform::Identity();
   bool has_base_ = false;  // a base mount other than the identity: the hot path skips it otherwise
 };

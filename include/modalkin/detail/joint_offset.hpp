@@ -4,8 +4,11 @@
 // (12 products) where a general rotation costs 27. Identity offsets cost nothing.
 
 #include <cmath>
+#include <type_traits>
 
 #include <Eigen/Geometry>
+
+#include "modalkin/detail/frame_product.hpp"
 
 namespace modalkin::detail {
 
@@ -41,6 +44,35 @@ class JointOffset {
       return;
     }
     A = (A * rotation_).eval();
+  }
+
+  // L <- L T^J for a section's transform or its derivative ([dR dp; 0 0] T^J = [dR R_J, dp + dR t_J]).
+  // Local: LocalTransform<Scalar>, or its lane form (batch.hpp): anything with r[9] and p[3].
+  template <class Local>
+  void right_multiply(Local& L) const noexcept {
+    using Value = std::decay_t<decltype(L.r[0])>;
+    if (has_translation_) {
+      for (int i = 0; i < 3; ++i) {
+        L.p[i] += L.r[i] * translation_[0] + L.r[3 + i] * translation_[1] + L.r[6 + i] * translation_[2];
+      }
+    }
+    if (kind_ == Kind::identity) return;
+    Value out[9];
+    if (kind_ == Kind::about_z) {
+      const Scalar c = rotation_(0, 0), s = rotation_(1, 0);
+      for (int i = 0; i < 3; ++i) {
+        out[i] = c * L.r[i] + s * L.r[3 + i];
+        out[3 + i] = c * L.r[3 + i] - s * L.r[i];
+        out[6 + i] = L.r[6 + i];
+      }
+    } else {
+      for (int col = 0; col < 3; ++col) {
+        for (int i = 0; i < 3; ++i) {
+          out[3 * col + i] = L.r[i] * rotation_(0, col) + L.r[3 + i] * rotation_(1, col) + L.r[6 + i] * rotation_(2, col);
+        }
+      }
+    }
+    for (int i = 0; i < 9; ++i) L.r[i] = out[i];
   }
 
   // (Theta, Psi) <- (Theta, Psi) T^J

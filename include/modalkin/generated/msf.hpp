@@ -35,240 +35,224 @@ struct Msf;  // defined for the generated orders only
 
 template <>
 struct Msf<1> {
-  template <class Scalar>
+  template <class Scalar, class Elements>
   static void evaluate(const Scalar& xi, const Scalar& bx, const Scalar& by, const Scalar& s_rest,
-      const Scalar& s_ext, Eigen::Matrix<Scalar, 9, 1>& e) noexcept {
+      const Scalar& s_ext, Elements& e) noexcept {
     msf_order_01(xi, bx, by, s_rest, s_ext, e);
   }
-  template <class Scalar, int Cols>
+  template <class Scalar, class Elements, class Columns, class Partials>
   static void evaluate(const Scalar& xi, const Scalar& bx, const Scalar& by, const Scalar& s_rest,
-      const Scalar& s_ext, Eigen::Matrix<Scalar, 9, 1>& e, const Eigen::Matrix<Scalar, 4, Cols>& dc,
-      Eigen::Matrix<Scalar, 9, Cols>& de) noexcept {
+      const Scalar& s_ext, Elements& e, const Columns& dc, Partials& de) noexcept {
     msf_order_01(xi, bx, by, s_rest, s_ext, e, dc, de);
   }
 };
 
 template <>
 struct Msf<2> {
-  template <class Scalar>
+  template <class Scalar, class Elements>
   static void evaluate(const Scalar& xi, const Scalar& bx, const Scalar& by, const Scalar& s_rest,
-      const Scalar& s_ext, Eigen::Matrix<Scalar, 9, 1>& e) noexcept {
+      const Scalar& s_ext, Elements& e) noexcept {
     msf_order_02(xi, bx, by, s_rest, s_ext, e);
   }
-  template <class Scalar, int Cols>
+  template <class Scalar, class Elements, class Columns, class Partials>
   static void evaluate(const Scalar& xi, const Scalar& bx, const Scalar& by, const Scalar& s_rest,
-      const Scalar& s_ext, Eigen::Matrix<Scalar, 9, 1>& e, const Eigen::Matrix<Scalar, 4, Cols>& dc,
-      Eigen::Matrix<Scalar, 9, Cols>& de) noexcept {
+      const Scalar& s_ext, Elements& e, const Columns& dc, Partials& de) noexcept {
     msf_order_02(xi, bx, by, s_rest, s_ext, e, dc, de);
   }
 };
 
 template <>
 struct Msf<3> {
-  template <class Scalar>
+  template <class Scalar, class Elements>
   static void evaluate(const Scalar& xi, const Scalar& bx, const Scalar& by, const Scalar& s_rest,
-      const Scalar& s_ext, Eigen::Matrix<Scalar, 9, 1>& e) noexcept {
+      const Scalar& s_ext, Elements& e) noexcept {
     msf_order_03(xi, bx, by, s_rest, s_ext, e);
   }
-  template <class Scalar, int Cols>
+  template <class Scalar, class Elements, class Columns, class Partials>
   static void evaluate(const Scalar& xi, const Scalar& bx, const Scalar& by, const Scalar& s_rest,
-      const Scalar& s_ext, Eigen::Matrix<Scalar, 9, 1>& e, const Eigen::Matrix<Scalar, 4, Cols>& dc,
-      Eigen::Matrix<Scalar, 9, Cols>& de) noexcept {
+      const Scalar& s_ext, Elements& e, const Columns& dc, Partials& de) noexcept {
     msf_order_03(xi, bx, by, s_rest, s_ext, e, dc, de);
   }
 };
 
 template <>
 struct Msf<4> {
-  template <class Scalar>
+  template <class Scalar, class Elements>
   static void evaluate(const Scalar& xi, const Scalar& bx, const Scalar& by, const Scalar& s_rest,
-      const Scalar& s_ext, Eigen::Matrix<Scalar, 9, 1>& e) noexcept {
+      const Scalar& s_ext, Elements& e) noexcept {
     msf_order_04(xi, bx, by, s_rest, s_ext, e);
   }
-  template <class Scalar, int Cols>
+  template <class Scalar, class Elements, class Columns, class Partials>
   static void evaluate(const Scalar& xi, const Scalar& bx, const Scalar& by, const Scalar& s_rest,
-      const Scalar& s_ext, Eigen::Matrix<Scalar, 9, 1>& e, const Eigen::Matrix<Scalar, 4, Cols>& dc,
-      Eigen::Matrix<Scalar, 9, Cols>& de) noexcept {
+      const Scalar& s_ext, Elements& e, const Columns& dc, Partials& de) noexcept {
     msf_order_04(xi, bx, by, s_rest, s_ext, e, dc, de);
   }
 };
 
 template <>
 struct Msf<5> {
-  template <class Scalar>
+  template <class Scalar, class Elements>
   static void evaluate(const Scalar& xi, const Scalar& bx, const Scalar& by, const Scalar& s_rest,
-      const Scalar& s_ext, Eigen::Matrix<Scalar, 9, 1>& e) noexcept {
+      const Scalar& s_ext, Elements& e) noexcept {
     msf_order_05(xi, bx, by, s_rest, s_ext, e);
   }
-  template <class Scalar, int Cols>
+  template <class Scalar, class Elements, class Columns, class Partials>
   static void evaluate(const Scalar& xi, const Scalar& bx, const Scalar& by, const Scalar& s_rest,
-      const Scalar& s_ext, Eigen::Matrix<Scalar, 9, 1>& e, const Eigen::Matrix<Scalar, 4, Cols>& dc,
-      Eigen::Matrix<Scalar, 9, Cols>& de) noexcept {
+      const Scalar& s_ext, Elements& e, const Columns& dc, Partials& de) noexcept {
     msf_order_05(xi, bx, by, s_rest, s_ext, e, dc, de);
   }
 };
 
 template <>
 struct Msf<6> {
-  template <class Scalar>
+  template <class Scalar, class Elements>
   static void evaluate(const Scalar& xi, const Scalar& bx, const Scalar& by, const Scalar& s_rest,
-      const Scalar& s_ext, Eigen::Matrix<Scalar, 9, 1>& e) noexcept {
+      const Scalar& s_ext, Elements& e) noexcept {
     msf_order_06(xi, bx, by, s_rest, s_ext, e);
   }
-  template <class Scalar, int Cols>
+  template <class Scalar, class Elements, class Columns, class Partials>
   static void evaluate(const Scalar& xi, const Scalar& bx, const Scalar& by, const Scalar& s_rest,
-      const Scalar& s_ext, Eigen::Matrix<Scalar, 9, 1>& e, const Eigen::Matrix<Scalar, 4, Cols>& dc,
-      Eigen::Matrix<Scalar, 9, Cols>& de) noexcept {
+      const Scalar& s_ext, Elements& e, const Columns& dc, Partials& de) noexcept {
     msf_order_06(xi, bx, by, s_rest, s_ext, e, dc, de);
   }
 };
 
 template <>
 struct Msf<7> {
-  template <class Scalar>
+  template <class Scalar, class Elements>
   static void evaluate(const Scalar& xi, const Scalar& bx, const Scalar& by, const Scalar& s_rest,
-      const Scalar& s_ext, Eigen::Matrix<Scalar, 9, 1>& e) noexcept {
+      const Scalar& s_ext, Elements& e) noexcept {
     msf_order_07(xi, bx, by, s_rest, s_ext, e);
   }
-  template <class Scalar, int Cols>
+  template <class Scalar, class Elements, class Columns, class Partials>
   static void evaluate(const Scalar& xi, const Scalar& bx, const Scalar& by, const Scalar& s_rest,
-      const Scalar& s_ext, Eigen::Matrix<Scalar, 9, 1>& e, const Eigen::Matrix<Scalar, 4, Cols>& dc,
-      Eigen::Matrix<Scalar, 9, Cols>& de) noexcept {
+      const Scalar& s_ext, Elements& e, const Columns& dc, Partials& de) noexcept {
     msf_order_07(xi, bx, by, s_rest, s_ext, e, dc, de);
   }
 };
 
 template <>
 struct Msf<8> {
-  template <class Scalar>
+  template <class Scalar, class Elements>
   static void evaluate(const Scalar& xi, const Scalar& bx, const Scalar& by, const Scalar& s_rest,
-      const Scalar& s_ext, Eigen::Matrix<Scalar, 9, 1>& e) noexcept {
+      const Scalar& s_ext, Elements& e) noexcept {
     msf_order_08(xi, bx, by, s_rest, s_ext, e);
   }
-  template <class Scalar, int Cols>
+  template <class Scalar, class Elements, class Columns, class Partials>
   static void evaluate(const Scalar& xi, const Scalar& bx, const Scalar& by, const Scalar& s_rest,
-      const Scalar& s_ext, Eigen::Matrix<Scalar, 9, 1>& e, const Eigen::Matrix<Scalar, 4, Cols>& dc,
-      Eigen::Matrix<Scalar, 9, Cols>& de) noexcept {
+      const Scalar& s_ext, Elements& e, const Columns& dc, Partials& de) noexcept {
     msf_order_08(xi, bx, by, s_rest, s_ext, e, dc, de);
   }
 };
 
 template <>
 struct Msf<9> {
-  template <class Scalar>
+  template <class Scalar, class Elements>
   static void evaluate(const Scalar& xi, const Scalar& bx, const Scalar& by, const Scalar& s_rest,
-      const Scalar& s_ext, Eigen::Matrix<Scalar, 9, 1>& e) noexcept {
+      const Scalar& s_ext, Elements& e) noexcept {
     msf_order_09(xi, bx, by, s_rest, s_ext, e);
   }
-  template <class Scalar, int Cols>
+  template <class Scalar, class Elements, class Columns, class Partials>
   static void evaluate(const Scalar& xi, const Scalar& bx, const Scalar& by, const Scalar& s_rest,
-      const Scalar& s_ext, Eigen::Matrix<Scalar, 9, 1>& e, const Eigen::Matrix<Scalar, 4, Cols>& dc,
-      Eigen::Matrix<Scalar, 9, Cols>& de) noexcept {
+      const Scalar& s_ext, Elements& e, const Columns& dc, Partials& de) noexcept {
     msf_order_09(xi, bx, by, s_rest, s_ext, e, dc, de);
   }
 };
 
 template <>
 struct Msf<10> {
-  template <class Scalar>
+  template <class Scalar, class Elements>
   static void evaluate(const Scalar& xi, const Scalar& bx, const Scalar& by, const Scalar& s_rest,
-      const Scalar& s_ext, Eigen::Matrix<Scalar, 9, 1>& e) noexcept {
+      const Scalar& s_ext, Elements& e) noexcept {
     msf_order_10(xi, bx, by, s_rest, s_ext, e);
   }
-  template <class Scalar, int Cols>
+  template <class Scalar, class Elements, class Columns, class Partials>
   static void evaluate(const Scalar& xi, const Scalar& bx, const Scalar& by, const Scalar& s_rest,
-      const Scalar& s_ext, Eigen::Matrix<Scalar, 9, 1>& e, const Eigen::Matrix<Scalar, 4, Cols>& dc,
-      Eigen::Matrix<Scalar, 9, Cols>& de) noexcept {
+      const Scalar& s_ext, Elements& e, const Columns& dc, Partials& de) noexcept {
     msf_order_10(xi, bx, by, s_rest, s_ext, e, dc, de);
   }
 };
 
 template <>
 struct Msf<11> {
-  template <class Scalar>
+  template <class Scalar, class Elements>
   static void evaluate(const Scalar& xi, const Scalar& bx, const Scalar& by, const Scalar& s_rest,
-      const Scalar& s_ext, Eigen::Matrix<Scalar, 9, 1>& e) noexcept {
+      const Scalar& s_ext, Elements& e) noexcept {
     msf_order_11(xi, bx, by, s_rest, s_ext, e);
   }
-  template <class Scalar, int Cols>
+  template <class Scalar, class Elements, class Columns, class Partials>
   static void evaluate(const Scalar& xi, const Scalar& bx, const Scalar& by, const Scalar& s_rest,
-      const Scalar& s_ext, Eigen::Matrix<Scalar, 9, 1>& e, const Eigen::Matrix<Scalar, 4, Cols>& dc,
-      Eigen::Matrix<Scalar, 9, Cols>& de) noexcept {
+      const Scalar& s_ext, Elements& e, const Columns& dc, Partials& de) noexcept {
     msf_order_11(xi, bx, by, s_rest, s_ext, e, dc, de);
   }
 };
 
 template <>
 struct Msf<12> {
-  template <class Scalar>
+  template <class Scalar, class Elements>
   static void evaluate(const Scalar& xi, const Scalar& bx, const Scalar& by, const Scalar& s_rest,
-      const Scalar& s_ext, Eigen::Matrix<Scalar, 9, 1>& e) noexcept {
+      const Scalar& s_ext, Elements& e) noexcept {
     msf_order_12(xi, bx, by, s_rest, s_ext, e);
   }
-  template <class Scalar, int Cols>
+  template <class Scalar, class Elements, class Columns, class Partials>
   static void evaluate(const Scalar& xi, const Scalar& bx, const Scalar& by, const Scalar& s_rest,
-      const Scalar& s_ext, Eigen::Matrix<Scalar, 9, 1>& e, const Eigen::Matrix<Scalar, 4, Cols>& dc,
-      Eigen::Matrix<Scalar, 9, Cols>& de) noexcept {
+      const Scalar& s_ext, Elements& e, const Columns& dc, Partials& de) noexcept {
     msf_order_12(xi, bx, by, s_rest, s_ext, e, dc, de);
   }
 };
 
 template <>
 struct Msf<13> {
-  template <class Scalar>
+  template <class Scalar, class Elements>
   static void evaluate(const Scalar& xi, const Scalar& bx, const Scalar& by, const Scalar& s_rest,
-      const Scalar& s_ext, Eigen::Matrix<Scalar, 9, 1>& e) noexcept {
+      const Scalar& s_ext, Elements& e) noexcept {
     msf_order_13(xi, bx, by, s_rest, s_ext, e);
   }
-  template <class Scalar, int Cols>
+  template <class Scalar, class Elements, class Columns, class Partials>
   static void evaluate(const Scalar& xi, const Scalar& bx, const Scalar& by, const Scalar& s_rest,
-      const Scalar& s_ext, Eigen::Matrix<Scalar, 9, 1>& e, const Eigen::Matrix<Scalar, 4, Cols>& dc,
-      Eigen::Matrix<Scalar, 9, Cols>& de) noexcept {
+      const Scalar& s_ext, Elements& e, const Columns& dc, Partials& de) noexcept {
     msf_order_13(xi, bx, by, s_rest, s_ext, e, dc, de);
   }
 };
 
 template <>
 struct Msf<14> {
-  template <class Scalar>
+  template <class Scalar, class Elements>
   static void evaluate(const Scalar& xi, const Scalar& bx, const Scalar& by, const Scalar& s_rest,
-      const Scalar& s_ext, Eigen::Matrix<Scalar, 9, 1>& e) noexcept {
+      const Scalar& s_ext, Elements& e) noexcept {
     msf_order_14(xi, bx, by, s_rest, s_ext, e);
   }
-  template <class Scalar, int Cols>
+  template <class Scalar, class Elements, class Columns, class Partials>
   static void evaluate(const Scalar& xi, const Scalar& bx, const Scalar& by, const Scalar& s_rest,
-      const Scalar& s_ext, Eigen::Matrix<Scalar, 9, 1>& e, const Eigen::Matrix<Scalar, 4, Cols>& dc,
-      Eigen::Matrix<Scalar, 9, Cols>& de) noexcept {
+      const Scalar& s_ext, Elements& e, const Columns& dc, Partials& de) noexcept {
     msf_order_14(xi, bx, by, s_rest, s_ext, e, dc, de);
   }
 };
 
 template <>
 struct Msf<15> {
-  template <class Scalar>
+  template <class Scalar, class Elements>
   static void evaluate(const Scalar& xi, const Scalar& bx, const Scalar& by, const Scalar& s_rest,
-      const Scalar& s_ext, Eigen::Matrix<Scalar, 9, 1>& e) noexcept {
+      const Scalar& s_ext, Elements& e) noexcept {
     msf_order_15(xi, bx, by, s_rest, s_ext, e);
   }
-  template <class Scalar, int Cols>
+  template <class Scalar, class Elements, class Columns, class Partials>
   static void evaluate(const Scalar& xi, const Scalar& bx, const Scalar& by, const Scalar& s_rest,
-      const Scalar& s_ext, Eigen::Matrix<Scalar, 9, 1>& e, const Eigen::Matrix<Scalar, 4, Cols>& dc,
-      Eigen::Matrix<Scalar, 9, Cols>& de) noexcept {
+      const Scalar& s_ext, Elements& e, const Columns& dc, Partials& de) noexcept {
     msf_order_15(xi, bx, by, s_rest, s_ext, e, dc, de);
   }
 };
 
 template <>
 struct Msf<38> {
-  template <class Scalar>
+  template <class Scalar, class Elements>
   static void evaluate(const Scalar& xi, const Scalar& bx, const Scalar& by, const Scalar& s_rest,
-      const Scalar& s_ext, Eigen::Matrix<Scalar, 9, 1>& e) noexcept {
+      const Scalar& s_ext, Elements& e) noexcept {
     msf_order_38(xi, bx, by, s_rest, s_ext, e);
   }
-  template <class Scalar, int Cols>
+  template <class Scalar, class Elements, class Columns, class Partials>
   static void evaluate(const Scalar& xi, const Scalar& bx, const Scalar& by, const Scalar& s_rest,
-      const Scalar& s_ext, Eigen::Matrix<Scalar, 9, 1>& e, const Eigen::Matrix<Scalar, 4, Cols>& dc,
-      Eigen::Matrix<Scalar, 9, Cols>& de) noexcept {
+      const Scalar& s_ext, Elements& e, const Columns& dc, Partials& de) noexcept {
     msf_order_38(xi, bx, by, s_rest, s_ext, e, dc, de);
   }
 };

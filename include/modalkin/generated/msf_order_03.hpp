@@ -6,16 +6,17 @@
 // dc = d(bx, by, s_rest, s_ext)/dq. Weighted degree <= 3: b and s_ext of degree 1, s_rest of 0.
 #pragma once
 
-#include <Eigen/Core>
+#include "modalkin/detail/no_columns.hpp"
 
 namespace modalkin::generated {
 
 // e = [R11 R12 R13 R22 R23 R33 px py pz], and de(i, m) = sum_c (d e_i / d c) dc(c, m) for
-// c = bx, by, s_rest, s_ext. With Cols = 0 (the overload below) only e: the compiler drops the rest.
-template <class Scalar, int Cols>
+// c = bx, by, s_rest, s_ext. Any scalar with + - * (a double, an autodiff scalar, a lane type of
+// one value per configuration); e[i], dc(c, m), dc.cols() and de(i, m) as Eigen's matrices have
+// them. Without columns (the overload below) only e: the compiler drops the rest.
+template <class Scalar, class Elements, class Columns, class Partials>
 inline void msf_order_03(const Scalar& xi, const Scalar& bx, const Scalar& by, const Scalar& s_rest, const Scalar& s_ext,
-    Eigen::Matrix<Scalar, 9, 1>& e, const Eigen::Matrix<Scalar, 4, Cols>& dc,
-    Eigen::Matrix<Scalar, 9, Cols>& de) noexcept {
+    Elements& e, const Columns& dc, Partials& de) noexcept {
   const Scalar a = bx * xi;
   const Scalar b = by * xi;
   const Scalar w = a * a + b * b;
@@ -53,11 +54,10 @@ inline void msf_order_03(const Scalar& xi, const Scalar& bx, const Scalar& by, c
   }
 }
 
-template <class Scalar>
-inline void msf_order_03(const Scalar& xi, const Scalar& bx, const Scalar& by, const Scalar& s_rest, const Scalar& s_ext,
-    Eigen::Matrix<Scalar, 9, 1>& e) noexcept {
-  const Eigen::Matrix<Scalar, 4, 0> no_columns;
-  Eigen::Matrix<Scalar, 9, 0> none;
+template <class Scalar, class Elements>
+inline void msf_order_03(const Scalar& xi, const Scalar& bx, const Scalar& by, const Scalar& s_rest, const Scalar& s_ext, Elements& e) noexcept {
+  const detail::NoColumns<Scalar> no_columns;
+  detail::NoPartials none;
   msf_order_03(xi, bx, by, s_rest, s_ext, e, no_columns, none);
 }
 

@@ -36,23 +36,41 @@ struct Extensors {
     modalkin::validate(p, index);
   }
 
+  // The map's per-section constants, computed once when the arm is built (detail/configuration_map.hpp).
+  template <class Scalar>
+  struct ConfigurationMap {
+    explicit ConfigurationMap(const Parameters<Scalar>& p)
+        : inv(Scalar(1) / (Scalar(3) * p.radius)), sqrt3_inv(Scalar(1.7320508075688772) * inv), rest_length(p.rest_length) {}
+    Scalar inv;        // 1 / (3 r)
+    Scalar sqrt3_inv;  // sqrt(3) / (3 r)
+    Scalar rest_length;
+  };
+
+  template <class Scalar>
+  static Configuration<Scalar> configuration(const ConfigurationMap<Scalar>& m, const Joints<Scalar>& q) noexcept {
+    return {m.inv * (q[1] + q[2] - Scalar(2) * q[0]), m.sqrt3_inv * (q[2] - q[1]), m.rest_length,
+            (q[0] + q[1] + q[2]) / Scalar(3)};
+  }
   template <class Scalar>
   static Configuration<Scalar> configuration(const Parameters<Scalar>& p, const Joints<Scalar>& q) noexcept {
-    const Scalar inv(Scalar(1) / (Scalar(3) * p.radius));
-    return {inv * (q[1] + q[2] - Scalar(2) * q[0]), Scalar(1.7320508075688772) * inv * (q[2] - q[1]), p.rest_length,
-            (q[0] + q[1] + q[2]) / Scalar(3)};
+    return configuration(ConfigurationMap<Scalar>(p), q);
   }
 
   template <class Scalar>
-  static ConfigurationJacobian<Scalar, kDof> configuration_jacobian(const Parameters<Scalar>& p,
+  static ConfigurationJacobian<Scalar, kDof> configuration_jacobian(const ConfigurationMap<Scalar>& m,
                                                                     const Joints<Scalar>&) noexcept {
-    const Scalar inv(Scalar(1) / (Scalar(3) * p.radius)), sqrt3_inv(Scalar(1.7320508075688772) * inv), third(Scalar(1) / Scalar(3));
+    const Scalar third(Scalar(1) / Scalar(3));
     ConfigurationJacobian<Scalar, kDof> d;
-    d << Scalar(-2) * inv, inv, inv,
-         Scalar(0), -sqrt3_inv, sqrt3_inv,
+    d << Scalar(-2) * m.inv, m.inv, m.inv,
+         Scalar(0), -m.sqrt3_inv, m.sqrt3_inv,
          Scalar(0), Scalar(0), Scalar(0),
          third, third, third;
     return d;
+  }
+  template <class Scalar>
+  static ConfigurationJacobian<Scalar, kDof> configuration_jacobian(const Parameters<Scalar>& p,
+                                                                    const Joints<Scalar>& q) noexcept {
+    return configuration_jacobian(ConfigurationMap<Scalar>(p), q);
   }
 
   // Metres of motion per unit of joint m, for the solvers' step limit (options.max_step): the joints

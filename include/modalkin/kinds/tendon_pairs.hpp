@@ -70,17 +70,35 @@ struct TendonPairs {
     if (!(p.max_pull > 0)) detail::reject_section(index, "max_pull", p.max_pull, "must be > 0");
   }
 
+  // The map's per-section constants, computed once when the arm is built (detail/configuration_map.hpp).
+  // b = d * (1 / r): within an ulp of d / r, without the division on every call.
+  template <class Scalar>
+  struct ConfigurationMap {
+    explicit ConfigurationMap(const Parameters<Scalar>& p) : inv_radius(Scalar(1) / p.radius), length(p.length) {}
+    Scalar inv_radius;
+    Scalar length;
+  };
+
+  template <class Scalar>
+  static Configuration<Scalar> configuration(const ConfigurationMap<Scalar>& m, const Joints<Scalar>& q) noexcept {
+    return {q[0] * m.inv_radius, q[1] * m.inv_radius, m.length, Scalar(0)};
+  }
   template <class Scalar>
   static Configuration<Scalar> configuration(const Parameters<Scalar>& p, const Joints<Scalar>& q) noexcept {
-    return {q[0] / p.radius, q[1] / p.radius, p.length, Scalar(0)};
+    return configuration(ConfigurationMap<Scalar>(p), q);
   }
 
   template <class Scalar>
-  static ConfigurationJacobian<Scalar, kDof> configuration_jacobian(const Parameters<Scalar>& p,
+  static ConfigurationJacobian<Scalar, kDof> configuration_jacobian(const ConfigurationMap<Scalar>& m,
                                                                     const Joints<Scalar>&) noexcept {
     ConfigurationJacobian<Scalar, kDof> d = ConfigurationJacobian<Scalar, kDof>::Zero();
-    d(0, 0) = d(1, 1) = Scalar(1) / p.radius;
+    d(0, 0) = d(1, 1) = m.inv_radius;
     return d;
+  }
+  template <class Scalar>
+  static ConfigurationJacobian<Scalar, kDof> configuration_jacobian(const Parameters<Scalar>& p,
+                                                                    const Joints<Scalar>& q) noexcept {
+    return configuration_jacobian(ConfigurationMap<Scalar>(p), q);
   }
 
   template <class Scalar>
