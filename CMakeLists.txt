@@ -16,14 +16,15 @@ if(PROJECT_IS_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYP
 endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Threads REQUIRED)  # modalkin/workers.hpp: the batch functions' threads
 
-# The library: headers only, Eigen only.
+# The library: headers only, Eigen (and the platform's threads, for the batch functions) only.
 add_library(modalkin INTERFACE)
 add_library(modalkin::modalkin ALIAS modalkin)
 target_include_directories(modalkin INTERFACE
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(modalkin INTERFACE Eigen3::Eigen)
+target_link_libraries(modalkin INTERFACE Eigen3::Eigen Threads::Threads)
 target_compile_features(modalkin INTERFACE cxx_std_17)
 
 # The pose solver needs NLopt. Its C API is used: it reports roundoff-limited and the other stops as

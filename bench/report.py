@@ -205,6 +205,72 @@ def section_kinds(b: dict, ratio) -> list[str]:
     return lines
 
 
+BATCH = [  # (batch benchmark, its scalar counterpart per configuration, target per configuration / cp)
+    ("batch_section_htm/msf11", "section_htm/msf/11", 0.05),
+    ("batch_arm_fk/msf11", "arm_fk/msf11", 0.25),
+    ("batch_arm_fk/msf11/elements", "arm_fk/msf11", 0.25),
+    ("batch_arm_fk/msf38", f"arm_fk/msf{FULL_ORDER}", None),
+    ("batch_arm_fk/exact", "arm_fk/exact", None),
+    ("batch_arm_jacobian/msf11", "arm_jacobian/msf11", None),
+    ("batch_arm_jacobian/msf11/elements", "arm_jacobian/msf11", None),
+    ("batch_ik_position/msf11", "ik_position_cold/msf11", None),
+]
+
+
+def batch(b: dict, cp: float) -> list[str]:
+    """Batch evaluation (bench_batch.cpp): per configuration, against the scalar call and section_htm/cp."""
+    per = lambda name: b[name]["seconds"] / b[name]["configurations"]  # noqa: E731
+    lines = ["## Batch evaluation (issue 11): per configuration", "",
+             "One benchmark iteration is a batch (4000 configurations; 256 cold IK targets); C-order storage "
+             "unless `/elements` (element-major: whole-register loads and stores). Speed-up: the scalar "
+             "call's time over the batch's per configuration.", ""]
+    rows = []
+    for name, scalar, target in BATCH:
+        ratio = per(name) / cp
+        met = "" if target is None else (f"<= {target}: " + ("yes" if ratio <= target else "MISSED"))
+        rows.append([name, f"{per(name) * 1e9:.1f}", f"{ratio:.3f}", f"{b[scalar]['seconds'] / per(name):.2f}", met])
+    lines += table(["batch", "ns per configuration", "/ cp", "speed-up over the scalar call", "target"], rows)
+    rows = []
+    for name in ("batch_arm_fk/msf11", "batch_arm_jacobian/msf11", "batch_ik_position/msf11"):
+        one, two = b[f"{name}/threads:1"]["seconds"], b[f"{name}/threads:2"]["seconds"]
+        rows.append([name, f"{int(b[f'{name}/threads:1']['configurations'])}", f"{one * 1e3:.2f}", f"{two * 1e3:.2f}",
+                     f"{one / two:.2f}", "yes" if one / two >= 1.8 else "MISSED"])
+    lines += ["", "Threads (Workers, wall time per batch):", ""]
+    lines += table(["batch", "rows", "1 thread (ms)", "2 threads (ms)", "scaling", ">= 1.8"], rows)
+    lines += [""]
+    return lines
+
+
+def compile_time(build: pathlib.Path) -> list[str]:
+    """The README example at -O2 against a minimal Eigen/Geometry program (median of 3 compiles each)."""
+    root = pathlib.Path(__file__).resolve().parent.parent
+    readme = (root / "README.md").read_text()
+    m = re.search(r"<!-- readme-example:begin -->\n```cpp\n(.*?)```\n<!-- readme-example:end -->", readme, re.S)
+    if m is None:
+        return []
+    work = build / "compile_time"
+    work.mkdir(exist_ok=True)
+    (work / "readme_example.cpp").write_text(m.group(1))
+    (work / "eigen_minimal.cpp").write_text(
+        "#include <iostream>\n#include <Eigen/Geometry>\nint main() {\n"
+        "  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();\n"
+        "  T.rotate(Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()));\n  T.translate(Eigen::Vector3d(0.1, 0, 0));\n"
+        "  std::cout << (T * T).matrix() << std::endl;\n}\n")
+    import time
+    def seconds(source: str) -> float:
+        times = []
+        for _ in range(3):
+            start = time.perf_counter()
+            subprocess.run(["c++", "-std=c++17", "-O2", f"-I{root / 'include'}", "-I/usr/include/eigen3", "-c",
+                            str(work / source), "-o", str(work / (source + ".o"))], check=True)
+            times.append(time.perf_counter() - start)
+        return statistics.median(times)
+    example, minimal = seconds("readme_example.cpp"), seconds("eigen_minimal.cpp")
+    return ["## Compile time (issue 11): the README example at -O2", "",
+            f"README example {example:.2f} s, a minimal Eigen/Geometry program {minimal:.2f} s: "
+            f"{example / minimal:.2f} x (target <= 1.3: {'yes' if example / minimal <= 1.3 else 'MISSED'}).", ""]
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--build", type=pathlib.Path, default=pathlib.Path("build/release"))
@@ -299,6 +365,24 @@ def main() -> int:
               f"({100 * b['ik_pose_cold/lbfgs']['success']:.0f}%), slsqp {b['ik_pose_cold/slsqp']['seconds'] * 1e6:.0f} us "
               f"({100 * b['ik_pose_cold/slsqp']['success']:.0f}%), mma {b['ik_pose_cold/mma']['seconds'] * 1e6:.0f} us "
               f"({100 * b['ik_pose_cold/mma']['success']:.0f}%)", ""]
+
+    spiral = [float(r["microseconds"]) for r in records if r["model"] == "msf11"]
+    lines += ["## Targets (issue 11), this run: / section_htm/cp", ""]
+    targets = [
+        ("arm_jacobian/msf11 <= 3.0", ratio("arm_jacobian/msf11"), 3.0),
+        ("arm_jacobian/exact <= 3.0", ratio("arm_jacobian/exact"), 3.0),
+        (f"arm_jacobian/msf{FULL_ORDER} <= 3.0", ratio(f"arm_jacobian/msf{FULL_ORDER}"), 3.0),
+        ("arm_fk/msf11 <= 0.8", ratio("arm_fk/msf11"), 0.8),
+        ("ik1_spiral/msf11 median per point <= 30 (100 % success)", statistics.median(spiral) * 1e-6 / cp, 30.0),
+        ("ik_position_cold/msf11 <= 150", ratio("ik_position_cold/msf11"), 150.0),
+        ("ik_pose_cold/lbfgs <= 800 (100 % success)", ratio("ik_pose_cold/lbfgs"), 800.0),
+    ]
+    lines += table(["target", "measured", "met"], [[t, f"{v:.3g}", "yes" if v <= limit else "MISSED"]
+                                                   for t, v, limit in targets])
+    lines += ["", f"Worst cases: ik1_spiral/msf11 slowest point {max(spiral) * 1e-6 / cp:.0f} x cp "
+              f"({max(spiral):.1f} us), success {100 * b['ik1_spiral/msf11']['success']:.0f}%; "
+              f"ik_pose_cold/lbfgs success {100 * b['ik_pose_cold/lbfgs']['success']:.0f}%.", ""]
+    lines += batch(b, cp) + compile_time(args.build)
 
     lines += section_kinds(b, ratio)
     lines += table3(args.out) + frames_study(args.out) + figure15()

@@ -17,6 +17,7 @@ modalkin_test(test_ik_position)
 modalkin_test(test_continuity)
 modalkin_test(test_no_allocation)
 modalkin_test(test_section_kinds)
+modalkin_test(test_batch)
 
 # The README's usage example, extracted at configure time, built and run.
 file(READ ${PROJECT_SOURCE_DIR}/README.md readme)

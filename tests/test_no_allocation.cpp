@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include "modalkin/batch.hpp"
 #include "test_support.hpp"
 
 namespace {
@@ -77,6 +78,28 @@ void expect_allocation_free() {
   }
   EXPECT_EQ(ik, 0) << "position IK";
   EXPECT_GT(converged, 0);
+  // The batch functions (batch.hpp), single-threaded and on Workers built beforehand.
+  constexpr std::size_t M = 37;
+  constexpr std::size_t n = static_cast<std::size_t>(Arm::kJoints);
+  std::vector<double> Q(n * M), poses(16 * M), jacobians(6 * n * M), targets(3 * M), solved(n * M);
+  std::vector<mk::Status> status(M);
+  std::vector<mk::BatchSolution> solutions(M);
+  for (std::size_t r = 0; r < M; ++r) {
+    const auto qr = mk::test::random_joints(arm, rng);
+    for (std::size_t j = 0; j < n; ++j) Q[n * r + j] = qr[static_cast<Eigen::Index>(j)];
+    for (std::size_t i = 0; i < 3; ++i) targets[3 * r + i] = target[static_cast<Eigen::Index>(i)];
+  }
+  mk::Workers workers(2);
+  EXPECT_EQ(count_allocations([&] { mk::batch_pose(arm, Q.data(), M, Sections - 0.5, poses.data(), status.data()); }), 0)
+      << "batch pose";
+  EXPECT_EQ(count_allocations([&] { mk::batch_jacobian(arm, Q.data(), M, double(Sections), jacobians.data(), status.data(), poses.data()); }), 0)
+      << "batch Jacobian";
+  EXPECT_EQ(count_allocations([&] { mk::batch_pose(workers, arm, Q.data(), M, double(Sections), poses.data(), status.data()); }), 0)
+      << "batch pose on 2 threads";
+  EXPECT_EQ(count_allocations([&] { mk::batch_jacobian(workers, arm, Q.data(), M, 1.0, jacobians.data()); }), 0)
+      << "batch Jacobian on 2 threads";
+  EXPECT_EQ(count_allocations([&] { mk::batch_solve_position(workers, arm, targets.data(), M, Q.data(), n, solved.data(), solutions.data()); }), 0)
+      << "batch position IK on 2 threads";
   // The counter works: a vector allocates.
   EXPECT_GT(count_allocations([] { std::vector<double> v(10); asm volatile("" : : "r"(v.data())); }), 0);
 }

@@ -9,6 +9,9 @@
 // of s is for the paper's MSF truncation: the extension counts as one degree, the rest length as none
 // (codegen/generate.py). A configuration-space kind passes its whole length as s_rest.
 
+#include <type_traits>
+#include <utility>
+
 #include <Eigen/Core>
 
 namespace modalkin {
@@ -22,6 +25,13 @@ struct Configuration {
 
   Scalar arc_length() const { return s_rest + s_extension; }
 };
+
+namespace detail {
+// The value type of a kind's joints: a scalar, or a SIMD lane type (the batch functions run the
+// linear kinds' maps, written once for both, on lanes).
+template <class Joints>
+using JointValue = std::decay_t<decltype(std::declval<const Joints&>()[0])>;
+}  // namespace detail
 
 // d(bx, by, s_rest, s_extension)/dq: row per configuration coordinate, column per joint variable.
 template <class Scalar, int Dof>

@@ -51,6 +51,9 @@ struct ExtensibleBending {
   static constexpr int kDof = 3;
   // The feasible set is smaller than its box of limits (a disk of bending): solvers project.
   static constexpr bool kBoxLimits = false;
+  // The map is linear (configuration_jacobian is constant) and configuration() takes SIMD lanes for q:
+  // the batch functions run it on them (detail/batch_kernels.hpp), the same arithmetic as here.
+  static constexpr bool kLinearMap = true;
   template <class Scalar>
   using Parameters = ExtensibleBendingParameters<Scalar>;
   template <class Scalar>
@@ -73,9 +76,10 @@ struct ExtensibleBending {
     }
   }
 
-  template <class Scalar>
-  static Configuration<Scalar> configuration(const Parameters<Scalar>&, const Joints<Scalar>& q) noexcept {
-    return {q[0], q[1], q[2], Scalar(0)};
+  // Q: Joints<Scalar>, or three SIMD lanes (kLinearMap).
+  template <class Scalar, class Q>
+  static Configuration<detail::JointValue<Q>> configuration(const Parameters<Scalar>&, const Q& q) noexcept {
+    return {q[0], q[1], q[2], detail::JointValue<Q>(0)};
   }
 
   template <class Scalar>

@@ -23,6 +23,9 @@ struct Extensors {
   static constexpr int kDof = 3;
   // The feasible set is its box of limits (bounds()): solvers need no projection beyond clamping.
   static constexpr bool kBoxLimits = true;
+  // The map is linear (configuration_jacobian is constant) and configuration() takes SIMD lanes for q:
+  // the batch functions run it on them (detail/batch_kernels.hpp), the same arithmetic as here.
+  static constexpr bool kLinearMap = true;
   template <class Scalar>
   using Parameters = SectionParameters<Scalar>;
   template <class Scalar>
@@ -46,9 +49,11 @@ struct Extensors {
     Scalar rest_length;
   };
 
-  template <class Scalar>
-  static Configuration<Scalar> configuration(const ConfigurationMap<Scalar>& m, const Joints<Scalar>& q) noexcept {
-    return {m.inv * (q[1] + q[2] - Scalar(2) * q[0]), m.sqrt3_inv * (q[2] - q[1]), m.rest_length,
+  // Q: Joints<Scalar>, or three SIMD lanes (kLinearMap).
+  template <class Scalar, class Q>
+  static Configuration<detail::JointValue<Q>> configuration(const ConfigurationMap<Scalar>& m, const Q& q) noexcept {
+    using Value = detail::JointValue<Q>;
+    return {m.inv * (q[1] + q[2] - Scalar(2) * q[0]), m.sqrt3_inv * (q[2] - q[1]), Value(m.rest_length),
             (q[0] + q[1] + q[2]) / Scalar(3)};
   }
   template <class Scalar>

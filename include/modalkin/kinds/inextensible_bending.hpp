@@ -43,6 +43,9 @@ struct InextensibleBending {
   static constexpr int kDof = 2;
   // The feasible set is smaller than its box of limits (a disk of bending): solvers project.
   static constexpr bool kBoxLimits = false;
+  // The map is linear (configuration_jacobian is constant) and configuration() takes SIMD lanes for q:
+  // the batch functions run it on them (detail/batch_kernels.hpp), the same arithmetic as here.
+  static constexpr bool kLinearMap = true;
   template <class Scalar>
   using Parameters = InextensibleBendingParameters<Scalar>;
   template <class Scalar>
@@ -59,9 +62,11 @@ struct InextensibleBending {
     if (!(p.max_bend > 0)) detail::reject_section(index, "max_bend", p.max_bend, "must be > 0");
   }
 
-  template <class Scalar>
-  static Configuration<Scalar> configuration(const Parameters<Scalar>& p, const Joints<Scalar>& q) noexcept {
-    return {q[0], q[1], p.length, Scalar(0)};
+  // Q: Joints<Scalar>, or two SIMD lanes (kLinearMap).
+  template <class Scalar, class Q>
+  static Configuration<detail::JointValue<Q>> configuration(const Parameters<Scalar>& p, const Q& q) noexcept {
+    using Value = detail::JointValue<Q>;
+    return {q[0], q[1], Value(p.length), Value(0)};
   }
 
   template <class Scalar>

@@ -52,6 +52,9 @@ struct TendonPairs {
   static constexpr int kDof = 2;
   // The feasible set is its box of limits (bounds()): solvers need no projection beyond clamping.
   static constexpr bool kBoxLimits = true;
+  // The map is linear (configuration_jacobian is constant) and configuration() takes SIMD lanes for q:
+  // the batch functions run it on them (detail/batch_kernels.hpp), the same arithmetic as here.
+  static constexpr bool kLinearMap = true;
   template <class Scalar>
   using Parameters = TendonPairsParameters<Scalar>;
   template <class Scalar>
@@ -79,9 +82,11 @@ struct TendonPairs {
     Scalar length;
   };
 
-  template <class Scalar>
-  static Configuration<Scalar> configuration(const ConfigurationMap<Scalar>& m, const Joints<Scalar>& q) noexcept {
-    return {q[0] * m.inv_radius, q[1] * m.inv_radius, m.length, Scalar(0)};
+  // Q: Joints<Scalar>, or two SIMD lanes (kLinearMap).
+  template <class Scalar, class Q>
+  static Configuration<detail::JointValue<Q>> configuration(const ConfigurationMap<Scalar>& m, const Q& q) noexcept {
+    using Value = detail::JointValue<Q>;
+    return {q[0] * m.inv_radius, q[1] * m.inv_radius, Value(m.length), Value(0)};
   }
   template <class Scalar>
   static Configuration<Scalar> configuration(const Parameters<Scalar>& p, const Joints<Scalar>& q) noexcept {
