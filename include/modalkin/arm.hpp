@@ -192,41 +192,48 @@ class Arm {
   // result has overflowed (|q| many orders beyond any actuator): that is invalid_input too. The CP model
   // returns its NaN at the straight pose with Status::ok, as the paper describes it.
 
-  MODALKIN_FLATTEN Status try_pose(const Joints& q, const Scalar& xi, Transform& out,
-                                    JointFrame frame = JointFrame::after_offset) const noexcept {
-    return pose_impl(q, xi, frame, out);
+  Status try_pose(const Joints& q, const Scalar& xi, Transform& out,
+                  JointFrame frame = JointFrame::after_offset) const noexcept {
+    if constexpr (kFlattened) {
+      return flattened_pose(q, xi, frame, out);
+    } else {
+      return pose_impl(q, xi, frame, out);
+    }
   }
 
   // J (6 x joints) at xi in the base frame: linear velocity dPsi/dq on top, angular velocity
   // vee(skew(dTheta/dq Theta^T)) below (eq. 15-16); columns of sections beyond xi are zero.
   // Optionally the pose at xi too (it comes for free).
-  MODALKIN_FLATTEN Status try_jacobian(const Joints& q, const Scalar& xi, Jacobian& J, Transform* pose = nullptr,
-                                        JointFrame frame = JointFrame::after_offset) const noexcept {
-    return differentiate<0>(q, xi, frame, J, pose, [&J](int j, const Frame& D, const Frame& Theta) {
-      // (dTheta Theta^T)^vee, skew part, entry by entry: (D Theta^T)(a, b) = sum_c D(a, c) Theta(b, c)
-      const auto product = [&](int a, int b) { return D(a, 0) * Theta(b, 0) + D(a, 1) * Theta(b, 1) + D(a, 2) * Theta(b, 2); };
-      J(3, j) = (product(2, 1) - product(1, 2)) / Scalar(2);
-      J(4, j) = (product(0, 2) - product(2, 0)) / Scalar(2);
-      J(5, j) = (product(1, 0) - product(0, 1)) / Scalar(2);
-    });
+  Status try_jacobian(const Joints& q, const Scalar& xi, Jacobian& J, Transform* pose = nullptr,
+                      JointFrame frame = JointFrame::after_offset) const noexcept {
+    if constexpr (kFlattened) {
+      return flattened_jacobian(q, xi, J, pose, frame);
+    } else {
+      return jacobian_impl(q, xi, J, pose, frame);
+    }
   }
 
   // The exact derivatives of the pose at xi, dR/dq_j and dp/dq_j (PoseDerivatives), and optionally the
   // pose. For an orthonormal model (exact, ModalFull) dR/dq_j = [w_j]x R with w_j the Jacobian's angular
   // column; a truncated MSF's R is orthonormal only to its truncation error, and gradients that must be
   // exact (the pose solver's objective) use these instead.
-  MODALKIN_FLATTEN Status try_pose_derivatives(const Joints& q, const Scalar& xi, PoseDerivatives& D,
-                                                Transform* pose = nullptr,
-                                                JointFrame frame = JointFrame::after_offset) const noexcept {
-    return differentiate<9>(q, xi, frame, D, pose, [&D](int j, const Frame& dT, const Frame&) {
-      for (int c = 0; c < 3; ++c) D.template block<3, 1>(3 * c, j) = dT.template block<3, 1>(0, c);
-    });
+  Status try_pose_derivatives(const Joints& q, const Scalar& xi, PoseDerivatives& D, Transform* pose = nullptr,
+                              JointFrame frame = JointFrame::after_offset) const noexcept {
+    if constexpr (kFlattened) {
+      return flattened_pose_derivatives(q, xi, D, pose, frame);
+    } else {
+      return pose_derivatives_impl(q, xi, D, pose, frame);
+    }
   }
 
   // Frames at `count` points evenly spaced in xi over [0, N] (count >= 2), written to caller storage;
   // at integer xi, after the joint offset.
-  MODALKIN_FLATTEN Status try_backbone(const Joints& q, Transform* frames, int count) const noexcept {
-    return backbone_impl(q, frames, count);
+  Status try_backbone(const Joints& q, Transform* frames, int count) const noexcept {
+    if constexpr (kFlattened) {
+      return flattened_backbone(q, frames, count);
+    } else {
+      return backbone_impl(q, frames, count);
+    }
   }
 
   // ---- convenience: throwing wrappers for set-up code and tools ----------------------------------
@@ -297,6 +304,41 @@ class Arm {
   }
 
  private:
+  // The hot path is flattened (detail/inline.hpp) for floating-point scalars only: for an autodiff
+  // scalar, inlining whole arms is compile time for no gain (test_jacobian compiled in 119 s with it).
+  static constexpr bool kFlattened = std::is_floating_point_v<Scalar>;
+  MODALKIN_FLATTEN Status flattened_pose(const Joints& q, const Scalar& xi, JointFrame frame, Transform& out) const noexcept {
+    return pose_impl(q, xi, frame, out);
+  }
+  MODALKIN_FLATTEN Status flattened_jacobian(const Joints& q, const Scalar& xi, Jacobian& J, Transform* pose,
+                                             JointFrame frame) const noexcept {
+    return jacobian_impl(q, xi, J, pose, frame);
+  }
+  MODALKIN_FLATTEN Status flattened_pose_derivatives(const Joints& q, const Scalar& xi, PoseDerivatives& D,
+                                                     Transform* pose, JointFrame frame) const noexcept {
+    return pose_derivatives_impl(q, xi, D, pose, frame);
+  }
+  MODALKIN_FLATTEN Status flattened_backbone(const Joints& q, Transform* frames, int count) const noexcept {
+    return backbone_impl(q, frames, count);
+  }
+
+  Status jacobian_impl(const Joints& q, const Scalar& xi, Jacobian& J, Transform* pose, JointFrame frame) const noexcept {
+    return differentiate<0>(q, xi, frame, J, pose, [&J](int j, const Frame& D, const Frame& Theta) {
+      // (dTheta Theta^T)^vee, skew part, entry by entry: (D Theta^T)(a, b) = sum_c D(a, c) Theta(b, c)
+      const auto product = [&](int a, int b) { return D(a, 0) * Theta(b, 0) + D(a, 1) * Theta(b, 1) + D(a, 2) * Theta(b, 2); };
+      J(3, j) = (product(2, 1) - product(1, 2)) / Scalar(2);
+      J(4, j) = (product(0, 2) - product(2, 0)) / Scalar(2);
+      J(5, j) = (product(1, 0) - product(0, 1)) / Scalar(2);
+    });
+  }
+
+  Status pose_derivatives_impl(const Joints& q, const Scalar& xi, PoseDerivatives& D, Transform* pose,
+                               JointFrame frame) const noexcept {
+    return differentiate<9>(q, xi, frame, D, pose, [&D](int j, const Frame& dT, const Frame&) {
+      for (int c = 0; c < 3; ++c) D.template block<3, 1>(3 * c, j) = dT.template block<3, 1>(0, c);
+    });
+  }
+
   Status pose_impl(const Joints& q, const Scalar& xi, JointFrame frame, Transform& out) const noexcept {
     XiLocation<Scalar> at;
     if (!valid(q) || !locate_xi(xi, num_sections(), at)) return Status::invalid_input;

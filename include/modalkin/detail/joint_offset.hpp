@@ -50,29 +50,30 @@ class JointOffset {
   // Local: LocalTransform<Scalar>, or its lane form (batch.hpp): anything with r[9] and p[3].
   template <class Local>
   void right_multiply(Local& L) const noexcept {
-    using Value = std::decay_t<decltype(L.r[0])>;
+    using Value = std::decay_t<decltype(L.r[0])>;  // Scalar, or a lane type
     if (has_translation_) {
       for (int i = 0; i < 3; ++i) {
         L.p[i] += L.r[i] * translation_[0] + L.r[3 + i] * translation_[1] + L.r[6 + i] * translation_[2];
       }
     }
     if (kind_ == Kind::identity) return;
-    Value out[9];
+    // Row by row, in place: scalars in registers (a temporary copied back made the next vector load
+    // wait on the scalar stores, perf: a fifth of the Jacobian).
     if (kind_ == Kind::about_z) {
       const Scalar c = rotation_(0, 0), s = rotation_(1, 0);
       for (int i = 0; i < 3; ++i) {
-        out[i] = c * L.r[i] + s * L.r[3 + i];
-        out[3 + i] = c * L.r[3 + i] - s * L.r[i];
-        out[6 + i] = L.r[6 + i];
+        const Value a0 = L.r[i], a1 = L.r[3 + i];
+        L.r[i] = c * a0 + s * a1;
+        L.r[3 + i] = c * a1 - s * a0;
       }
     } else {
-      for (int col = 0; col < 3; ++col) {
-        for (int i = 0; i < 3; ++i) {
-          out[3 * col + i] = L.r[i] * rotation_(0, col) + L.r[3 + i] * rotation_(1, col) + L.r[6 + i] * rotation_(2, col);
+      for (int i = 0; i < 3; ++i) {
+        const Value a0 = L.r[i], a1 = L.r[3 + i], a2 = L.r[6 + i];
+        for (int col = 0; col < 3; ++col) {
+          L.r[3 * col + i] = a0 * rotation_(0, col) + a1 * rotation_(1, col) + a2 * rotation_(2, col);
         }
       }
     }
-    for (int i = 0; i < 9; ++i) L.r[i] = out[i];
   }
 
   // (Theta, Psi) <- (Theta, Psi) T^J
