@@ -232,8 +232,8 @@ def batch(b: dict, cp: float) -> list[str]:
     lines += table(["batch", "ns per configuration", "/ cp", "speed-up over the scalar call", "target"], rows)
     rows = []
     for name in ("batch_arm_fk/msf11", "batch_arm_jacobian/msf11", "batch_ik_position/msf11"):
-        one, two = b[f"{name}/threads:1"]["seconds"], b[f"{name}/threads:2"]["seconds"]
-        rows.append([name, f"{int(b[f'{name}/threads:1']['configurations'])}", f"{one * 1e3:.2f}", f"{two * 1e3:.2f}",
+        one, two = b[f"{name}/threads:1/real_time"]["seconds"], b[f"{name}/threads:2/real_time"]["seconds"]
+        rows.append([name, f"{int(b[f'{name}/threads:1/real_time']['configurations'])}", f"{one * 1e3:.2f}", f"{two * 1e3:.2f}",
                      f"{one / two:.2f}", "yes" if one / two >= 1.8 else "MISSED"])
     lines += ["", "Threads (Workers, wall time per batch):", ""]
     lines += table(["batch", "rows", "1 thread (ms)", "2 threads (ms)", "scaling", ">= 1.8"], rows)
