@@ -1,6 +1,7 @@
 // The arm: eq. (9) with joint offsets, the xi rule of Table 2, backbone sampling, fixed and runtime
 // section counts, and the errors for invalid parameters and xi.
 #include <cmath>
+#include <random>
 #include <stdexcept>
 #include <string>
 
@@ -162,6 +163,56 @@ TEST(Arm, FloatArmAgreesWithDouble) {
     EXPECT_LT((armf.tip_pose(q.cast<float>()).translation().cast<double>() - arm.tip_pose(q).translation()).norm(),
               2e-6);
   }
+}
+
+// try_position_jacobian is the Jacobian's top rows (another order of the same products), with the pose.
+template <class Arm>
+void expect_position_jacobian_matches(const Arm& arm, unsigned seed) {
+  std::mt19937_64 rng(seed);
+  for (int n = 0; n < 20; ++n) {
+    const auto q = mk::test::random_feasible(arm, rng);
+    for (double xi : {double(arm.num_sections()), arm.num_sections() - 0.5, 1.0, 0.3, 0.0}) {
+      for (mk::JointFrame frame : {mk::JointFrame::after_offset, mk::JointFrame::before_offset}) {
+        typename Arm::Jacobian J;
+        typename Arm::PositionJacobian Jp;
+        typename Arm::Transform T, Tp;
+        ASSERT_EQ(arm.try_jacobian(q, xi, J, &T, frame), mk::Status::ok);
+        ASSERT_EQ(arm.try_position_jacobian(q, xi, Jp, &Tp, frame), mk::Status::ok);
+        const double scale = std::max(1.0, J.template topRows<3>().cwiseAbs().maxCoeff());
+        EXPECT_LT((Jp - J.template topRows<3>()).cwiseAbs().maxCoeff(), 1e-14 * scale) << "xi " << xi;
+        EXPECT_LT((Tp.matrix() - T.matrix()).cwiseAbs().maxCoeff(), 1e-15) << "xi " << xi;
+      }
+    }
+  }
+  typename Arm::PositionJacobian Jp;
+  typename Arm::Joints bad = arm.zero_joints();
+  bad[0] = NAN;
+  EXPECT_EQ(arm.try_position_jacobian(bad, 1.0, Jp), mk::Status::invalid_input);
+  EXPECT_EQ(arm.try_position_jacobian(arm.zero_joints(), arm.num_sections() + 0.5, Jp), mk::Status::invalid_input);
+}
+
+TEST(Arm, PositionJacobianIsTheJacobiansTopRows) {
+  expect_position_jacobian_matches(mk::prototype_arm<double, mk::Modal<11>>(), 1);
+  expect_position_jacobian_matches(mk::prototype_arm<double, mk::Exact>(), 2);
+  expect_position_jacobian_matches(mk::prototype_arm<double, mk::ModalFull, 4>(), 3);
+  using Arm2 = mk::Arm<double, 2, mk::Modal<11>, mk::ExtensibleBending>;
+  Arm2::OffsetList offsets{};
+  for (auto& T : offsets) {
+    T = Arm2::Transform::Identity();
+    T.linear() = Eigen::AngleAxisd(0.5, Eigen::Vector3d(0.3, 0.1, 1).normalized()).toRotationMatrix();
+    T.translation() = Eigen::Vector3d(0.002, -0.001, 0.01);
+  }
+  Arm2::Transform base = Arm2::Transform::Identity();
+  base.linear() = Eigen::AngleAxisd(1.0, Eigen::Vector3d(1, 0, 0)).toRotationMatrix();
+  base.translation() = Eigen::Vector3d(0.1, 0.2, 0.3);
+  const auto e = mk::ExtensibleBendingParametersd{}.with_max_bend(1.5).with_length_range(0.1, 0.14);
+  expect_position_jacobian_matches(Arm2({e, e}, offsets, base), 4);
+  using Dyn = mk::Arm<double, Eigen::Dynamic, mk::Modal<11>>;
+  const auto s = mk::prototype_section<double>();
+  expect_position_jacobian_matches(Dyn(Dyn::SectionList{s, s, s}), 5);
+  using Pairs = mk::Arm<double, 2, mk::Modal<11>, mk::TendonPairs>;
+  const auto t = mk::TendonPairsParametersd{}.with_length(0.12).with_radius(0.008).with_max_pull(0.012);
+  expect_position_jacobian_matches(mk::RoutedArm<Pairs>(Pairs({t, t})), 6);
 }
 
 }  // namespace

@@ -58,6 +58,7 @@ class Arm {
   using Transform = Eigen::Transform<Scalar, 3, Eigen::Isometry>;
   using Joints = Eigen::Matrix<Scalar, kJoints, 1>;
   using Jacobian = Eigen::Matrix<Scalar, 6, kJoints>;  // linear velocity on top, angular below
+  using PositionJacobian = Eigen::Matrix<Scalar, 3, kJoints>;  // the linear velocity rows alone
   // d/dq_j of the pose, column j: vec(dR/dq_j) column-major in rows 0-8, dp/dq_j in rows 9-11.
   using PoseDerivatives = Eigen::Matrix<Scalar, 12, kJoints>;
   using Frames = std::vector<Transform, Eigen::aligned_allocator<Transform>>;
@@ -68,6 +69,12 @@ class Arm {
 
  private:
   using Frame = detail::Frame<Scalar>;
+  template <class T>
+  using PerSection = std::conditional_t<Sections == Eigen::Dynamic, std::vector<T, Eigen::aligned_allocator<T>>,
+                                        std::array<T, (Sections > 0 ? Sections : 1)>>;
+  template <class T>
+  using PerJoint = std::conditional_t<kJoints == Eigen::Dynamic, std::vector<T, Eigen::aligned_allocator<T>>,
+                                      std::array<T, (kJoints > 0 ? kJoints : 1)>>;
   using FramePartials = std::conditional_t<kJoints == Eigen::Dynamic, std::vector<Frame, Eigen::aligned_allocator<Frame>>,
                                            std::array<Frame, (kJoints > 0 ? kJoints : 1)>>;
   using ConfigurationMaps = std::conditional_t<Sections == Eigen::Dynamic, std::vector<ConfigurationMap>,
@@ -213,6 +220,19 @@ class Arm {
     }
   }
 
+  // dPsi/dq (3 x joints) at xi, the Jacobian's top rows, and optionally the pose: what position IK
+  // needs. One pass out and one back, dPsi/dq_j = Theta_(k-1) (dR_k s_k + dp_k) with s_k the tip seen
+  // from section k's end, carries no rotation derivative through the later sections: a fraction of
+  // try_jacobian's work (equal to its top rows up to rounding, tested).
+  Status try_position_jacobian(const Joints& q, const Scalar& xi, PositionJacobian& Jp, Transform* pose = nullptr,
+                               JointFrame frame = JointFrame::after_offset) const noexcept {
+    if constexpr (kFlattened) {
+      return flattened_position_jacobian(q, xi, Jp, pose, frame);
+    } else {
+      return position_jacobian_impl(q, xi, Jp, pose, frame);
+    }
+  }
+
   // The exact derivatives of the pose at xi, dR/dq_j and dp/dq_j (PoseDerivatives), and optionally the
   // pose. For an orthonormal model (exact, ModalFull) dR/dq_j = [w_j]x R with w_j the Jacobian's angular
   // column; a truncated MSF's R is orthonormal only to its truncation error, and gradients that must be
@@ -314,6 +334,10 @@ class Arm {
                                              JointFrame frame) const noexcept {
     return jacobian_impl(q, xi, J, pose, frame);
   }
+  MODALKIN_FLATTEN Status flattened_position_jacobian(const Joints& q, const Scalar& xi, PositionJacobian& Jp,
+                                                      Transform* pose, JointFrame frame) const noexcept {
+    return position_jacobian_impl(q, xi, Jp, pose, frame);
+  }
   MODALKIN_FLATTEN Status flattened_pose_derivatives(const Joints& q, const Scalar& xi, PoseDerivatives& D,
                                                      Transform* pose, JointFrame frame) const noexcept {
     return pose_derivatives_impl(q, xi, D, pose, frame);
@@ -409,6 +433,60 @@ class Arm {
     }
     if (!finite_result(T) || (Model::singularity_free && !out.allFinite())) {
       out.setZero();
+      return Status::invalid_input;
+    }
+    if (pose != nullptr) pose->matrix() = T;
+    return Status::ok;
+  }
+
+  Status position_jacobian_impl(const Joints& q, const Scalar& xi, PositionJacobian& Jp, Transform* pose,
+                                JointFrame frame) const noexcept {
+    XiLocation<Scalar> at;
+    if (!valid(q) || !locate_xi(xi, num_sections(), at)) return Status::invalid_input;
+    if constexpr (kJoints == Eigen::Dynamic) {
+      if (Jp.cols() != num_joints()) Jp.resize(3, num_joints());  // a runtime count only
+    }
+    Jp.setZero();
+    PerSection<detail::LocalTransform<Scalar>> L{};  // each section's transform, its offset folded in
+    PerJoint<detail::LocalTransform<Scalar>> dL{};   // and its partials
+    PerSection<Frame> before{};                      // the product of the sections before it
+    if constexpr (Sections == Eigen::Dynamic) {
+      L.resize(static_cast<std::size_t>(num_sections()));
+      dL.resize(static_cast<std::size_t>(num_joints()));
+      before.resize(static_cast<std::size_t>(num_sections()));
+    }
+    Frame T = Frame::Identity();
+    ElementVector<Scalar> e;
+    ElementPartials<Scalar, kDof> de;
+    for (int k = 0; k <= at.section; ++k) {  // out: the sections and their partials, and the prefixes
+      const SectionJoints qk = joints_of(q, k);
+      Model::evaluate(Kind::configuration(maps_[k], qk), k < at.section ? Scalar(1) : at.local, e,
+                      Kind::configuration_jacobian(maps_[k], qk), de);
+      const bool offset_here = offset_applies(k, at, frame);
+      L[k] = section_transform(k, e, offset_here);
+      for (int m = 0; m < kDof; ++m) dL[kDof * k + m] = section_transform(k, de.col(m), offset_here);
+      before[k] = T;
+      detail::right_multiply(T, L[k]);
+    }
+    if (has_base_) {
+      for (int k = 0; k <= at.section; ++k) apply_base(before[k]);
+      apply_base(T);
+    }
+    Vector3<Scalar> s = Vector3<Scalar>::Zero();  // back: the tip in the frame after section k
+    for (int k = at.section; k >= 0; --k) {
+      const Matrix3<Scalar> A = before[k].template topLeftCorner<3, 3>();
+      for (int m = 0; m < kDof; ++m) {
+        const detail::LocalTransform<Scalar>& d = dL[kDof * k + m];
+        Vector3<Scalar> v;
+        for (int i = 0; i < 3; ++i) v[i] = d.r[i] * s[0] + d.r[3 + i] * s[1] + d.r[6 + i] * s[2] + d.p[i];
+        Jp.col(kDof * k + m) = A.lazyProduct(v);
+      }
+      Vector3<Scalar> carried;
+      for (int i = 0; i < 3; ++i) carried[i] = L[k].r[i] * s[0] + L[k].r[3 + i] * s[1] + L[k].r[6 + i] * s[2] + L[k].p[i];
+      s = carried;
+    }
+    if (!finite_result(T) || (Model::singularity_free && !Jp.allFinite())) {
+      Jp.setZero();
       return Status::invalid_input;
     }
     if (pose != nullptr) pose->matrix() = T;

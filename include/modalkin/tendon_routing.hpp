@@ -46,6 +46,7 @@ class RoutedArm {
   using SectionJoints = typename Arm::SectionJoints;
   using Transform = typename Arm::Transform;
   using Jacobian = typename Arm::Jacobian;
+  using PositionJacobian = typename Arm::PositionJacobian;
   using PoseDerivatives = typename Arm::PoseDerivatives;
   using Frames = typename Arm::Frames;
   using MotorMap = Eigen::Matrix<Scalar, kJoints, kJoints>;
@@ -106,6 +107,13 @@ class RoutedArm {
     if (mu.size() != num_joints()) return Status::invalid_input;
     const Status s = arm_.try_jacobian(section_joints(mu), xi, J, pose, frame);
     if (s == Status::ok) J = J.lazyProduct(M_inverse_).eval();
+    return s;
+  }
+  Status try_position_jacobian(const Joints& mu, const Scalar& xi, PositionJacobian& Jp, Transform* pose = nullptr,
+                               JointFrame frame = JointFrame::after_offset) const noexcept {
+    if (mu.size() != num_joints()) return Status::invalid_input;
+    const Status s = arm_.try_position_jacobian(section_joints(mu), xi, Jp, pose, frame);
+    if (s == Status::ok) Jp = Jp.lazyProduct(M_inverse_).eval();
     return s;
   }
   Status try_pose_derivatives(const Joints& mu, const Scalar& xi, PoseDerivatives& D, Transform* pose = nullptr,

@@ -59,17 +59,18 @@ struct PositionProblem {
   Scalar xi;
   const PositionOptions& options;
 
-  // Residual e = target - p(q), and J's position rows when asked.
-  bool residual(const Joints& q, Eigen::Matrix<Scalar, 3, 1>& e, typename Arm::Jacobian* J) const noexcept {
+  // Residual e = target - p(q), and dp/dq when asked.
+  bool residual(const Joints& q, Eigen::Matrix<Scalar, 3, 1>& e, typename Arm::PositionJacobian* J) const noexcept {
     typename Arm::Transform T;
-    const Status s = J != nullptr ? arm.try_jacobian(q, xi, *J, &T, options.frame) : arm.try_pose(q, xi, T, options.frame);
+    const Status s = J != nullptr ? arm.try_position_jacobian(q, xi, *J, &T, options.frame)
+                                  : arm.try_pose(q, xi, T, options.frame);
     if (s != Status::ok) return false;
     e = target - T.translation();
     return e.allFinite();
   }
 
   // One attempt from q (already within limits); q holds its best point on return.
-  AttemptEnd run(Joints& q, Scalar& error, int& iterations, typename Arm::Jacobian& J) const noexcept {
+  AttemptEnd run(Joints& q, Scalar& error, int& iterations, typename Arm::PositionJacobian& J) const noexcept {
     using std::abs;
     using std::sqrt;
     const Scalar tolerance(options.tolerance);
@@ -86,7 +87,7 @@ struct PositionProblem {
     for (int it = 0; it < options.max_iterations; ++it) {
       if (error <= tolerance) return AttemptEnd::converged;
       ++iterations;
-      auto Jv = J.template topRows<3>();
+      const auto& Jv = J;
       const bool damped = options.method == PositionMethod::damped_least_squares;
       // Active set: a joint on its limit whose descent direction points outward is held there (for
       // the bending disk: only the tangent is free).
@@ -180,7 +181,7 @@ SolveResult<typename Arm::Joints, typename Arm::Scalar> solve_position(
   }
   result.orientation_error = Scalar(0);  // not asked for
   const detail::PositionProblem<Arm> problem{arm, target, xi, options};
-  typename Arm::Jacobian J(6, arm.num_joints());
+  typename Arm::PositionJacobian J(3, arm.num_joints());
   Joints q = result.q;
   Scalar error(INFINITY);
   result.position_error = Scalar(INFINITY);
