@@ -62,7 +62,8 @@ TEST(PaperResults, ModalMixedIsModal10RotationAndModal9Position) {
 }
 
 // Section 4.2: the paper's order 11 gives 0.0043 m at the three-section tip; we find 4.05 mm, at
-// q = (0.06 0.06 0 | 0.06 0 0 | 0.0495 0.06 0.0495), and Table 3's T11, T22, T23 to the printed digits.
+// q = (0 0.06 0.06 | 0 0.06 0 | 0.0495 0.0495 0.06) or a twin under the arm's 120-degree symmetry,
+// and Table 3's T11, T22, T23 to the printed digits.
 TEST(PaperResults, Table3TipErrorOfThePapersOrder11) {
   const auto arm = mk::prototype_arm<double, mk::PaperOrder11>();
   const auto exact = mk::prototype_arm<double, mk::Exact>();
