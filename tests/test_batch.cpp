@@ -145,6 +145,13 @@ TEST(Batch, EmptyBatchesMisalignedAndElementMajorStorage) {
   mk::batch_jacobian(arm, Q.data(), M, 2.5, J_rows.data());
   mk::batch_jacobian(arm, mk::BatchArray<const double>::elements(Qt.data(), M), M, 2.5,
                      mk::BatchArray<double>::elements(J_elements.data(), M));
+  // A plain integer reads as one xi for every row (0 too: not a null pointer).
+  std::vector<double> at_three(16 * M), at_zero(16 * M), at_zero_double(16 * M);
+  mk::batch_pose(arm, Q.data(), M, 3, at_three.data());
+  mk::batch_pose(arm, Q.data(), M, 0, at_zero.data());
+  mk::batch_pose(arm, Q.data(), M, 0.0, at_zero_double.data());
+  EXPECT_EQ(at_zero, at_zero_double);
+  EXPECT_NE(at_three, at_zero);
   for (std::size_t r = 0; r < M; ++r) {
     for (std::size_t k = 0; k < 16; ++k) EXPECT_EQ(rows[16 * r + k], elements[M * k + r]) << r << " " << k;
     for (std::size_t k = 0; k < 54; ++k) EXPECT_EQ(J_rows[54 * r + k], J_elements[M * k + r]) << r << " " << k;

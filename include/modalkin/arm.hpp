@@ -75,13 +75,8 @@ class Arm {
   template <class T>
   using PerJoint = std::conditional_t<kJoints == Eigen::Dynamic, std::vector<T, Eigen::aligned_allocator<T>>,
                                       std::array<T, (kJoints > 0 ? kJoints : 1)>>;
-  using FramePartials = std::conditional_t<kJoints == Eigen::Dynamic, std::vector<Frame, Eigen::aligned_allocator<Frame>>,
-                                           std::array<Frame, (kJoints > 0 ? kJoints : 1)>>;
-  using ConfigurationMaps = std::conditional_t<Sections == Eigen::Dynamic, std::vector<ConfigurationMap>,
-                                               std::array<ConfigurationMap, (Sections > 0 ? Sections : 1)>>;
-  using PreparedOffsets =
-      std::conditional_t<Sections == Eigen::Dynamic, std::vector<detail::JointOffset<Scalar>>,
-                         std::array<detail::JointOffset<Scalar>, (Sections > 0 ? Sections : 1)>>;
+  using ConfigurationMaps = PerSection<ConfigurationMap>;
+  using PreparedOffsets = PerSection<detail::JointOffset<Scalar>>;
 
  public:
 
@@ -405,7 +400,7 @@ class Arm {
       if (out.cols() != num_joints()) out.resize(Out::RowsAtCompileTime, num_joints());  // a runtime count only
     }
     out.setZero();
-    FramePartials dT{};  // dT/dq_j for the joints so far, [dTheta dPsi; 0 0]
+    PerJoint<Frame> dT{};  // dT/dq_j for the joints so far, [dTheta dPsi; 0 0]
     if constexpr (kJoints == Eigen::Dynamic) dT.resize(static_cast<std::size_t>(num_joints()));
     Frame T = Frame::Identity();
     ElementVector<Scalar> e;

@@ -2,7 +2,7 @@
 // Batch evaluation: the pose, the Jacobian and position IK over M configurations (or targets) at
 // once, into caller-provided contiguous storage, for any arm of doubles.
 //
-// Storage: each array is M rows of K elements at any strides (detail/batch_array.hpp), any alignment;
+// Storage: each array is M rows of K elements at any strides (batch_array.hpp), any alignment;
 // the shorthands at the end take raw pointers to row-major storage (numpy's C order):
 //   Q        M x n     one configuration per row, n = arm.num_joints()
 //   xi       one value for every row, or M values (one per row)
@@ -30,7 +30,6 @@
 #include "modalkin/arm.hpp"
 #include "modalkin/batch_array.hpp"
 #include "modalkin/detail/batch_kernels.hpp"
-#include "modalkin/detail/inline.hpp"
 #include "modalkin/ik/position.hpp"
 #include "modalkin/workers.hpp"
 
@@ -79,9 +78,8 @@ void write_pose(const typename Kernel::Block& b, const typename Kernel::Frame& T
 // Rows [begin, end) in blocks of W: every row takes the same path wherever the blocks start, so a
 // split among threads changes no bit.
 template <class Arm, int W>
-std::size_t pose_rows(const Arm& arm, const BatchArray<const double>& Q, std::size_t begin,
-                                       std::size_t end, const BatchXi& xi, JointFrame frame,
-                                       const BatchArray<double>& poses, Status* status) noexcept {
+std::size_t pose_rows(const Arm& arm, const BatchArray<const double>& Q, std::size_t begin, std::size_t end,
+                      const BatchXi& xi, JointFrame frame, const BatchArray<double>& poses, Status* status) noexcept {
   using Kernel = BatchKernel<Arm, W>;
   Kernel kernel(arm, Q, xi, frame);
   typename Kernel::Frame T;
@@ -100,10 +98,9 @@ std::size_t pose_rows(const Arm& arm, const BatchArray<const double>& Q, std::si
 }
 
 template <class Arm, int W>
-std::size_t jacobian_rows(const Arm& arm, const BatchArray<const double>& Q, std::size_t begin,
-                                           std::size_t end, const BatchXi& xi, JointFrame frame,
-                                           const BatchArray<double>& jacobians, Status* status,
-                                           const BatchArray<double>* poses) noexcept {
+std::size_t jacobian_rows(const Arm& arm, const BatchArray<const double>& Q, std::size_t begin, std::size_t end,
+                          const BatchXi& xi, JointFrame frame, const BatchArray<double>& jacobians, Status* status,
+                          const BatchArray<double>* poses) noexcept {
   using Kernel = BatchKernel<Arm, W>;
   using L = typename Kernel::L;
   const std::size_t n = static_cast<std::size_t>(arm.num_joints());

@@ -34,6 +34,7 @@ struct BatchXi {
   const double* per_row = nullptr;
   double all = 0;
   BatchXi(double same) : all(same) {}  // NOLINT: implicit, so that a plain number reads as one xi
+  BatchXi(int same) : all(same) {}     // NOLINT: and 0 or 3 too (0 is not a null pointer here)
   BatchXi(const double* rows) : per_row(rows) {}  // NOLINT
   double operator()(std::size_t r) const noexcept { return per_row != nullptr ? per_row[r] : all; }
 };

@@ -25,16 +25,14 @@ class Workers {
   explicit Workers(unsigned threads = 0) {
     if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
     helpers_.reserve(threads - 1);
-    for (unsigned i = 1; i < threads; ++i) helpers_.emplace_back([this] { serve(); });
-  }
-  ~Workers() {
-    {
-      std::lock_guard<std::mutex> lock(state_);
-      stopping_ = true;
+    try {
+      for (unsigned i = 1; i < threads; ++i) helpers_.emplace_back([this] { serve(); });
+    } catch (...) {  // the system refused a thread: stop the ones started, then report it
+      stop();
+      throw;
     }
-    wake_.notify_all();
-    for (std::thread& t : helpers_) t.join();
   }
+  ~Workers() { stop(); }
   Workers(const Workers&) = delete;
   Workers& operator=(const Workers&) = delete;
 
@@ -82,6 +80,16 @@ class Workers {
       }
     }
   };
+
+  void stop() noexcept {
+    {
+      std::lock_guard<std::mutex> lock(state_);
+      stopping_ = true;
+    }
+    wake_.notify_all();
+    for (std::thread& t : helpers_) t.join();
+    helpers_.clear();
+  }
 
   void serve() {
     unsigned long long seen = 0;
