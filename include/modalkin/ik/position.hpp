@@ -70,7 +70,9 @@ struct PositionProblem {
   }
 
   // One attempt from q (already within limits); q holds its best point on return.
-  AttemptEnd run(Joints& q, Scalar& error, int& iterations, typename Arm::PositionJacobian& J) const noexcept {
+  // J and J_try: dp/dq at q and at the trial point (storage from the caller).
+  AttemptEnd run(Joints& q, Scalar& error, int& iterations, typename Arm::PositionJacobian& J,
+                 typename Arm::PositionJacobian& J_try) const noexcept {
     using std::abs;
     using std::sqrt;
     const Scalar tolerance(options.tolerance);
@@ -124,13 +126,16 @@ struct PositionProblem {
         }
         continue;
       }
+      // The trial point's dp/dq with its residual: most steps are taken, and then it is the next J
+      // (the same numbers as computing it again at the new q, without the second pass).
       Scalar error_try(INFINITY);
-      if (residual(q_try, e_try, nullptr)) error_try = distance(e_try);
+      if (residual(q_try, e_try, &J_try)) error_try = distance(e_try);
       if (error_try < error) {
         slow_steps = error - error_try < Scalar(1e-10) * error ? slow_steps + 1 : 0;
         q = q_try;
-        if (!residual(q, e, &J)) return AttemptEnd::stalled;
-        error = distance(e);
+        e = e_try;
+        J = J_try;
+        error = error_try;
         if (slow_steps >= 5 && error > tolerance) return AttemptEnd::stalled;  // converging to a minimum > 0
         mu = mu * Scalar(0.3) < Scalar(1e-12) ? Scalar(1e-12) : mu * Scalar(0.3);
       } else {
@@ -181,7 +186,7 @@ SolveResult<typename Arm::Joints, typename Arm::Scalar> solve_position(
   }
   result.orientation_error = Scalar(0);  // not asked for
   const detail::PositionProblem<Arm> problem{arm, target, xi, options};
-  typename Arm::PositionJacobian J(3, arm.num_joints());
+  typename Arm::PositionJacobian J(3, arm.num_joints()), J_try(3, arm.num_joints());
   Joints q = result.q;
   Scalar error(INFINITY);
   result.position_error = Scalar(INFINITY);
@@ -192,7 +197,7 @@ SolveResult<typename Arm::Joints, typename Arm::Scalar> solve_position(
       detail::halton_start(arm, attempt, q, detail::joints_up_to(arm, double(xi)));
       ++result.restarts;
     }
-    end = problem.run(q, error, result.iterations, J);
+    end = problem.run(q, error, result.iterations, J, J_try);
     if (error < result.position_error) {
       result.position_error = error;
       result.q = q;
