@@ -1,7 +1,8 @@
 #pragma once
 // The batch functions' inner loops (batch.hpp): one block of W configurations at a time, lanes =
-// configurations (simd/lanes.hpp). The kinds' maps run per lane in scalar code (they may take square
-// roots and arcsines); the generated MSFs and every product after them run on whole lanes.
+// configurations (simd/lanes.hpp). A linear kind's map (kLinearMap) runs on the lanes with its own
+// scalar code; any other map lane by lane (it may take square roots and arcsines); the generated MSFs
+// and every product after them run on whole lanes.
 //
 // Each lane follows its own xi: section k is evaluated at clamp(xi - k, 0, 1), which is exactly the
 // scalar path's xi_k on the sections it evaluates, and the identity (exactly) beyond them, so one pass
