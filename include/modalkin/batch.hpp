@@ -45,8 +45,14 @@ struct BatchSolution {
 
 namespace detail {
 
+// The lane kernels read an Arm's prepared sections; other arm types (a RoutedArm) go row by row.
+template <class T>
+struct IsPlainArm : std::false_type {};
+template <class Scalar, int Sections, class Model, class Kind>
+struct IsPlainArm<Arm<Scalar, Sections, Model, Kind>> : std::true_type {};
+
 template <class Arm>
-constexpr bool kBatchOnLanes = EvaluatesOnLanes<typename Arm::Model>::value;
+constexpr bool kBatchOnLanes = IsPlainArm<Arm>::value && EvaluatesOnLanes<typename Arm::Model>::value;
 
 inline void fill_nan(const BatchArray<double>& out, std::size_t r, std::size_t count) noexcept {
   for (std::size_t k = 0; k < count; ++k) out(r, k) = std::numeric_limits<double>::quiet_NaN();

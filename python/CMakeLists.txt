@@ -1,0 +1,26 @@
+# The Python package's compiled part, modalkin._modalkin (nanobind). pyproject.toml has scikit-build-core
+# build it through the top-level project (`pip install .`); its pure-Python part is python/modalkin.
+find_package(Python 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
+execute_process(COMMAND "${Python_EXECUTABLE}" -m nanobind --cmake_dir
+                OUTPUT_STRIP_TRAILING_WHITESPACE OUTPUT_VARIABLE nanobind_ROOT RESULT_VARIABLE nanobind_missing)
+if(nanobind_missing)
+  message(FATAL_ERROR "modalkin: MODALKIN_BUILD_PYTHON needs nanobind in ${Python_EXECUTABLE} "
+                      "(pip install -r python/requirements-build.txt, or pip install . which brings it)")
+endif()
+find_package(nanobind CONFIG REQUIRED)
+
+# One file per section kind instantiates its arm for every model; they compile in parallel.
+nanobind_add_module(_modalkin NOMINSIZE NB_SUPPRESS_WARNINGS
+  src/module.cpp src/arrays.cpp src/thread_pool.cpp src/model_list.cpp
+  src/bind_types.cpp src/bind_arm.cpp src/bind_solvers.cpp src/bind_geometry.cpp
+  src/arms_extensors.cpp src/arms_extensible_bending.cpp src/arms_inextensible_bending.cpp
+  src/arms_tendon_pairs.cpp src/arms_routed_tendon_pairs.cpp src/arms_segmented_extensors.cpp)
+target_link_libraries(_modalkin PRIVATE modalkin::nlopt modalkin_warnings)
+target_compile_features(_modalkin PRIVATE cxx_std_17)
+
+# The type stubs, generated from the built module (so they cannot drift from it), and py.typed.
+nanobind_add_stub(_modalkin_stub MODULE _modalkin OUTPUT _modalkin.pyi MARKER_FILE py.typed
+                  PYTHON_PATH $<TARGET_FILE_DIR:_modalkin> DEPENDS _modalkin)
+
+install(TARGETS _modalkin LIBRARY DESTINATION modalkin COMPONENT python)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/_modalkin.pyi ${CMAKE_CURRENT_BINARY_DIR}/py.typed DESTINATION modalkin COMPONENT python)

@@ -1,0 +1,417 @@
+// modalkin.Arm: construction from sections of any kind, the kinematics (single and batch), limits.
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <nanobind/stl/string.h>
+#include <nanobind/stl/vector.h>
+
+#include "arrays.hpp"
+#include "bindings.hpp"
+#include "modalkin/prototype.hpp"
+
+namespace modalkin::python {
+
+using namespace nb::literals;
+
+namespace {
+
+constexpr const char* kArrayLike = "numpy.typing.ArrayLike";
+constexpr const char* kNDArray = "numpy.typing.NDArray[numpy.float64]";
+
+// The one xi of a single call: None is the tip (xi = N).
+double single_xi(const AnyArm& arm, nb::handle xi, const char* what) {
+  if (xi.is_none()) return arm.num_sections();
+  double value;
+  if (nb::isinstance<nb::bool_>(xi) || !nb::try_cast(xi, value, /*convert=*/true)) {
+    throw nb::type_error((std::string(what) + ": xi must be a number (or None for the tip), got " +
+                          nb::cast<std::string>(nb::handle(xi.type()).attr("__name__"))).c_str());
+  }
+  return value;
+}
+
+// xi of a batch call: one for every row (a number or None) or one per row (an (M,) array).
+struct BatchXiArgument {
+  std::vector<double> per_row;
+  double all = 0;
+  bool has_rows = false;
+  BatchXi view() const { return has_rows ? BatchXi(per_row.data()) : BatchXi(all); }
+  double operator()(std::size_t r) const { return has_rows ? per_row[r] : all; }
+};
+
+BatchXiArgument batch_xi(const AnyArm& arm, nb::handle xi, std::size_t M, const char* what) {
+  BatchXiArgument out;
+  const bool array_like = nb::isinstance<nb::list>(xi) || nb::isinstance<nb::tuple>(xi) ||
+                          (nb::hasattr(xi, "shape") && nb::len(nb::object(xi.attr("shape"))) > 0);
+  if (!array_like) {
+    out.all = single_xi(arm, xi, what);
+    return out;
+  }
+  const InArray a = as_float64(xi, "xi");
+  require_shape(a, "xi", {static_cast<long>(M)});
+  out.has_rows = true;
+  out.per_row.resize(M);
+  for (std::size_t r = 0; r < M; ++r) out.per_row[r] = a.data()[static_cast<std::ptrdiff_t>(r) * a.stride(0)];
+  return out;
+}
+
+enum class OnInvalid { raise, nan };
+
+OnInvalid on_invalid(const std::string& invalid) {
+  if (invalid == "raise") return OnInvalid::raise;
+  if (invalid == "nan") return OnInvalid::nan;
+  throw nb::value_error(("invalid = '" + invalid + "': expected 'raise' or 'nan'").c_str());
+}
+
+// The configurations argument: (n,) for one, (M, n) for a batch.
+InArray joints_argument(const AnyArm& arm, nb::handle q, const char* name = "q") {
+  InArray a = as_float64(q, name);
+  const long n = arm.num_joints();
+  if (a.ndim() == 2) {
+    require_shape(a, name, {-1, n});
+  } else {
+    require_shape(a, name, {n});
+  }
+  return a;
+}
+
+[[noreturn]] void reject(const AnyArm& arm, const char* what, const Eigen::VectorXd& q, double xi, long row = -1) {
+  std::string why = arm.diagnose(q, xi);
+  if (why.empty()) why = "the model's result is not finite (q overflows it)";
+  const std::string where = row >= 0 ? " row " + std::to_string(row) + ":" : "";
+  throw nb::value_error((std::string(what) + ":" + where + " " + why).c_str());
+}
+
+// After a batch call: with invalid = 'raise', the first row that is not ok is the caller's error.
+void check_rows(const AnyArm& arm, const char* what, const InArray& Q, const BatchXiArgument& xi,
+                const std::vector<Status>& status, OnInvalid invalid) {
+  if (invalid == OnInvalid::nan) return;
+  for (std::size_t r = 0; r < status.size(); ++r) {
+    if (status[r] != Status::ok) reject(arm, what, to_vector(Q, r), xi(r), static_cast<long>(r));
+  }
+}
+
+OutArray pose(const PyArm& self, nb::handle q, nb::handle xi, JointFrame frame, int threads,
+              const std::string& invalid) {
+  const AnyArm& arm = *self.impl;
+  const InArray Q = joints_argument(arm, q);
+  if (Q.ndim() == 1) {
+    const double at = single_xi(arm, xi, "pose");
+    const Eigen::VectorXd joints = to_vector(Q);
+    OutArray out = new_array({4, 4});
+    if (arm.pose(joints, at, frame, out.data()) != Status::ok) reject(arm, "pose", joints, at);
+    return out;
+  }
+  const OnInvalid mode = on_invalid(invalid);
+  const std::size_t M = Q.shape(0);
+  const BatchXiArgument at = batch_xi(arm, xi, M, "pose");
+  Workers* workers = thread_pool(threads);
+  OutArray out = new_array({M, 4, 4});
+  std::vector<Status> status(M);
+  {
+    nb::gil_scoped_release released;
+    arm.batch_pose(workers, batch_rows(Q), M, at.view(), frame, out.data(), status.data());
+  }
+  check_rows(arm, "pose", Q, at, status, mode);
+  return out;
+}
+
+nb::object jacobian(const PyArm& self, nb::handle q, nb::handle xi, JointFrame frame, bool with_pose, int threads,
+                    const std::string& invalid) {
+  const AnyArm& arm = *self.impl;
+  const InArray Q = joints_argument(arm, q);
+  const std::size_t n = static_cast<std::size_t>(arm.num_joints());
+  if (Q.ndim() == 1) {
+    const double at = single_xi(arm, xi, "jacobian");
+    const Eigen::VectorXd joints = to_vector(Q);
+    OutArray J = new_array({6, n});
+    OutArray T = with_pose ? new_array({4, 4}) : OutArray();
+    if (arm.jacobian(joints, at, frame, J.data(), with_pose ? T.data() : nullptr) != Status::ok) {
+      reject(arm, "jacobian", joints, at);
+    }
+    return with_pose ? nb::object(nb::make_tuple(J, T)) : nb::cast(J);
+  }
+  const OnInvalid mode = on_invalid(invalid);
+  const std::size_t M = Q.shape(0);
+  const BatchXiArgument at = batch_xi(arm, xi, M, "jacobian");
+  Workers* workers = thread_pool(threads);
+  OutArray J = new_array({M, 6, n});
+  OutArray T = with_pose ? new_array({M, 4, 4}) : OutArray();
+  std::vector<Status> status(M);
+  {
+    nb::gil_scoped_release released;
+    arm.batch_jacobian(workers, batch_rows(Q), M, at.view(), frame, J.data(), with_pose ? T.data() : nullptr,
+                       status.data());
+  }
+  check_rows(arm, "jacobian", Q, at, status, mode);
+  return with_pose ? nb::object(nb::make_tuple(J, T)) : nb::cast(J);
+}
+
+OutArray backbone(const PyArm& self, nb::handle q, int count, const std::string& invalid) {
+  const AnyArm& arm = *self.impl;
+  if (count < 2 || count > 1000000) {
+    throw nb::value_error(("backbone: count = " + std::to_string(count) +
+                           ": expected 2 (base and tip) to 1000000 frames").c_str());
+  }
+  const InArray Q = joints_argument(arm, q);
+  const std::size_t frames = static_cast<std::size_t>(count);
+  if (Q.ndim() == 1) {
+    const Eigen::VectorXd joints = to_vector(Q);
+    OutArray out = new_array({frames, 4, 4});
+    if (arm.backbone(joints, count, out.data()) != Status::ok) reject(arm, "backbone", joints, 0.0);
+    return out;
+  }
+  const OnInvalid mode = on_invalid(invalid);
+  const std::size_t M = Q.shape(0);
+  OutArray out = new_array({M, frames, 4, 4});
+  std::vector<Status> status(M);
+  {
+    nb::gil_scoped_release released;
+    for (std::size_t r = 0; r < M; ++r) {
+      double* rows = out.data() + r * frames * 16;
+      status[r] = arm.backbone(to_vector(Q, r), count, rows);
+      if (status[r] != Status::ok) std::fill(rows, rows + frames * 16, std::numeric_limits<double>::quiet_NaN());
+    }
+  }
+  check_rows(arm, "backbone", Q, BatchXiArgument{}, status, mode);
+  return out;
+}
+
+nb::object within_limits(const PyArm& self, nb::handle q) {
+  const AnyArm& arm = *self.impl;
+  const InArray Q = joints_argument(arm, q);
+  if (Q.ndim() == 1) return nb::bool_(arm.within_limits(to_vector(Q)));
+  const std::size_t M = Q.shape(0);
+  std::unique_ptr<bool[]> flags(new bool[M > 0 ? M : 1]);
+  for (std::size_t r = 0; r < M; ++r) flags[r] = arm.within_limits(to_vector(Q, r));
+  nb::capsule owner(flags.get(), [](void* p) noexcept { delete[] static_cast<bool*>(p); });
+  bool* raw = flags.release();
+  return nb::cast(nb::ndarray<nb::numpy, bool>(raw, {M}, owner));
+}
+
+OutArray project_to_limits(const PyArm& self, nb::handle q) {
+  const AnyArm& arm = *self.impl;
+  const InArray Q = joints_argument(arm, q);
+  const std::size_t n = static_cast<std::size_t>(arm.num_joints());
+  const std::size_t M = Q.ndim() == 1 ? 1 : Q.shape(0);
+  OutArray out = Q.ndim() == 1 ? new_array({n}) : new_array({M, n});
+  for (std::size_t r = 0; r < M; ++r) {
+    Eigen::VectorXd joints = to_vector(Q, r);
+    for (Eigen::Index j = 0; j < joints.size(); ++j) {
+      if (!std::isfinite(joints[j])) {
+        throw nb::value_error(("project_to_limits: q" + (Q.ndim() == 2 ? "[" + std::to_string(r) + "]" : "") + "[" +
+                               std::to_string(j) + "] = " + std::to_string(joints[j]) + ": q must be finite").c_str());
+      }
+    }
+    arm.project_to_limits(joints);
+    for (std::size_t j = 0; j < n; ++j) out.data()[r * n + j] = joints[static_cast<Eigen::Index>(j)];
+  }
+  return out;
+}
+
+// The sections argument: a list of one parameter class, which says the kind.
+template <class Parameters>
+std::vector<Parameters> sections_of(const nb::list& sections, const char* kind_class) {
+  std::vector<Parameters> out;
+  for (std::size_t i = 0; i < sections.size(); ++i) {
+    Parameters p;
+    if (!nb::try_cast(sections[i], p)) {
+      throw nb::type_error(("sections[" + std::to_string(i) + "] is a " +
+                            nb::cast<std::string>(nb::handle(sections[i].type()).attr("__name__")) +
+                            ", sections[0] a " + kind_class + ": an arm's sections are of one kind").c_str());
+    }
+    out.push_back(p);
+  }
+  return out;
+}
+
+ArmSpec spec_of(std::size_t sections, nb::handle joint_offsets, nb::handle base) {
+  ArmSpec spec;
+  if (joint_offsets.is_none()) {
+    spec.joint_offsets.assign(sections, Eigen::Isometry3d::Identity());
+  } else {
+    const InArray offsets = as_float64(joint_offsets, "joint_offsets");
+    require_shape(offsets, "joint_offsets", {static_cast<long>(sections), 4, 4});
+    for (std::size_t k = 0; k < sections; ++k) spec.joint_offsets.push_back(to_transform(offsets, k));
+  }
+  if (!base.is_none()) {
+    const InArray b = as_float64(base, "base");
+    require_shape(b, "base", {4, 4});
+    spec.base = to_transform(b);
+  }
+  return spec;
+}
+
+void construct(PyArm* self, nb::list sections, nb::handle joint_offsets, nb::handle base, const std::string& model,
+               bool routed) {
+  if (sections.size() == 0) throw nb::value_error("sections: an arm needs at least one section");
+  const ArmSpec spec = spec_of(sections.size(), joint_offsets, base);
+  nb::handle first = sections[0];
+  PyArm made;
+  made.routed = routed;
+  if (routed && !nb::isinstance<TendonPairsParameters<double>>(first)) {
+    throw nb::value_error("routed=True: routing through proximal sections is for TendonPairsParameters sections");
+  }
+  if (nb::isinstance<SectionParameters<double>>(first)) {
+    auto s = sections_of<SectionParameters<double>>(sections, "SectionParameters");
+    made.impl = make_extensors_arm(model, s, spec);
+    made.sections = std::move(s);
+  } else if (nb::isinstance<ExtensibleBendingParameters<double>>(first)) {
+    auto s = sections_of<ExtensibleBendingParameters<double>>(sections, "ExtensibleBendingParameters");
+    made.impl = make_extensible_bending_arm(model, s, spec);
+    made.sections = std::move(s);
+  } else if (nb::isinstance<InextensibleBendingParameters<double>>(first)) {
+    auto s = sections_of<InextensibleBendingParameters<double>>(sections, "InextensibleBendingParameters");
+    made.impl = make_inextensible_bending_arm(model, s, spec);
+    made.sections = std::move(s);
+  } else if (nb::isinstance<TendonPairsParameters<double>>(first)) {
+    auto s = sections_of<TendonPairsParameters<double>>(sections, "TendonPairsParameters");
+    made.impl = routed ? make_routed_tendon_pairs_arm(model, s, spec) : make_tendon_pairs_arm(model, s, spec);
+    made.sections = std::move(s);
+  } else if (nb::isinstance<SegmentedSectionParameters<double>>(first)) {
+    auto s = sections_of<SegmentedSectionParameters<double>>(sections, "SegmentedSectionParameters");
+    made.impl = make_segmented_extensors_arm(model, s, spec);
+    made.sections = std::move(s);
+  } else {
+    throw nb::type_error(("sections[0] is a " + nb::cast<std::string>(nb::handle(first.type()).attr("__name__")) +
+                          ": expected SectionParameters, ExtensibleBendingParameters, InextensibleBendingParameters, "
+                          "TendonPairsParameters or SegmentedSectionParameters")
+                             .c_str());
+  }
+  new (self) PyArm(std::move(made));
+}
+
+std::string repr(const PyArm& self) {
+  const AnyArm& arm = *self.impl;
+  std::ostringstream s;
+  s << "modalkin.Arm(kind='" << arm.kind() << "'" << (self.routed ? ", routed" : "") << ", model='" << arm.model()
+    << "', sections=" << arm.num_sections() << ", joints=" << arm.num_joints() << ")";
+  return s.str();
+}
+
+nb::list sections_list(const PyArm& self) {
+  nb::list out;
+  std::visit([&](const auto& list) {
+    for (const auto& p : list) out.append(nb::cast(p));
+  }, self.sections);
+  return out;
+}
+
+}  // namespace
+
+void bind_arm(nb::module_& m) {
+  const std::string array_like = kArrayLike, ndarray = kNDArray;
+  const std::string xi_type = "float | " + array_like + " | None";
+  nb::class_<PyArm>(m, "Arm",
+                    "A multisection continuum arm: sections of one kind, each followed by a joint offset, on a base\n"
+                    "mount, with one section model (chosen by name, model_names()). Lengths in metres, angles in\n"
+                    "radians, poses as 4 x 4 homogeneous transforms in the base frame (the world, with a base mount).\n"
+                    "xi in [0, num_sections] is the point along the arm (the paper's Table 2): None is the tip.")
+      .def("__init__", &construct, "sections"_a, "joint_offsets"_a.none() = nb::none(), "base"_a.none() = nb::none(),
+           "model"_a = "msf11", "routed"_a = false,
+           nb::sig(("def __init__(self, sections: Sequence[SectionParameters | ExtensibleBendingParameters | "
+                    "InextensibleBendingParameters | TendonPairsParameters | SegmentedSectionParameters], "
+                    "joint_offsets: " + array_like + " | None = None, base: " + array_like +
+                    " | None = None, model: str = 'msf11', routed: bool = False) -> None").c_str()),
+           "sections: one parameter object per section, all of one kind (the kind of the arm).\n"
+           "joint_offsets: (N, 4, 4) rigid transforms, offset k after section k (None: identities).\n"
+           "base: (4, 4) rigid transform of the arm's base in the world (None: the identity).\n"
+           "model: 'msf11' (the paper's), 'exact', 'cp', 'msf1' ... 'msf15', 'msf38' (full precision).\n"
+           "routed: TendonPairs sections only: tendons routed through the proximal sections, the joint\n"
+           "variables being motor pulls (m).\n"
+           "Raises ValueError naming the section and field of an invalid parameter, or an offset that is\n"
+           "not a rigid transform; TypeError for sections of mixed kinds.")
+      .def("pose", &pose, "q"_a, "xi"_a.none() = nb::none(), "frame"_a = JointFrame::after_offset, nb::kw_only(),
+           "threads"_a = 1, "invalid"_a = "raise",
+           nb::sig(("def pose(self, q: " + array_like + ", xi: " + xi_type +
+                    " = None, frame: JointFrame = JointFrame.after_offset, *, threads: int = 1, invalid: str = 'raise') -> " +
+                    ndarray).c_str()),
+           "The pose at xi: q of shape (n,) gives (4, 4); a batch q of shape (M, n) gives (M, 4, 4), with\n"
+           "xi one number or one per row (M,), computed by the C++ batch functions with the GIL released on\n"
+           "`threads` threads (0: one per hardware thread).\n"
+           "Raises ValueError for a non-finite q or xi, or xi outside [0, N], naming the entry; for a batch,\n"
+           "invalid='nan' gives NaN rows instead.")
+      .def("jacobian", &jacobian, "q"_a, "xi"_a.none() = nb::none(), "frame"_a = JointFrame::after_offset, nb::kw_only(),
+           "with_pose"_a = false, "threads"_a = 1, "invalid"_a = "raise",
+           nb::sig(("def jacobian(self, q: " + array_like + ", xi: " + xi_type +
+                    " = None, frame: JointFrame = JointFrame.after_offset, *, with_pose: bool = False, threads: int = 1, "
+                    "invalid: str = 'raise') -> " + ndarray + " | tuple[" + ndarray + ", " + ndarray + "]").c_str()),
+           "The geometric Jacobian at xi, (6, n): linear velocity (m per unit of q) on top, angular (rad per\n"
+           "unit) below, in the base frame; columns of sections beyond xi are zero. A batch q (M, n) gives\n"
+           "(M, 6, n). with_pose=True returns (J, T) with the pose(s) too. Errors as pose().")
+      .def("backbone", &backbone, "q"_a, "count"_a = 32, nb::kw_only(), "invalid"_a = "raise",
+           nb::sig(("def backbone(self, q: " + array_like + ", count: int = 32, *, invalid: str = 'raise') -> " +
+                    ndarray).c_str()),
+           "Frames at `count` points evenly spaced in xi over [0, N], (count, 4, 4); at integer xi, after the\n"
+           "joint offset. A batch q (M, n) gives (M, count, 4, 4).")
+      .def("tip_pose",
+           [](const PyArm& self, nb::handle q) { return pose(self, q, nb::none(), JointFrame::after_offset, 1, "raise"); },
+           "q"_a, nb::sig(("def tip_pose(self, q: " + array_like + ") -> " + ndarray).c_str()),
+           "pose(q) at the tip, xi = N (after the last joint offset: a tool offset).")
+      .def("within_limits", &within_limits, "q"_a,
+           nb::sig(("def within_limits(self, q: " + array_like + ") -> bool | numpy.typing.NDArray[numpy.bool_]").c_str()),
+           "True when q (n,) is finite and within every section's feasible set; a bool array for (M, n).")
+      .def("project_to_limits", &project_to_limits, "q"_a,
+           nb::sig(("def project_to_limits(self, q: " + array_like + ") -> " + ndarray).c_str()),
+           "q moved to the nearest feasible point of each section (a new array of q's shape).")
+      .def("zero_joints", [](const PyArm& self) {
+             return from_vector(Eigen::VectorXd::Zero(self.impl->num_joints()));
+           }, nb::sig(("def zero_joints(self) -> " + ndarray).c_str()), "q = 0, shape (n,).")
+      .def_prop_ro("kind", [](const PyArm& self) { return std::string(self.impl->kind()); },
+                   "The section kind: 'extensors', 'extensible_bending', 'inextensible_bending', 'tendon_pairs',\n"
+                   "'segmented_extensors'.")
+      .def_prop_ro("routed", [](const PyArm& self) { return self.routed; },
+                   "True for tendon-pair sections commanded by motors routed through the proximal sections.")
+      .def_prop_ro("model", [](const PyArm& self) { return self.impl->model(); }, "The section model's name.")
+      .def_prop_ro("num_sections", [](const PyArm& self) { return self.impl->num_sections(); }, "N.")
+      .def_prop_ro("num_joints", [](const PyArm& self) { return self.impl->num_joints(); }, "n = dof * N.")
+      .def_prop_ro("dof", [](const PyArm& self) { return self.impl->dof(); }, "Joint variables per section.")
+      .def_prop_ro("box_limits", [](const PyArm& self) { return self.impl->box_limits(); },
+                   "True when the feasible set is the box [lower_limits, upper_limits] (else a disk of bending\n"
+                   "inside it).")
+      .def_prop_ro("joint_names", [](const PyArm& self) {
+             std::vector<std::string> names;
+             for (int j = 0; j < self.impl->num_joints(); ++j) names.push_back(self.impl->joint_name(j));
+             return names;
+           }, "What each joint variable is, e.g. 'section 2 actuator 1'.")
+      .def_prop_ro("lower_limits", [](const PyArm& self) { return nb::cast(from_vector(self.impl->lower_limits())); },
+                   nb::sig(("def lower_limits(self) -> " + ndarray).c_str()), "The box bounding the feasible set, (n,).")
+      .def_prop_ro("upper_limits", [](const PyArm& self) { return nb::cast(from_vector(self.impl->upper_limits())); },
+                   nb::sig(("def upper_limits(self) -> " + ndarray).c_str()), "The box bounding the feasible set, (n,).")
+      .def_prop_ro("joint_offsets", [](const PyArm& self) {
+             const std::size_t N = static_cast<std::size_t>(self.impl->num_sections());
+             OutArray out = new_array({N, 4, 4});
+             for (std::size_t k = 0; k < N; ++k) {
+               const Eigen::Matrix4d T = self.impl->joint_offset(static_cast<int>(k)).matrix();
+               for (int i = 0; i < 4; ++i)
+                 for (int c = 0; c < 4; ++c) out.data()[16 * k + 4 * i + c] = T(i, c);
+             }
+             return nb::cast(out);
+           }, nb::sig(("def joint_offsets(self) -> " + ndarray).c_str()), "(N, 4, 4): offset k follows section k.")
+      .def_prop_ro("base", [](const PyArm& self) { return nb::cast(from_transform(self.impl->base())); },
+                   nb::sig(("def base(self) -> " + ndarray).c_str()), "(4, 4): the base mount.")
+      .def_prop_ro("sections", &sections_list, "The sections' parameters (copies).")
+      .def("__repr__", &repr);
+
+  m.def("prototype_arm",
+        [](const std::string& model, int sections, double joint_offset_angle) {
+          if (sections < 1 || sections > 1000) {
+            throw nb::value_error(("prototype_arm: sections = " + std::to_string(sections) + ": expected 1 to 1000").c_str());
+          }
+          ArmSpec spec;
+          spec.joint_offsets.assign(static_cast<std::size_t>(sections), prototype_joint_offset<double>(joint_offset_angle));
+          const std::vector<SectionParameters<double>> s(static_cast<std::size_t>(sections), prototype_section<double>());
+          PyArm arm{make_extensors_arm(model, s, spec), s, false};
+          return arm;
+        },
+        "model"_a = "msf11", "sections"_a = 3, "joint_offset_angle"_a = kPrototypeJointOffsetAngle,
+        "The paper's prototype (section 5): identical extensor sections, L0 = 0.15 m, r = 0.0125 m,\n"
+        "actuators l in [0, 0.06] m, each section followed by Rz(joint_offset_angle) (eq. 22: pi/3 rad).\n"
+        "sections=4 is the whole-arm manipulation arm of section 5.5.");
+
+  m.def("model_names", &model_names, "The section models this module was compiled with, by name.");
+}
+
+}  // namespace modalkin::python

@@ -1,0 +1,167 @@
+#pragma once
+// AnyArm (any_arm.hpp) for one compiled arm type: modalkin::Arm<double, Dynamic, Model, Kind>, or a
+// RoutedArm of one. Every call forwards to the C++ library's own function: the Python results are
+// the C++ results.
+
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <type_traits>
+#include <utility>
+#include <vector>
+
+#include "any_arm.hpp"
+#include "model_list.hpp"
+#include "modalkin/arm.hpp"
+#include "modalkin/tendon_routing.hpp"
+
+namespace modalkin::python {
+
+template <class T>
+struct IsRouted : std::false_type {};
+template <class A>
+struct IsRouted<RoutedArm<A>> : std::true_type {};
+
+template <class ArmType>
+class BoundArm final : public AnyArm {
+ public:
+  using Model = typename ArmType::Model;
+  using Kind = typename ArmType::Kind;
+  static_assert(std::is_same_v<typename ArmType::Joints, Vector>, "BoundArm: an arm with a runtime section count");
+
+  BoundArm(ArmType arm, const char* kind) : arm_(std::move(arm)), kind_(kind) {}
+
+  const char* kind() const noexcept override { return kind_; }
+  std::string model() const override { return model_name<Model>(); }
+  int num_sections() const noexcept override { return arm_.num_sections(); }
+  int num_joints() const noexcept override { return arm_.num_joints(); }
+  int dof() const noexcept override { return ArmType::kDof; }
+  bool box_limits() const noexcept override { return ArmType::kBoxLimits; }
+  std::string joint_name(int j) const override {
+    const std::string section = "section " + std::to_string(j / ArmType::kDof + 1);
+    if constexpr (IsRouted<ArmType>::value) {
+      return section + " motor " + std::to_string(j % ArmType::kDof + 1);
+    } else {
+      return section + " " + Kind::joint_name(j % ArmType::kDof);
+    }
+  }
+  Vector lower_limits() const override { return arm_.lower_limits(); }
+  Vector upper_limits() const override { return arm_.upper_limits(); }
+  bool within_limits(const Vector& q) const noexcept override { return arm_.within_limits(q); }
+  void project_to_limits(Vector& q) const noexcept override { arm_.project_to_limits(q); }
+  std::string diagnose(const Vector& q, double xi) const override { return plain().diagnose(q, xi); }
+  Eigen::Isometry3d joint_offset(int k) const override { return plain().joint_offset(k); }
+  Eigen::Isometry3d base() const override { return plain().base(); }
+
+  Status pose(const Vector& q, double xi, JointFrame frame, double* out) const noexcept override {
+    typename ArmType::Transform T;
+    const Status s = arm_.try_pose(q, xi, T, frame);
+    if (s == Status::ok) write_rows(T.matrix(), out);
+    return s;
+  }
+
+  Status jacobian(const Vector& q, double xi, JointFrame frame, double* out, double* pose) const noexcept override {
+    typename ArmType::Jacobian J(6, arm_.num_joints());
+    typename ArmType::Transform T;
+    const Status s = arm_.try_jacobian(q, xi, J, &T, frame);
+    if (s != Status::ok) return s;
+    write_rows(J, out);
+    if (pose != nullptr) write_rows(T.matrix(), pose);
+    return s;
+  }
+
+  Status backbone(const Vector& q, int count, double* out) const noexcept override {
+    typename ArmType::Frames frames;
+    try {
+      frames.resize(static_cast<std::size_t>(count < 2 ? 2 : count));
+    } catch (...) {  // std::bad_alloc: a count the caller checked, so this is out of memory
+      return Status::invalid_input;
+    }
+    const Status s = arm_.try_backbone(q, frames.data(), count);
+    if (s != Status::ok) return s;
+    for (int i = 0; i < count; ++i) write_rows(frames[static_cast<std::size_t>(i)].matrix(), out + 16 * i);
+    return s;
+  }
+
+  std::size_t batch_pose(Workers* workers, BatchArray<const double> Q, std::size_t M, BatchXi xi, JointFrame frame,
+                         double* poses, Status* status) const noexcept override {
+    const BatchArray<double> out = BatchArray<double>::rows(poses, 16);
+    if (workers != nullptr) return modalkin::batch_pose(*workers, arm_, Q, M, xi, out, status, frame);
+    return modalkin::batch_pose(arm_, Q, M, xi, out, status, frame);
+  }
+
+  std::size_t batch_jacobian(Workers* workers, BatchArray<const double> Q, std::size_t M, BatchXi xi,
+                             JointFrame frame, double* jacobians, double* poses,
+                             Status* status) const noexcept override {
+    const BatchArray<double> J = BatchArray<double>::rows(jacobians, 6 * static_cast<std::size_t>(arm_.num_joints()));
+    const BatchArray<double> P = BatchArray<double>::rows(poses, 16);
+    const BatchArray<double>* with_poses = poses != nullptr ? &P : nullptr;
+    if (workers != nullptr) return modalkin::batch_jacobian(*workers, arm_, Q, M, xi, J, status, with_poses, frame);
+    return modalkin::batch_jacobian(arm_, Q, M, xi, J, status, with_poses, frame);
+  }
+
+  Result solve_position(const Eigen::Vector3d& target, const Vector& q0,
+                        const PositionOptions& options) const noexcept override {
+    return modalkin::solve_position(arm_, target, q0, options);
+  }
+
+  std::size_t batch_solve_position(Workers* workers, BatchArray<const double> targets, std::size_t M,
+                                   BatchArray<const double> q0, double* Q, BatchSolution* solutions,
+                                   const PositionOptions& options) const noexcept override {
+    const BatchArray<double> out = BatchArray<double>::rows(Q, static_cast<std::size_t>(arm_.num_joints()));
+    if (workers != nullptr) {
+      return modalkin::batch_solve_position(*workers, arm_, targets, M, q0, out, solutions, options);
+    }
+    return modalkin::batch_solve_position(arm_, targets, M, q0, out, solutions, options);
+  }
+
+  Result solve_pose(PoseTask task, const Eigen::Vector3d& position, const Eigen::Matrix3d& rotation, const Vector& q0,
+                    const PoseOptions& options) const noexcept override {
+    switch (task) {
+      case PoseTask::orientation: return modalkin::solve_orientation(arm_, rotation, q0, options);
+      case PoseTask::aim: return modalkin::solve_aim(arm_, position, Eigen::Vector3d(rotation.col(2)), q0, options);
+      case PoseTask::pose: break;
+    }
+    return modalkin::solve_pose(arm_, position, rotation, q0, options);
+  }
+
+ private:
+  // The arm of sections (a RoutedArm's own, for what motors do not change).
+  const auto& plain() const noexcept {
+    if constexpr (IsRouted<ArmType>::value) {
+      return arm_.arm();
+    } else {
+      return arm_;
+    }
+  }
+
+  template <class Matrix>
+  static void write_rows(const Matrix& A, double* out) noexcept {
+    for (Eigen::Index i = 0; i < A.rows(); ++i)
+      for (Eigen::Index j = 0; j < A.cols(); ++j) out[i * A.cols() + j] = A(i, j);
+  }
+
+  ArmType arm_;
+  const char* kind_;
+};
+
+// The arm of kind Kind with the model of that name, from sections and offsets (any_arm.hpp's factories).
+template <class Kind, bool Routed = false, class Parameters>
+std::unique_ptr<AnyArm> make_arm(const char* kind, const std::string& model, const std::vector<Parameters>& sections,
+                                 const ArmSpec& spec) {
+  std::unique_ptr<AnyArm> made;
+  const bool known = with_model(model, [&](auto m) {
+    using Plain = Arm<double, Eigen::Dynamic, decltype(m), Kind>;
+    typename Plain::OffsetList offsets(spec.joint_offsets.begin(), spec.joint_offsets.end());
+    Plain arm(sections, offsets, spec.base);
+    if constexpr (Routed) {
+      made = std::make_unique<BoundArm<RoutedArm<Plain>>>(RoutedArm<Plain>(std::move(arm)), kind);
+    } else {
+      made = std::make_unique<BoundArm<Plain>>(std::move(arm), kind);
+    }
+  });
+  if (!known) throw std::invalid_argument("modalkin: unknown model '" + model + "'");
+  return made;
+}
+
+}  // namespace modalkin::python

@@ -1,0 +1,150 @@
+"""Poses, Jacobians and backbones against the independent numpy constant-curvature arm."""
+
+import numpy as np
+import pytest
+
+import modalkin as mk
+
+from conftest import kind_arms, random_joints
+import constant_curvature as cc
+
+CONFIGURATION = {
+    "extensors": cc.extensor_configuration,
+    "extensible_bending": cc.extensible_configuration,
+    "inextensible_bending": cc.inextensible_configuration,
+    "tendon_pairs": cc.tendon_configuration,
+}
+
+
+def xis(arm):
+    N = arm.num_sections
+    return [0.0, 0.3, 1.0, 1.0 + 1e-9, N - 0.5, float(N)]
+
+
+@pytest.mark.parametrize("model", ["exact", "msf38"])
+@pytest.mark.parametrize("kind", sorted(CONFIGURATION))
+def test_pose_is_the_constant_curvature_arm(kind, model):
+    arm = kind_arms(model)[kind]
+    assert arm.kind == kind and arm.model == model
+    for q in random_joints(arm, 20, seed=1):
+        for xi in xis(arm):
+            expected = cc.pose_of(arm, q, xi, CONFIGURATION[kind])
+            np.testing.assert_allclose(arm.pose(q, xi), expected, rtol=0, atol=1e-12)
+
+
+def test_prototype_is_the_constant_curvature_arm_to_its_truncation(prototype):
+    # msf11 is the paper's truncation: within 1e-4 m of the exact shape over the prototype's range
+    # (the paper's Figure 12 bound), and exact at the straight pose.
+    exact = mk.prototype_arm(model="exact")
+    for q in random_joints(prototype, 50, seed=2):
+        np.testing.assert_allclose(exact.pose(q), cc.pose_of(exact, q, 3.0, cc.extensor_configuration), atol=1e-12)
+        assert np.abs(prototype.pose(q)[:3, 3] - exact.pose(q)[:3, 3]).max() < 1e-4
+    np.testing.assert_allclose(prototype.pose(np.zeros(9))[:3, 3], [0, 0, 0.45], rtol=0, atol=1e-15)
+
+
+def test_frames_at_a_joint():
+    offsets = kind_arms("exact")["extensors"].joint_offsets
+    arm = mk.Arm([mk.SectionParameters(0.15, 0.0125, 0.0, 0.06)] * 3, offsets, model="exact")
+    q = np.full(9, 0.01)
+    before = arm.pose(q, 1.0, mk.JointFrame.before_offset)
+    after = arm.pose(q, 1.0, mk.JointFrame.after_offset)
+    np.testing.assert_allclose(after, before @ offsets[0], atol=1e-15)
+
+
+def numeric_jacobian(arm, q, xi, h=1e-7):
+    """Central differences of the numpy arm: linear velocity dp/dq, angular vee(dR/dq R^T)."""
+    J = np.zeros((6, arm.num_joints))
+    pose = lambda x: cc.pose_of(arm, x, xi, CONFIGURATION[arm.kind])
+    R = pose(q)[:3, :3]
+    for j in range(arm.num_joints):
+        dq = np.zeros(arm.num_joints)
+        dq[j] = h
+        dT = (pose(q + dq) - pose(q - dq)) / (2 * h)
+        W = dT[:3, :3] @ R.T
+        J[:3, j] = dT[:3, 3]
+        J[3:, j] = [W[2, 1], W[0, 2], W[1, 0]]
+    return J
+
+
+@pytest.mark.parametrize("kind", sorted(CONFIGURATION))
+def test_jacobian_is_the_derivative_of_the_constant_curvature_arm(kind):
+    arm = kind_arms("exact")[kind]
+    for q in random_joints(arm, 5, seed=3):
+        for xi in [0.4, 1.5, float(arm.num_sections)]:
+            J = arm.jacobian(q, xi)
+            assert J.shape == (6, arm.num_joints)
+            scale = max(1.0, np.abs(J).max())
+            np.testing.assert_allclose(J, numeric_jacobian(arm, q, xi), rtol=0, atol=1e-6 * scale)
+            # Columns of sections beyond xi are exactly zero.
+            beyond = arm.dof * int(np.ceil(xi))
+            assert not J[:, beyond:].any()
+
+
+def test_jacobian_with_pose(prototype):
+    q = np.full(9, 0.03)
+    J, T = prototype.jacobian(q, 2.5, with_pose=True)
+    np.testing.assert_array_equal(J, prototype.jacobian(q, 2.5))
+    np.testing.assert_array_equal(T, prototype.pose(q, 2.5))
+
+
+def test_backbone_is_poses_along_the_arm(prototype):
+    q = random_joints(prototype, 1, seed=4)[0]
+    frames = prototype.backbone(q, 13)
+    assert frames.shape == (13, 4, 4)
+    for i, xi in enumerate(np.linspace(0.0, 3.0, 13)):
+        np.testing.assert_allclose(frames[i], prototype.pose(q, xi), atol=1e-15)
+
+
+def test_segmented_sections_approach_the_continuum():
+    # Eq. A.12-A.13: many rigid links approach the continuum section's tip (the C++ test's claim).
+    q = np.array([0.0, 0.03, 0.05])
+    continuum = mk.Arm([mk.SectionParameters(0.15, 0.0125, 0.0, 0.06)], model="exact")
+    few = mk.Arm([mk.SegmentedSectionParameters(0.15, 0.0125, 0.0, 0.06, 4)], model="exact")
+    many = mk.Arm([mk.SegmentedSectionParameters(0.15, 0.0125, 0.0, 0.06, 400)], model="exact")
+    tip = continuum.pose(q)[:3, 3]
+    assert np.linalg.norm(many.pose(q)[:3, 3] - tip) < np.linalg.norm(few.pose(q)[:3, 3] - tip) / 50
+
+
+def test_routed_tendons_are_the_sections_pulls_through_the_motor_map():
+    sections = [mk.TendonPairsParameters(0.2, 0.01, 0.012)] * 2
+    plain = mk.Arm(sections, model="exact")
+    routed = mk.Arm(sections, model="exact", routed=True)
+    # Section 2's tendons cross section 1 (no offset twist): motor pulls add the section-1 pulls scaled
+    # by the radii (equal here), so mu = (d1, d2, d1 + d3, d2 + d4).
+    d = np.array([0.002, -0.001, 0.003, 0.0015])
+    mu = np.array([d[0], d[1], d[0] + d[2], d[1] + d[3]])
+    np.testing.assert_allclose(routed.pose(mu), plain.pose(d), atol=1e-15)
+    assert routed.routed and not plain.routed and "routed" in repr(routed)
+
+
+def test_every_model_by_name(prototype):
+    q = np.tile([0.0, 0.06, 0.03], 3)  # bent, about 0.7 m of error at msf4
+    exact = mk.prototype_arm(model="exact").pose(q)
+    names = mk.model_names()
+    assert names[:3] == ["msf11", "exact", "cp"] and "msf1" in names and "msf15" in names and "msf38" in names
+    errors = {}
+    for name in names:
+        arm = mk.prototype_arm(model=name)
+        assert arm.model == name
+        errors[name] = np.abs(arm.pose(q) - exact).max()
+    # The truncation error falls with the order from 4 on; msf38 and cp are the exact shape to rounding.
+    assert errors["msf4"] > errors["msf8"] > errors["msf12"] > errors["msf15"] > 1e-7
+    assert errors["msf38"] < 1e-14 and errors["cp"] < 1e-14
+
+
+def test_limits_and_repr(prototype):
+    assert repr(prototype) == "modalkin.Arm(kind='extensors', model='msf11', sections=3, joints=9)"
+    np.testing.assert_array_equal(prototype.lower_limits, np.zeros(9))
+    np.testing.assert_array_equal(prototype.upper_limits, np.full(9, 0.06))
+    assert prototype.within_limits(np.full(9, 0.03)) and not prototype.within_limits(np.full(9, 0.07))
+    np.testing.assert_array_equal(prototype.within_limits(np.array([np.full(9, 0.03), np.full(9, -1.0)])), [True, False])
+    np.testing.assert_array_equal(prototype.project_to_limits(np.full(9, 0.07)), np.full(9, 0.06))
+    assert prototype.joint_names[4] == "section 2 actuator 2"
+    assert prototype.sections[0] == mk.SectionParameters(0.15, 0.0125, 0.0, 0.06)
+    assert repr(prototype.sections[0]) == "SectionParameters(rest_length=0.15, radius=0.0125, l_min=0.0, l_max=0.06)"
+    np.testing.assert_allclose(prototype.joint_offsets[1], cc.rz(np.pi / 3), atol=1e-16)
+    np.testing.assert_array_equal(prototype.base, np.eye(4))
+    disk = kind_arms("exact")["inextensible_bending"]
+    assert not disk.box_limits and disk.dof == 2
+    # The disk: |b| <= max_bend, the box around it is not feasible at its corners.
+    assert not disk.within_limits(np.full(4, 0.9 * np.pi))
