@@ -18,9 +18,13 @@ nanobind_add_module(_modalkin NOMINSIZE NB_SUPPRESS_WARNINGS
 target_link_libraries(_modalkin PRIVATE modalkin::nlopt modalkin_warnings)
 target_compile_features(_modalkin PRIVATE cxx_std_17)
 
-# The type stubs, generated from the built module (so they cannot drift from it), and py.typed.
-nanobind_add_stub(_modalkin_stub MODULE _modalkin OUTPUT _modalkin.pyi MARKER_FILE py.typed
-                  PYTHON_PATH $<TARGET_FILE_DIR:_modalkin> DEPENDS _modalkin)
+# The type stubs, generated from the built module (so they cannot drift from it), and py.typed. The
+# module is built into a copy of the package, so that stubgen imports it as modalkin._modalkin.
+set(package_dir ${CMAKE_CURRENT_BINARY_DIR}/package)
+set_target_properties(_modalkin PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${package_dir}/modalkin)
+configure_file(modalkin/__init__.py ${package_dir}/modalkin/__init__.py COPYONLY)
+nanobind_add_stub(_modalkin_stub MODULE modalkin._modalkin OUTPUT _modalkin.pyi MARKER_FILE py.typed
+                  PYTHON_PATH ${package_dir} DEPENDS _modalkin)
 
 install(TARGETS _modalkin LIBRARY DESTINATION modalkin COMPONENT python)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/_modalkin.pyi ${CMAKE_CURRENT_BINARY_DIR}/py.typed DESTINATION modalkin COMPONENT python)

@@ -326,7 +326,7 @@ void bind_arm(nb::module_& m) {
       .def("pose", &pose, "q"_a, "xi"_a.none() = nb::none(), "frame"_a = JointFrame::after_offset, nb::kw_only(),
            "threads"_a = 1, "invalid"_a = "raise",
            nb::sig(("def pose(self, q: " + array_like + ", xi: " + xi_type +
-                    " = None, frame: JointFrame = JointFrame.after_offset, *, threads: int = 1, invalid: str = 'raise') -> " +
+                    " = None, frame: JointFrame = modalkin._modalkin.JointFrame.after_offset, *, threads: int = 1, invalid: str = 'raise') -> " +
                     ndarray).c_str()),
            "The pose at xi: q of shape (n,) gives (4, 4); a batch q of shape (M, n) gives (M, 4, 4), with\n"
            "xi one number or one per row (M,), computed by the C++ batch functions with the GIL released on\n"
@@ -336,7 +336,7 @@ void bind_arm(nb::module_& m) {
       .def("jacobian", &jacobian, "q"_a, "xi"_a.none() = nb::none(), "frame"_a = JointFrame::after_offset, nb::kw_only(),
            "with_pose"_a = false, "threads"_a = 1, "invalid"_a = "raise",
            nb::sig(("def jacobian(self, q: " + array_like + ", xi: " + xi_type +
-                    " = None, frame: JointFrame = JointFrame.after_offset, *, with_pose: bool = False, threads: int = 1, "
+                    " = None, frame: JointFrame = modalkin._modalkin.JointFrame.after_offset, *, with_pose: bool = False, threads: int = 1, "
                     "invalid: str = 'raise') -> " + ndarray + " | tuple[" + ndarray + ", " + ndarray + "]").c_str()),
            "The geometric Jacobian at xi, (6, n): linear velocity (m per unit of q) on top, angular (rad per\n"
            "unit) below, in the base frame; columns of sections beyond xi are zero. A batch q (M, n) gives\n"

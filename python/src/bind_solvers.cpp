@@ -319,8 +319,8 @@ void bind_solvers(nb::module_& m) {
         "frame"_a = po.frame, "threads"_a = 1,
         nb::sig(("def solve_position(arm: Arm, target: " + array_like + ", q0: " + array_like +
                  " | None = None, *, tolerance: float = 1e-09, max_iterations: int = 100, gain: float = 1.0, "
-                 "method: PositionMethod = PositionMethod.damped_least_squares, max_step: float = 0.01, "
-                 "restarts: int = 8, xi: float | None = None, frame: JointFrame = JointFrame.after_offset, "
+                 "method: PositionMethod = modalkin._modalkin.PositionMethod.damped_least_squares, max_step: float = 0.01, "
+                 "restarts: int = 8, xi: float | None = None, frame: JointFrame = modalkin._modalkin.JointFrame.after_offset, "
                  "threads: int = 1) -> SolveResult | BatchSolveResult").c_str()),
         "Position IK (Newton-Raphson within the limits): the point at xi (None: the tip) at target (m).\n"
         "target (3,) gives a SolveResult; (M, 3) a BatchSolveResult, solved by the C++ batch function on\n"
@@ -330,8 +330,8 @@ void bind_solvers(nb::module_& m) {
   const PoseOptions pp;
   const std::string pose_kwargs =
       "*, position_tolerance: float = 1e-07, orientation_tolerance: float = 1e-06, orientation_weight: float = 0.1, "
-      "algorithm: PoseAlgorithm = PoseAlgorithm.lbfgs, max_evaluations: int = 300, max_time: float = 0.05, "
-      "restarts: int = 20, xi: float | None = None, frame: JointFrame = JointFrame.after_offset, threads: int = 1";
+      "algorithm: PoseAlgorithm = modalkin._modalkin.PoseAlgorithm.lbfgs, max_evaluations: int = 300, max_time: float = 0.05, "
+      "restarts: int = 20, xi: float | None = None, frame: JointFrame = modalkin._modalkin.JointFrame.after_offset, threads: int = 1";
   const char* pose_doc_tail =
       "\nOptions: tolerances in m and rad; orientation_weight (m per rad) weighs a radian against a metre;\n"
       "max_evaluations per attempt and max_time (s) for the whole solve; restarts from deterministic\n"

@@ -118,7 +118,7 @@ def test_routed_tendons_are_the_sections_pulls_through_the_motor_map():
 
 
 def test_every_model_by_name(prototype):
-    q = np.tile([0.0, 0.06, 0.03], 3)  # bent, about 0.7 m of error at msf4
+    q = np.tile([0.0, 0.06, 0.03], 3)  # bent: msf4 is metres off, msf15 micrometres
     exact = mk.prototype_arm(model="exact").pose(q)
     names = mk.model_names()
     assert names[:3] == ["msf11", "exact", "cp"] and "msf1" in names and "msf15" in names and "msf38" in names
