@@ -34,15 +34,16 @@ Q = np.full(9, 0.02)
 ])
 def test_bad_joints(prototype, q, error, message):
     finite_rule = "= nan" in message or "= inf" in message
-    for call in (prototype.pose, prototype.jacobian, lambda x: prototype.backbone(x, 4), prototype.within_limits,
-                 prototype.project_to_limits):
-        if finite_rule and call == prototype.within_limits:
+    calls = {"pose": prototype.pose, "jacobian": prototype.jacobian, "backbone": lambda x: prototype.backbone(x, 4),
+             "within_limits": prototype.within_limits, "project_to_limits": prototype.project_to_limits}
+    for name, call in calls.items():
+        if finite_rule and name == "within_limits":
             assert not call(q)  # not finite: not within the limits, which is no error
-        elif finite_rule and call == prototype.project_to_limits:
+        elif finite_rule and name == "project_to_limits":
             with pytest.raises(ValueError, match="q must be finite"):
                 call(q)
         else:
-            with pytest.raises(error, match=message if call in (prototype.pose, prototype.jacobian) else None):
+            with pytest.raises(error, match=message if name in ("pose", "jacobian") else None):
                 call(q)
     np.testing.assert_array_equal(prototype.pose(Q), prototype.pose(Q.copy()))  # nothing broken
 
