@@ -20,9 +20,10 @@ endforeach()
 
 if(MODALKIN_BUILD_TESTS)
   # The figures from the short runs: every PNG is written and is not blank.
-  find_program(MODALKIN_PYTHON NAMES python3 PATHS ${PROJECT_SOURCE_DIR}/.venv/bin NO_DEFAULT_PATH)
-  find_program(MODALKIN_PYTHON NAMES python3 REQUIRED)
+  # Through tests/with_venv.py: skipped, with the reason, where no Python has matplotlib.
+  find_package(Python3 REQUIRED COMPONENTS Interpreter)
   add_test(NAME example_figures
-    COMMAND ${MODALKIN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/plot_figures.py ${CMAKE_BINARY_DIR}/example_output --check)
-  set_tests_properties(example_figures PROPERTIES FIXTURES_REQUIRED example_output)
+    COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/with_venv.py --needs matplotlib,numpy --
+            ${CMAKE_CURRENT_SOURCE_DIR}/plot_figures.py ${CMAKE_BINARY_DIR}/example_output --check)
+  set_tests_properties(example_figures PROPERTIES FIXTURES_REQUIRED example_output SKIP_RETURN_CODE 77)
 endif()

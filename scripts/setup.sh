@@ -1,12 +1,13 @@
 #!/usr/bin/env bash
 # Everything modalkin needs, on Debian 12 as root: the toolchain and libraries from Debian's packages,
-# and a virtual environment (.venv) with the pinned Python packages of the generator and the figures.
-# Idempotent: installs only what is missing.
+# a virtual environment (.venv) with the pinned Python packages of the generator, the figures and the
+# Python package's build and tests, and the Python package itself (pip install . into .venv).
+# Idempotent: installs only what is missing; the package rebuilds only what changed.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 packages=(build-essential cmake ninja-build libeigen3-dev libnlopt-dev libnlopt-cxx-dev libgtest-dev
-          libbenchmark-dev python3 python3-venv)
+          libbenchmark-dev python3 python3-venv python3-dev)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
@@ -22,9 +23,15 @@ if [ ! -x .venv/bin/python3 ]; then
   python3 -m venv .venv
 fi
 stamp=.venv/.requirements
-wanted=$(cat codegen/requirements.txt scripts/requirements-figures.txt)
+requirements=(codegen/requirements.txt scripts/requirements-figures.txt python/requirements-build.txt
+              python/requirements-test.txt)
+wanted=$(cat "${requirements[@]}")
 if [ ! -f "$stamp" ] || [ "$(cat "$stamp")" != "$wanted" ]; then
-  .venv/bin/python3 -m pip install -q --disable-pip-version-check -r codegen/requirements.txt \
-    -r scripts/requirements-figures.txt
+  .venv/bin/python3 -m pip install -q --disable-pip-version-check "${requirements[@]/#/-r}"
   printf '%s' "$wanted" > "$stamp"
 fi
+
+# The Python package, as `pip install .` builds it, but against the pinned build requirements above
+# (no build isolation) and in build/python, so that a second run rebuilds only what changed.
+.venv/bin/python3 -m pip install -q --disable-pip-version-check --no-build-isolation \
+  --config-settings=build-dir=build/python .

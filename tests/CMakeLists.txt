@@ -50,11 +50,26 @@ if(MODALKIN_WITH_NLOPT)
   modalkin_test(test_threads modalkin::nlopt Threads::Threads)
 endif()
 
-# The generated headers are what the generator writes today.
-# The project's virtual environment (scripts/setup.sh) has the pinned SymPy; else the PATH's python3.
-find_program(MODALKIN_PYTHON NAMES python3 PATHS ${PROJECT_SOURCE_DIR}/.venv/bin NO_DEFAULT_PATH)
-find_program(MODALKIN_PYTHON NAMES python3 REQUIRED)
-add_test(NAME codegen_in_sync COMMAND ${MODALKIN_PYTHON} ${PROJECT_SOURCE_DIR}/codegen/generate.py --check)
+# The Python-based tests run through with_venv.py: the set-up's .venv when it has what they import,
+# else skipped with the reason printed (exit code 77).
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+set(MODALKIN_WITH_VENV ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/with_venv.py CACHE INTERNAL "")
+
+# The generated headers are what the generator writes today (the pinned SymPy).
+add_test(NAME codegen_in_sync COMMAND ${MODALKIN_WITH_VENV} --needs sympy,mpmath --
+                                      ${PROJECT_SOURCE_DIR}/codegen/generate.py --check)
+set_tests_properties(codegen_in_sync PROPERTIES SKIP_RETURN_CODE 77)
+
+# The Python package (pip install ., which the set-up runs) against its own tests and against the C++
+# results of python_reference.
+if(MODALKIN_WITH_NLOPT)
+  add_executable(python_reference python_reference.cpp)
+  target_link_libraries(python_reference PRIVATE modalkin::nlopt modalkin_warnings)
+  add_test(NAME python_package COMMAND ${MODALKIN_WITH_VENV} --needs modalkin,pytest,numpy --
+                                       -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/python/tests)
+  set_tests_properties(python_package PROPERTIES SKIP_RETURN_CODE 77
+                       ENVIRONMENT "MODALKIN_CPP_REFERENCE=$<TARGET_FILE:python_reference>")
+endif()
 
 # A consumer project builds against the installed package with find_package(modalkin CONFIG REQUIRED).
 # With and without the nlopt component (check_install.cmake says which cases).

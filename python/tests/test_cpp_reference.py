@@ -1,0 +1,71 @@
+"""Python against C++: the same arms (the prototype at its compile-time size among them) give the same
+poses, Jacobians and solves as the C++ library. ctest runs tests/python_reference.cpp and names it in
+MODALKIN_CPP_REFERENCE; without it these tests are skipped."""
+
+import json
+import os
+import subprocess
+
+import numpy as np
+import pytest
+
+import modalkin as mk
+
+PARAMETERS = {
+    "extensors": mk.SectionParameters,
+    "extensible_bending": mk.ExtensibleBendingParameters,
+    "inextensible_bending": mk.InextensibleBendingParameters,
+    "tendon_pairs": mk.TendonPairsParameters,
+    "segmented_extensors": mk.SegmentedSectionParameters,
+}
+
+
+def reference_cases():
+    program = os.environ.get("MODALKIN_CPP_REFERENCE")
+    if not program:
+        pytest.skip("MODALKIN_CPP_REFERENCE is not set (ctest sets it to the python_reference program)")
+    return json.loads(subprocess.run([program], check=True, capture_output=True, text=True).stdout)
+
+
+@pytest.fixture(scope="module")
+def cases():
+    return reference_cases()
+
+
+def arm_of(case):
+    sections = [PARAMETERS[case["kind"]](**fields) for fields in case["sections"]]
+    offsets = np.array(case["joint_offsets"], dtype=float).reshape(-1, 4, 4)
+    base = np.array(case["base"], dtype=float).reshape(4, 4)
+    return mk.Arm(sections, offsets, base, model=case["model"], routed=case["routed"])
+
+
+def test_every_kind_is_covered(cases):
+    assert {c["kind"] for c in cases} == set(PARAMETERS)
+    assert any(c["routed"] for c in cases)
+
+
+def test_poses_and_jacobians_are_the_cpp_ones(cases):
+    for case in cases:
+        arm = arm_of(case)
+        assert arm.kind == case["kind"] and arm.model == case["model"]
+        Q = np.array([e["q"] for e in case["evaluations"]], dtype=float)
+        xi = np.array([e["xi"] for e in case["evaluations"]])
+        poses = np.array([e["pose"] for e in case["evaluations"]]).reshape(-1, 4, 4)
+        jacobians = np.array([e["jacobian"] for e in case["evaluations"]]).reshape(len(Q), 6, -1)
+        for q, x, T, J in zip(Q, xi, poses, jacobians):
+            # The same C++ code on a runtime-sized arm: equal to the last bits (1e-15 of the scale).
+            np.testing.assert_allclose(arm.pose(q, x), T, rtol=0, atol=1e-15, err_msg=str(case["kind"]))
+            np.testing.assert_allclose(arm.jacobian(q, x), J, rtol=0, atol=1e-14 * max(1, np.abs(J).max()))
+        # And the batch calls.
+        np.testing.assert_allclose(arm.pose(Q, xi), poses, rtol=0, atol=1e-15)
+        np.testing.assert_allclose(arm.jacobian(Q, xi), jacobians, rtol=0, atol=1e-14 * max(1, np.abs(jacobians).max()))
+
+
+def test_solves_are_the_cpp_ones(cases):
+    for case in cases:
+        arm = arm_of(case)
+        for solve in case["solves"]:
+            r = mk.solve_position(arm, solve["target"], np.zeros(arm.num_joints))
+            assert r.status.name == solve["status"], case["kind"]
+            assert r.iterations == solve["iterations"] and r.restarts == solve["restarts"]
+            np.testing.assert_allclose(r.q, solve["q"], rtol=0, atol=1e-12)

@@ -1,0 +1,179 @@
+// The C++ results the Python tests compare with (python/tests/test_cpp_reference.py): for arms of every
+// kind, the prototype at its compile-time size among them, each arm's description, poses, Jacobians and
+// solves at fixed configurations, as JSON on stdout (17 significant digits: every double exactly).
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include <modalkin/ik/pose.hpp>
+#include <modalkin/modalkin.hpp>
+
+namespace mk = modalkin;
+
+namespace {
+
+void print_numbers(const double* x, int n) {
+  std::printf("[");
+  for (int i = 0; i < n; ++i) std::printf("%s%.17g", i ? ", " : "", x[i]);
+  std::printf("]");
+}
+
+template <class Matrix>
+void print_rows(const Matrix& A) {  // row-major, as numpy's C order
+  std::vector<double> v;
+  for (Eigen::Index i = 0; i < A.rows(); ++i)
+    for (Eigen::Index j = 0; j < A.cols(); ++j) v.push_back(A(i, j));
+  print_numbers(v.data(), static_cast<int>(v.size()));
+}
+
+void print_fields(const mk::SectionParameters<double>& p) {
+  std::printf("{\"rest_length\": %.17g, \"radius\": %.17g, \"l_min\": %.17g, \"l_max\": %.17g}", p.rest_length,
+              p.radius, p.l_min, p.l_max);
+}
+void print_fields(const mk::ExtensibleBendingParameters<double>& p) {
+  std::printf("{\"max_bend\": %.17g, \"min_length\": %.17g, \"max_length\": %.17g}", p.max_bend, p.min_length,
+              p.max_length);
+}
+void print_fields(const mk::InextensibleBendingParameters<double>& p) {
+  std::printf("{\"length\": %.17g, \"max_bend\": %.17g}", p.length, p.max_bend);
+}
+void print_fields(const mk::TendonPairsParameters<double>& p) {
+  std::printf("{\"length\": %.17g, \"radius\": %.17g, \"max_pull\": %.17g}", p.length, p.radius, p.max_pull);
+}
+void print_fields(const mk::SegmentedSectionParameters<double>& p) {
+  std::printf("{\"rest_length\": %.17g, \"radius\": %.17g, \"l_min\": %.17g, \"l_max\": %.17g, \"segments\": %d}",
+              p.rest_length, p.radius, p.l_min, p.l_max, p.segments);
+}
+
+// Configurations spread over the box of limits (projected into the feasible set): the same on every run.
+template <class Arm>
+typename Arm::Joints joints(const Arm& arm, int sample) {
+  const typename Arm::Joints lo = arm.lower_limits(), hi = arm.upper_limits();
+  typename Arm::Joints q = lo;
+  for (int j = 0; j < arm.num_joints(); ++j) {
+    const double u = 0.5 + 0.5 * std::sin(1.7 * (j + 1) + 2.3 * sample);
+    q[j] = lo[j] + u * (hi[j] - lo[j]);
+  }
+  arm.project_to_limits(q);
+  return q;
+}
+
+bool first_case = true;
+
+// Arm: what is evaluated; Plain: the arm of sections (a RoutedArm's own) for its description.
+template <class Arm, class Plain>
+void print_case(const char* kind, const char* model, bool routed, const Arm& arm, const Plain& plain) {
+  std::printf("%s\n{\"kind\": \"%s\", \"model\": \"%s\", \"routed\": %s, \"sections\": [", first_case ? "" : ",", kind,
+              model, routed ? "true" : "false");
+  first_case = false;
+  for (int k = 0; k < plain.num_sections(); ++k) {
+    if (k) std::printf(", ");
+    print_fields(plain.sections()[static_cast<std::size_t>(k)]);
+  }
+  std::printf("],\n \"joint_offsets\": [");
+  for (int k = 0; k < plain.num_sections(); ++k) {
+    if (k) std::printf(", ");
+    print_rows(plain.joint_offset(k).matrix());
+  }
+  std::printf("],\n \"base\": ");
+  print_rows(plain.base().matrix());
+  std::printf(",\n \"evaluations\": [");
+  const double N = arm.num_sections();
+  const double xis[] = {0.0, 0.35, 1.0, N - 0.6, N};
+  int e = 0;
+  for (int sample = 0; sample < 3; ++sample) {
+    for (double xi : xis) {
+      const typename Arm::Joints q = joints(arm, sample);
+      std::printf("%s\n  {\"q\": ", e++ ? "," : "");
+      print_numbers(q.data(), arm.num_joints());
+      std::printf(", \"xi\": %.17g, \"pose\": ", xi);
+      print_rows(arm.pose(q, xi).matrix());
+      std::printf(", \"jacobian\": ");
+      print_rows(arm.jacobian(q, xi));
+      std::printf("}");
+    }
+  }
+  std::printf("],\n \"solves\": [");
+  for (int sample = 0; sample < 3; ++sample) {
+    const Eigen::Vector3d target = arm.pose(joints(arm, sample + 10), N).translation();
+    const auto r = mk::solve_position(arm, target, arm.zero_joints());
+    std::printf("%s\n  {\"target\": ", sample ? "," : "");
+    print_numbers(target.data(), 3);
+    std::printf(", \"q\": ");
+    print_numbers(r.q.data(), arm.num_joints());
+    std::printf(", \"status\": \"%s\", \"iterations\": %d, \"restarts\": %d}", mk::to_string(r.status), r.iterations,
+                r.restarts);
+  }
+  std::printf("]}");
+}
+
+template <class Arm>
+void print_case(const char* kind, const char* model, const Arm& arm) {
+  print_case(kind, model, false, arm, arm);
+}
+
+template <class Model, class Kind>
+using Dynamic = mk::Arm<double, Eigen::Dynamic, Model, Kind>;
+
+// Offsets that rotate about every axis and translate, and a base mount.
+Eigen::Isometry3d rigid(double rx, double ry, double rz, Eigen::Vector3d p) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = (Eigen::AngleAxisd(rz, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(ry, Eigen::Vector3d::UnitY()) *
+                Eigen::AngleAxisd(rx, Eigen::Vector3d::UnitX()))
+                   .toRotationMatrix();
+  T.translation() = p;
+  return T;
+}
+
+template <class Arm>
+typename Arm::OffsetList tilted(int n) {
+  typename Arm::OffsetList o;
+  for (int k = 0; k < n; ++k) o.push_back(rigid(0.1 * (k + 1), -0.07 * k, 0.3 + k, {0.002 * k, -0.001, 0.003}));
+  return o;
+}
+
+// Z-rotations only: tendons are routed through offsets that do not tilt the backbone.
+template <class Arm>
+typename Arm::OffsetList twisted(int n) {
+  typename Arm::OffsetList o;
+  for (int k = 0; k < n; ++k) o.push_back(rigid(0, 0, 0.4 * (k + 1), {0, 0, 0.001 * k}));
+  return o;
+}
+
+}  // namespace
+
+int main() {
+  std::printf("[");
+  // The prototype at its compile-time size: Python's runtime-sized arm must give the same numbers.
+  print_case("extensors", "msf11", mk::prototype_arm<double, mk::Modal<11>>());
+  print_case("extensors", "exact", mk::prototype_arm<double, mk::Exact>());
+  print_case("extensors", "cp", mk::prototype_arm<double, mk::CurveParametric>());
+  print_case("extensors", "msf38", mk::prototype_arm<double, mk::ModalFull>());
+  print_case("extensors", "msf4", mk::prototype_arm<double, mk::Modal<4>>());
+  const Eigen::Isometry3d base = rigid(0.2, -0.1, 0.5, {0.1, -0.2, 0.3});
+  {
+    using A = Dynamic<mk::Modal<11>, mk::ExtensibleBending>;
+    print_case("extensible_bending", "msf11", A(A::SectionList(3, {2.5, 0.1, 0.2}), tilted<A>(3), base));
+  }
+  {
+    using A = Dynamic<mk::Exact, mk::InextensibleBending>;
+    print_case("inextensible_bending", "exact", A(A::SectionList(2, {0.12, 3.0}), tilted<A>(2)));
+  }
+  {
+    using A = Dynamic<mk::ModalFull, mk::TendonPairs>;
+    print_case("tendon_pairs", "msf38", A(A::SectionList(2, {0.2, 0.01, 0.012}), tilted<A>(2), base));
+  }
+  {
+    using A = Dynamic<mk::Modal<11>, mk::SegmentedExtensors>;
+    mk::SegmentedSectionParameters<double> s;
+    s.with_rest_length(0.15).with_radius(0.0125).with_limits(0.0, 0.06).with_segments(5);
+    print_case("segmented_extensors", "msf11", A(A::SectionList(3, s), tilted<A>(3)));
+  }
+  {
+    using A = Dynamic<mk::Exact, mk::TendonPairs>;
+    const mk::RoutedArm<A> routed(A(A::SectionList(3, {0.2, 0.01, 0.012}), twisted<A>(3), base));
+    print_case("tendon_pairs", "exact", true, routed, routed.arm());
+  }
+  std::printf("\n]\n");
+  return 0;
+}
