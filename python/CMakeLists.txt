@@ -15,7 +15,7 @@ nanobind_add_module(_modalkin NOMINSIZE NB_SUPPRESS_WARNINGS
   src/bind_types.cpp src/bind_arm.cpp src/bind_solvers.cpp src/bind_geometry.cpp
   src/arms_extensors.cpp src/arms_extensible_bending.cpp src/arms_inextensible_bending.cpp
   src/arms_tendon_pairs.cpp src/arms_routed_tendon_pairs.cpp src/arms_segmented_extensors.cpp)
-target_link_libraries(_modalkin PRIVATE modalkin::nlopt modalkin_warnings)
+target_link_libraries(_modalkin PRIVATE modalkin::nlopt modalkin_warnings modalkin_native)  # native: MODALKIN_NATIVE
 target_compile_features(_modalkin PRIVATE cxx_std_17)
 
 # The type stubs, generated from the built module (so they cannot drift from it), and py.typed. The

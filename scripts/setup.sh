@@ -32,6 +32,7 @@ if [ ! -f "$stamp" ] || [ "$(cat "$stamp")" != "$wanted" ]; then
 fi
 
 # The Python package, as `pip install .` builds it, but against the pinned build requirements above
-# (no build isolation) and in build/python, so that a second run rebuilds only what changed.
+# (no build isolation), in build/python so that a second run rebuilds only what changed, and for this
+# machine's CPU like the benchmarks' release build (a plain `pip install .` builds a portable module).
 .venv/bin/python3 -m pip install -q --disable-pip-version-check --no-build-isolation \
-  --config-settings=build-dir=build/python .
+  --config-settings=build-dir=build/python --config-settings=cmake.define.MODALKIN_NATIVE=ON .

@@ -1,12 +1,14 @@
 // The C++ results the Python tests compare with (python/tests/test_cpp_reference.py): for arms of every
 // kind, the prototype at its compile-time size among them, each arm's description, poses, Jacobians and
 // solves at fixed configurations, as JSON on stdout (17 significant digits: every double exactly).
+// With --scenarios: the paper's scenarios (modalkin/paper_scenarios.hpp) for python/modalkin/paper.py.
 #include <cstdio>
 #include <string>
 #include <vector>
 
 #include <modalkin/ik/pose.hpp>
 #include <modalkin/modalkin.hpp>
+#include <modalkin/paper_scenarios.hpp>
 
 namespace mk = modalkin;
 
@@ -142,7 +144,38 @@ typename Arm::OffsetList twisted(int n) {
 
 }  // namespace
 
-int main() {
+// The paper's scenarios at 7 points each.
+void print_scenarios() {
+  const auto series = [](const char* name, Eigen::Vector3d (*point)(double), bool last = false) {
+    std::printf("  \"%s\": [", name);
+    int i = 0;
+    for (double t : mk::paper::samples(7)) {
+      std::printf("%s", i++ ? ", " : "");
+      print_numbers(point(t).data(), 3);
+    }
+    std::printf("]%s\n", last ? "" : ",");
+  };
+  std::printf("{\n");
+  series("spiral", &mk::paper::spiral_point);
+  series("arc", &mk::paper::arc_point);
+  series("line", &mk::paper::line_point);
+  series("sweep_orientations", &mk::paper::sweep_orientation);
+  std::printf("  \"line_orientations\": [");
+  int i = 0;
+  for (const Eigen::Vector3d& o : mk::paper::line_orientations()) {
+    std::printf("%s", i++ ? ", " : "");
+    print_numbers(o.data(), 3);
+  }
+  std::printf("],\n  \"sweep_position\": ");
+  print_numbers(mk::paper::sweep_position().data(), 3);
+  std::printf("\n}");
+}
+
+int main(int argc, char** argv) {
+  if (argc > 1 && std::string(argv[1]) == "--scenarios") {
+    print_scenarios();
+    return 0;
+  }
   std::printf("[");
   // The prototype at its compile-time size: Python's runtime-sized arm must give the same numbers.
   print_case("extensors", "msf11", mk::prototype_arm<double, mk::Modal<11>>());

@@ -36,7 +36,8 @@ def test_batch_jacobian_of_every_kind(kind):
     xi = np.linspace(0.0, arm.num_sections, len(Q))
     J, T = arm.jacobian(Q, xi, with_pose=True)
     assert J.shape == (37, 6, arm.num_joints) and T.shape == (37, 4, 4)
-    np.testing.assert_allclose(J, rows_of(arm, arm.jacobian, Q, xi), rtol=0, atol=1e-14)
+    single = rows_of(arm, arm.jacobian, Q, xi)
+    np.testing.assert_allclose(J, single, rtol=0, atol=1e-15 * np.abs(single).max())  # 1e-15 of the scale
     np.testing.assert_allclose(T, rows_of(arm, arm.pose, Q, xi), rtol=0, atol=1e-15)
 
 

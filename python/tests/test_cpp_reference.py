@@ -20,16 +20,16 @@ PARAMETERS = {
 }
 
 
-def reference_cases():
+def reference(*args):
     program = os.environ.get("MODALKIN_CPP_REFERENCE")
     if not program:
         pytest.skip("MODALKIN_CPP_REFERENCE is not set (ctest sets it to the python_reference program)")
-    return json.loads(subprocess.run([program], check=True, capture_output=True, text=True).stdout)
+    return json.loads(subprocess.run([program, *args], check=True, capture_output=True, text=True).stdout)
 
 
 @pytest.fixture(scope="module")
 def cases():
-    return reference_cases()
+    return reference()
 
 
 def arm_of(case):
@@ -69,3 +69,13 @@ def test_solves_are_the_cpp_ones(cases):
             assert r.status.name == solve["status"], case["kind"]
             assert r.iterations == solve["iterations"] and r.restarts == solve["restarts"]
             np.testing.assert_allclose(r.q, solve["q"], rtol=0, atol=1e-12)
+
+
+def test_paper_scenarios_are_the_cpp_ones():
+    from modalkin import paper
+
+    expected = reference("--scenarios")
+    for name in ("spiral", "arc", "line", "sweep_orientations"):
+        np.testing.assert_allclose(getattr(paper, name)(7), expected[name], rtol=0, atol=1e-15, err_msg=name)
+    np.testing.assert_allclose(paper.line_orientations(), expected["line_orientations"], rtol=0, atol=1e-15)
+    np.testing.assert_array_equal(paper.sweep_position(), expected["sweep_position"])

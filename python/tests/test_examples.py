@@ -1,0 +1,30 @@
+"""The Python examples run and draw their figures (the workspace with fewer configurations)."""
+
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
+
+
+def run(*args):
+    return subprocess.run([sys.executable, *map(str, args)], capture_output=True, text=True, timeout=600)
+
+
+def test_quickstart():
+    out = run(EXAMPLES / "quickstart.py")
+    assert out.returncode == 0, out.stderr
+    assert "SolveResult(status=converged" in out.stdout
+
+
+@pytest.mark.parametrize("script, extra", [("spiral_tracking.py", []), ("workspace_cloud.py", ["20000"])])
+def test_figure_examples(tmp_path, script, extra):
+    pytest.importorskip("matplotlib")
+    png = tmp_path / (script[:-3] + ".png")
+    out = run(EXAMPLES / script, png, *extra)
+    assert out.returncode == 0, out.stdout + out.stderr
+    assert png.stat().st_size > 20_000  # drawn, not a blank canvas
+    if script == "spiral_tracking.py":
+        assert out.stdout.startswith("100/100 converged")
