@@ -1,9 +1,8 @@
 #include "arrays.hpp"
 
-#include <memory>
-#include <new>
+#include <cstring>
 #include <sstream>
-#include <stdexcept>
+#include <utility>
 
 namespace modalkin::python {
 
@@ -11,41 +10,118 @@ using namespace nb::literals;
 
 namespace {
 
+// Leaked on purpose: Python objects must not be released after the interpreter has finalised.
+struct Numpy {
+  nb::handle empty, asarray, ascontiguousarray;
+  nb::handle dtypes[4];
+};
+Numpy* numpy = nullptr;
+
 // str(x) in Python (nb::str of an accessor would take the object as it is, not convert it).
 std::string text_of(nb::handle value) { return nb::str(value).c_str(); }
 
 std::string python_type_name(nb::handle value) { return text_of(nb::handle(value.type()).attr("__name__")); }
 
-bool is_sequence(nb::handle value) { return nb::isinstance<nb::list>(value) || nb::isinstance<nb::tuple>(value); }
+bool is_sequence(nb::handle value) { return PyList_Check(value.ptr()) || PyTuple_Check(value.ptr()); }
+
+// The buffer's items are native doubles: format "d" (or with a native byte order mark).
+bool is_float64(const Py_buffer& view) {
+  const char* f = view.format != nullptr ? view.format : "B";
+  if (*f == '@' || *f == '=' || (*f == '<' && PY_LITTLE_ENDIAN) || (*f == '>' && !PY_LITTLE_ENDIAN)) ++f;
+  return view.itemsize == 8 && f[0] == 'd' && f[1] == '\0';
+}
 
 }  // namespace
 
-InArray as_float64(nb::handle value, const char* name) {
+void import_numpy() {
+  if (numpy != nullptr) return;
+  nb::module_ np = nb::module_::import_("numpy");
+  const auto keep = [&](const char* name) { return nb::object(np.attr(name)).release(); };
+  numpy = new Numpy{keep("empty"), keep("asarray"), keep("ascontiguousarray"),
+                    {keep("float64"), keep("bool_"), keep("uint8"), keep("int32")}};
+}
+
+InArray& InArray::operator=(InArray&& other) noexcept {
+  if (this == &other) return *this;
+  release();
+  view_ = other.view_;
+  holds_view_ = other.holds_view_;
+  converted_ = std::move(other.converted_);
+  data_ = other.data_;
+  ndim_ = other.ndim_;
+  std::memcpy(shape_, other.shape_, sizeof shape_);
+  std::memcpy(stride_, other.stride_, sizeof stride_);
+  other.holds_view_ = false;
+  return *this;
+}
+
+void InArray::release() noexcept {
+  if (holds_view_) PyBuffer_Release(&view_);
+  holds_view_ = false;
+}
+
+InArray InArray::contiguous(const double* data, std::initializer_list<std::size_t> shape) {
   InArray a;
-  if (nb::try_cast(value, a, /*convert=*/false)) return a;
+  a.data_ = data;
+  a.ndim_ = shape.size();
+  std::size_t i = 0;
+  for (std::size_t n : shape) a.shape_[i++] = n;
+  std::ptrdiff_t stride = 1;
+  for (std::size_t k = a.ndim_; k-- > 0;) {
+    a.stride_[k] = stride;
+    stride *= static_cast<std::ptrdiff_t>(a.shape_[k]);
+  }
+  return a;
+}
+
+InArray as_float64(nb::handle value, const char* name) {
+  nb::object converted;
+  nb::handle source = value;
   if (is_sequence(value)) {
     // numpy does the conversion (nested sequences, numbers of any Python type); what it cannot
     // convert is the caller's TypeError, not numpy's message about float().
-    nb::object numpy = nb::module_::import_("numpy");
-    nb::object converted;
     try {
-      converted = numpy.attr("asarray")(value, "dtype"_a = "float64");
+      converted = numpy->asarray(value, numpy->dtypes[0]);
     } catch (const nb::python_error&) {
       throw nb::type_error((std::string(name) + ": expected numbers (a float64 array or a sequence of numbers), "
                             "got a " + python_type_name(value) + " that is not one").c_str());
     }
-    if (nb::try_cast(converted, a, false)) return a;
-  } else if (nb::hasattr(value, "dtype") && nb::hasattr(value, "shape")) {
-    const std::string dtype = text_of(nb::object(value.attr("dtype")));
-    if (dtype == "float64") {  // float64 at strides DLPack cannot express (not whole elements): copy
-      nb::object copy = nb::module_::import_("numpy").attr("ascontiguousarray")(value);
-      if (nb::try_cast(copy, a, false)) return a;
-    }
+    source = converted;
+  } else if (!PyObject_CheckBuffer(value.ptr())) {
+    throw nb::type_error((std::string(name) + ": expected a float64 array or a sequence of numbers, got " +
+                          python_type_name(value)).c_str());
+  }
+  InArray a;
+  if (PyObject_GetBuffer(source.ptr(), &a.view_, PyBUF_RECORDS_RO) != 0) {
+    PyErr_Clear();
+    throw nb::type_error((std::string(name) + ": expected a float64 array, got a " + python_type_name(value) +
+                          " whose buffer cannot be read").c_str());
+  }
+  a.holds_view_ = true;
+  if (!is_float64(a.view_)) {
+    const std::string dtype = nb::hasattr(value, "dtype") ? text_of(nb::object(value.attr("dtype")))
+                                                          : "'" + std::string(a.view_.format ? a.view_.format : "B") + "'";
     throw nb::type_error((std::string(name) + ": expected a float64 array, got dtype " + dtype +
                           " (convert it with .astype(numpy.float64))").c_str());
   }
-  throw nb::type_error((std::string(name) + ": expected a float64 array or a sequence of numbers, got " +
-                        python_type_name(value)).c_str());
+  if (a.view_.ndim > static_cast<int>(InArray::kMaxDims)) {
+    throw nb::value_error((std::string(name) + ": " + std::to_string(a.view_.ndim) + " dimensions").c_str());
+  }
+  bool whole_elements = true;
+  for (int i = 0; i < a.view_.ndim; ++i) whole_elements = whole_elements && a.view_.strides[i] % 8 == 0;
+  if (!whole_elements) {  // float64 at strides that are not whole elements (a field of a record): copy
+    a.release();
+    converted = numpy->ascontiguousarray(source);
+    return as_float64(converted, name);
+  }
+  a.converted_ = std::move(converted);
+  a.data_ = static_cast<const double*>(a.view_.buf);
+  a.ndim_ = static_cast<std::size_t>(a.view_.ndim);
+  for (std::size_t i = 0; i < a.ndim_; ++i) {
+    a.shape_[i] = static_cast<std::size_t>(a.view_.shape[i]);
+    a.stride_[i] = a.view_.strides[i] / 8;
+  }
+  return a;
 }
 
 std::string shape_text(const InArray& a) {
@@ -96,7 +172,7 @@ namespace {
 template <int N>
 Eigen::Matrix<double, N, N> square(const InArray& a, std::size_t row) {
   const std::size_t d = a.ndim();
-  const std::ptrdiff_t base = a.ndim() == 3 ? static_cast<std::ptrdiff_t>(row) * a.stride(0) : 0;
+  const std::ptrdiff_t base = d == 3 ? static_cast<std::ptrdiff_t>(row) * a.stride(0) : 0;
   Eigen::Matrix<double, N, N> m;
   for (int i = 0; i < N; ++i)
     for (int c = 0; c < N; ++c) m(i, c) = a.data()[base + i * a.stride(d - 2) + c * a.stride(d - 1)];
@@ -112,28 +188,31 @@ Eigen::Isometry3d to_transform(const InArray& a, std::size_t row) {
   return T;
 }
 
-OutArray new_array(std::initializer_list<std::size_t> shape) {
-  std::size_t size = 1;
-  for (std::size_t n : shape) size *= n;
-  std::unique_ptr<double[]> data(new double[size > 0 ? size : 1]);
-  nb::capsule owner(data.get(), [](void* p) noexcept { delete[] static_cast<double*>(p); });
-  double* raw = data.release();
-  return OutArray(raw, shape, owner);
+OutArray new_array(std::initializer_list<std::size_t> shape, DType dtype) {
+  nb::object dims = nb::steal(PyTuple_New(static_cast<Py_ssize_t>(shape.size())));
+  Py_ssize_t i = 0;
+  for (std::size_t n : shape) PyTuple_SET_ITEM(dims.ptr(), i++, PyLong_FromSize_t(n));
+  nb::object array = numpy->empty(dims, numpy->dtypes[static_cast<int>(dtype)]);
+  Py_buffer view;
+  if (PyObject_GetBuffer(array.ptr(), &view, PyBUF_WRITABLE | PyBUF_C_CONTIGUOUS) != 0) throw nb::python_error();
+  void* data = view.buf;  // numpy's storage: it stays where it is for the array's life
+  PyBuffer_Release(&view);
+  return OutArray(std::move(array), data);
 }
 
-OutArray from_vector(const Eigen::VectorXd& v) {
+nb::object from_vector(const Eigen::VectorXd& v) {
   OutArray a = new_array({static_cast<std::size_t>(v.size())});
   for (Eigen::Index i = 0; i < v.size(); ++i) a.data()[i] = v[i];
-  return a;
+  return a.object();
 }
 
-OutArray from_matrix(const Eigen::MatrixXd& m) {
+nb::object from_matrix(const Eigen::MatrixXd& m) {
   OutArray a = new_array({static_cast<std::size_t>(m.rows()), static_cast<std::size_t>(m.cols())});
   for (Eigen::Index i = 0; i < m.rows(); ++i)
     for (Eigen::Index c = 0; c < m.cols(); ++c) a.data()[i * m.cols() + c] = m(i, c);
-  return a;
+  return a.object();
 }
 
-OutArray from_transform(const Eigen::Isometry3d& T) { return from_matrix(T.matrix()); }
+nb::object from_transform(const Eigen::Isometry3d& T) { return from_matrix(T.matrix()); }
 
 }  // namespace modalkin::python

@@ -93,8 +93,8 @@ void check_rows(const AnyArm& arm, const char* what, const InArray& Q, const Bat
   }
 }
 
-OutArray pose(const PyArm& self, nb::handle q, nb::handle xi, JointFrame frame, int threads,
-              const std::string& invalid) {
+nb::object pose(const PyArm& self, nb::handle q, nb::handle xi, JointFrame frame, int threads,
+                const std::string& invalid) {
   const AnyArm& arm = *self.impl;
   const InArray Q = joints_argument(arm, q);
   if (Q.ndim() == 1) {
@@ -102,7 +102,7 @@ OutArray pose(const PyArm& self, nb::handle q, nb::handle xi, JointFrame frame, 
     const Eigen::VectorXd joints = to_vector(Q);
     OutArray out = new_array({4, 4});
     if (arm.pose(joints, at, frame, out.data()) != Status::ok) reject(arm, "pose", joints, at);
-    return out;
+    return out.object();
   }
   const OnInvalid mode = on_invalid(invalid);
   const std::size_t M = Q.shape(0);
@@ -115,7 +115,7 @@ OutArray pose(const PyArm& self, nb::handle q, nb::handle xi, JointFrame frame, 
     arm.batch_pose(workers, batch_rows(Q), M, at.view(), frame, out.data(), status.data());
   }
   check_rows(arm, "pose", Q, at, status, mode);
-  return out;
+  return out.object();
 }
 
 nb::object jacobian(const PyArm& self, nb::handle q, nb::handle xi, JointFrame frame, bool with_pose, int threads,
@@ -131,7 +131,7 @@ nb::object jacobian(const PyArm& self, nb::handle q, nb::handle xi, JointFrame f
     if (arm.jacobian(joints, at, frame, J.data(), with_pose ? T.data() : nullptr) != Status::ok) {
       reject(arm, "jacobian", joints, at);
     }
-    return with_pose ? nb::object(nb::make_tuple(J, T)) : nb::cast(J);
+    return with_pose ? nb::object(nb::make_tuple(J.object(), T.object())) : J.object();
   }
   const OnInvalid mode = on_invalid(invalid);
   const std::size_t M = Q.shape(0);
@@ -146,10 +146,10 @@ nb::object jacobian(const PyArm& self, nb::handle q, nb::handle xi, JointFrame f
                        status.data());
   }
   check_rows(arm, "jacobian", Q, at, status, mode);
-  return with_pose ? nb::object(nb::make_tuple(J, T)) : nb::cast(J);
+  return with_pose ? nb::object(nb::make_tuple(J.object(), T.object())) : J.object();
 }
 
-OutArray backbone(const PyArm& self, nb::handle q, int count, const std::string& invalid) {
+nb::object backbone(const PyArm& self, nb::handle q, int count, const std::string& invalid) {
   const AnyArm& arm = *self.impl;
   if (count < 2 || count > 1000000) {
     throw nb::value_error(("backbone: count = " + std::to_string(count) +
@@ -161,7 +161,7 @@ OutArray backbone(const PyArm& self, nb::handle q, int count, const std::string&
     const Eigen::VectorXd joints = to_vector(Q);
     OutArray out = new_array({frames, 4, 4});
     if (arm.backbone(joints, count, out.data()) != Status::ok) reject(arm, "backbone", joints, 0.0);
-    return out;
+    return out.object();
   }
   const OnInvalid mode = on_invalid(invalid);
   const std::size_t M = Q.shape(0);
@@ -176,7 +176,7 @@ OutArray backbone(const PyArm& self, nb::handle q, int count, const std::string&
     }
   }
   check_rows(arm, "backbone", Q, BatchXiArgument{}, status, mode);
-  return out;
+  return out.object();
 }
 
 nb::object within_limits(const PyArm& self, nb::handle q) {
@@ -184,14 +184,12 @@ nb::object within_limits(const PyArm& self, nb::handle q) {
   const InArray Q = joints_argument(arm, q);
   if (Q.ndim() == 1) return nb::bool_(arm.within_limits(to_vector(Q)));
   const std::size_t M = Q.shape(0);
-  std::unique_ptr<bool[]> flags(new bool[M > 0 ? M : 1]);
-  for (std::size_t r = 0; r < M; ++r) flags[r] = arm.within_limits(to_vector(Q, r));
-  nb::capsule owner(flags.get(), [](void* p) noexcept { delete[] static_cast<bool*>(p); });
-  bool* raw = flags.release();
-  return nb::cast(nb::ndarray<nb::numpy, bool>(raw, {M}, owner));
+  OutArray flags = new_array({M}, DType::boolean);
+  for (std::size_t r = 0; r < M; ++r) flags.data_as<bool>()[r] = arm.within_limits(to_vector(Q, r));
+  return flags.object();
 }
 
-OutArray project_to_limits(const PyArm& self, nb::handle q) {
+nb::object project_to_limits(const PyArm& self, nb::handle q) {
   const AnyArm& arm = *self.impl;
   const InArray Q = joints_argument(arm, q);
   const std::size_t n = static_cast<std::size_t>(arm.num_joints());
@@ -208,7 +206,7 @@ OutArray project_to_limits(const PyArm& self, nb::handle q) {
     arm.project_to_limits(joints);
     for (std::size_t j = 0; j < n; ++j) out.data()[r * n + j] = joints[static_cast<Eigen::Index>(j)];
   }
-  return out;
+  return out.object();
 }
 
 // The sections argument: a list of one parameter class, which says the kind.
@@ -376,9 +374,9 @@ void bind_arm(nb::module_& m) {
              for (int j = 0; j < self.impl->num_joints(); ++j) names.push_back(self.impl->joint_name(j));
              return names;
            }, "What each joint variable is, e.g. 'section 2 actuator 1'.")
-      .def_prop_ro("lower_limits", [](const PyArm& self) { return nb::cast(from_vector(self.impl->lower_limits())); },
+      .def_prop_ro("lower_limits", [](const PyArm& self) { return from_vector(self.impl->lower_limits()); },
                    nb::sig(("def lower_limits(self) -> " + ndarray).c_str()), "The box bounding the feasible set, (n,).")
-      .def_prop_ro("upper_limits", [](const PyArm& self) { return nb::cast(from_vector(self.impl->upper_limits())); },
+      .def_prop_ro("upper_limits", [](const PyArm& self) { return from_vector(self.impl->upper_limits()); },
                    nb::sig(("def upper_limits(self) -> " + ndarray).c_str()), "The box bounding the feasible set, (n,).")
       .def_prop_ro("joint_offsets", [](const PyArm& self) {
              const std::size_t N = static_cast<std::size_t>(self.impl->num_sections());
@@ -388,9 +386,9 @@ void bind_arm(nb::module_& m) {
                for (int i = 0; i < 4; ++i)
                  for (int c = 0; c < 4; ++c) out.data()[16 * k + 4 * i + c] = T(i, c);
              }
-             return nb::cast(out);
+             return out.object();
            }, nb::sig(("def joint_offsets(self) -> " + ndarray).c_str()), "(N, 4, 4): offset k follows section k.")
-      .def_prop_ro("base", [](const PyArm& self) { return nb::cast(from_transform(self.impl->base())); },
+      .def_prop_ro("base", [](const PyArm& self) { return from_transform(self.impl->base()); },
                    nb::sig(("def base(self) -> " + ndarray).c_str()), "(4, 4): the base mount.")
       .def_prop_ro("sections", &sections_list, "The sections' parameters (copies).")
       .def("__repr__", &repr);

@@ -29,7 +29,7 @@ Eigen::Vector2d bending_argument(nb::handle b) {
   return {a.data()[0], a.data()[a.stride(0)]};
 }
 
-OutArray from_vector2(const Eigen::Vector2d& b) { return from_vector(Eigen::VectorXd(b)); }
+nb::object from_vector2(const Eigen::Vector2d& b) { return from_vector(Eigen::VectorXd(b)); }
 
 Eigen::VectorXd vector_argument(nb::handle v, const char* name) {
   const InArray a = as_float64(v, name);
@@ -70,7 +70,7 @@ void bind_geometry(nb::module_& m) {
 
   using Fit = SectionFit<double>;
   nb::class_<Fit>(m, "SectionFit", "The constant-curvature configuration nearest a section transform.")
-      .def_prop_ro("b", [](const Fit& f) { return nb::cast(from_vector2(f.b)); }, nb::sig(("def b(self) -> " + kNDArray).c_str()),
+      .def_prop_ro("b", [](const Fit& f) { return from_vector2(f.b); }, nb::sig(("def b(self) -> " + kNDArray).c_str()),
                    "(2,) rad: the bending vector")
       .def_ro("s", &Fit::s, "m: the arc length")
       .def_ro("position_residual", &Fit::position_residual, "m: how far the fitted section's tip is from T's")
@@ -106,7 +106,7 @@ void bind_geometry(nb::module_& m) {
   using Layout = ActuatorLayout<double>;
   using LayoutFit = Layout::Fit;
   nb::class_<LayoutFit>(m, "ActuatorFit", "A section configuration fitted to actuator displacements.")
-      .def_prop_ro("b", [](const LayoutFit& f) { return nb::cast(from_vector2(f.b)); },
+      .def_prop_ro("b", [](const LayoutFit& f) { return from_vector2(f.b); },
                    nb::sig(("def b(self) -> " + kNDArray).c_str()), "(2,) rad: the bending vector")
       .def_ro("extension", &LayoutFit::extension, "m: s - L (0 when fitted inextensible)")
       .def_ro("residual", &LayoutFit::residual, "m: max over actuators of |d - d(fit)|, 0 for a realisable d")

@@ -43,31 +43,28 @@ struct PyBatchSolveResult {
 
 template <class T>
 struct Column {
-  std::unique_ptr<T[]> data;
-  std::size_t M;
-  explicit Column(std::size_t rows) : data(new T[rows > 0 ? rows : 1]), M(rows) {}
-  nb::object release() {
-    nb::capsule owner(data.get(), [](void* p) noexcept { delete[] static_cast<T*>(p); });
-    T* raw = data.release();
-    return nb::cast(nb::ndarray<nb::numpy, T>(raw, {M}, owner));
-  }
+  OutArray array;
+  Column(std::size_t rows, DType dtype) : array(new_array({rows}, dtype)) {}
+  T& operator[](std::size_t r) const noexcept { return array.data_as<T>()[r]; }
 };
 
 struct BatchColumns {
-  explicit BatchColumns(std::size_t M) : status(M), position_error(M), orientation_error(M), iterations(M), restarts(M) {}
+  explicit BatchColumns(std::size_t M)
+      : status(M, DType::uint8), position_error(M, DType::float64), orientation_error(M, DType::float64),
+        iterations(M, DType::int32), restarts(M, DType::int32) {}
   Column<std::uint8_t> status;
   Column<double> position_error, orientation_error;
   Column<std::int32_t> iterations, restarts;
   void set(std::size_t r, const Result& result) noexcept {
-    status.data[r] = static_cast<std::uint8_t>(result.status);
-    position_error.data[r] = result.position_error;
-    orientation_error.data[r] = result.orientation_error;
-    iterations.data[r] = result.iterations;
-    restarts.data[r] = result.restarts;
+    status[r] = static_cast<std::uint8_t>(result.status);
+    position_error[r] = result.position_error;
+    orientation_error[r] = result.orientation_error;
+    iterations[r] = result.iterations;
+    restarts[r] = result.restarts;
   }
   PyBatchSolveResult finish(OutArray q, std::size_t M) {
-    return {nb::cast(q), status.release(), position_error.release(), orientation_error.release(),
-            iterations.release(), restarts.release(), M};
+    return {q.object(), status.array.object(), position_error.array.object(), orientation_error.array.object(),
+            iterations.array.object(), restarts.array.object(), M};
   }
 };
 
@@ -255,7 +252,7 @@ void bind_solvers(nb::module_& m) {
   const std::string array_like = kArrayLike, ndarray = "numpy.typing.NDArray[numpy.float64]";
   nb::class_<PySolveResult>(m, "SolveResult",
                             "The best point a solver found, whatever the status: q is always within the limits.")
-      .def_prop_ro("q", [](const PySolveResult& r) { return nb::cast(from_vector(r.q)); },
+      .def_prop_ro("q", [](const PySolveResult& r) { return from_vector(r.q); },
                    nb::sig(("def q(self) -> " + ndarray).c_str()), "(n,): the joint variables")
       .def_ro("status", &PySolveResult::status, "How the solve ended (SolveStatus).")
       .def_ro("position_error", &PySolveResult::position_error, "m: |p(q) - target| (0 when not asked for)")
@@ -292,7 +289,7 @@ void bind_solvers(nb::module_& m) {
              if (i < 0) i += M;
              if (i < 0 || i >= M) throw nb::index_error("BatchSolveResult index out of range");
              PySolveResult row;
-             row.q = to_vector(nb::cast<InArray>(r.q), static_cast<std::size_t>(i));
+             row.q = to_vector(as_float64(r.q, "q"), static_cast<std::size_t>(i));
              row.status = static_cast<SolveStatus>(nb::cast<int>(r.status[i]));
              row.position_error = nb::cast<double>(r.position_error[i]);
              row.orientation_error = nb::cast<double>(r.orientation_error[i]);
@@ -362,9 +359,8 @@ void bind_solvers(nb::module_& m) {
                 for (int c = 0; c < 3; ++c) R[9 * r + static_cast<std::size_t>(3 * i + c)] = T(i, c);
               }
             }
-            const std::size_t pshape[2] = {M, 3}, Rshape[3] = {M, 3, 3};
-            const InArray Pv(p.data(), batch ? 2 : 1, batch ? pshape : pshape + 1, nb::handle());
-            const InArray Rv(R.data(), batch ? 3 : 2, batch ? Rshape : Rshape + 1, nb::handle());
+            const InArray Pv = batch ? InArray::contiguous(p.data(), {M, 3}) : InArray::contiguous(p.data(), {3});
+            const InArray Rv = batch ? InArray::contiguous(R.data(), {M, 3, 3}) : InArray::contiguous(R.data(), {3, 3});
             return solve_pose_task(*self.impl, PoseTask::pose, &Pv, &Rv, M, batch, q0, o, threads);
           }
           const bool batch = targets(P, "position", 3);
@@ -427,8 +423,7 @@ void bind_solvers(nb::module_& m) {
             const Eigen::Vector3d d = to_vector3(D, D.ndim() == 2 ? r : 0);
             for (int i = 0; i < 3; ++i) R[9 * r + static_cast<std::size_t>(3 * i + 2)] = d[i];
           }
-          const std::size_t Rshape[3] = {M, 3, 3};
-          const InArray Rv(R.data(), batch ? 3 : 2, batch ? Rshape : Rshape + 1, nb::handle());
+          const InArray Rv = batch ? InArray::contiguous(R.data(), {M, 3, 3}) : InArray::contiguous(R.data(), {3, 3});
           return solve_pose_task(*self.impl, PoseTask::aim, &P, &Rv, M, batch, q0, o, threads);
         },
         "arm"_a, "position"_a, "direction"_a, "q0"_a.none() = nb::none(), nb::kw_only(),

@@ -1,8 +1,10 @@
 // modalkin._modalkin: the compiled part of the Python package (python/modalkin/__init__.py re-exports it).
+#include "arrays.hpp"
 #include "bindings.hpp"
 
 NB_MODULE(_modalkin, m) {
   m.doc() = "modalkin: modal kinematics for multisection continuum arms (Godage et al. 2015), from C++.";
+  modalkin::python::import_numpy();
   modalkin::python::bind_types(m);
   modalkin::python::bind_arm(m);
   modalkin::python::bind_solvers(m);
