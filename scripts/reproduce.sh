@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The main job: set-up, a Release build, the paper's examples, the report (Figure 12, Table 4, Figure 18,
-# Table 3 and section 4.2, Figure 19's frames, Figure 15 beside the paper) and every figure, into out/.
+# Table 3 and section 4.2, Figure 19's frames, Figure 15 beside the paper) and every figure, and the
+# Python package's figures and cost over C++ (out/python_bench.md), into out/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
@@ -17,4 +18,8 @@ for example in msf_accuracy quickstart forward_motions tracking orientation_trac
 done
 .venv/bin/python3 bench/report.py --build build/release --out "$out"  # reads the examples' CSV too
 .venv/bin/python3 examples/plot_figures.py "$out" --check
+# The Python package (the set-up built it for this machine): its figures and its cost over C++.
+.venv/bin/python3 python/examples/spiral_tracking.py "$out/python_spiral.png"
+.venv/bin/python3 python/examples/workspace_cloud.py "$out/python_workspace.png"
+.venv/bin/python3 python/bench/bench_python.py --benchmarks build/release/bench/modalkin_benchmarks --out "$out"
 echo "reproduce: report in $out/report.md, figures in $out/*.png"
