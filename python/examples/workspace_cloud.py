@@ -24,7 +24,7 @@ def main(path, count):
     seconds = time.perf_counter() - started
     p, tilt = T[:, :3, 3], np.degrees(np.arccos(np.clip(T[:, 2, 2], -1, 1)))
 
-    fig, (side, top) = plt.subplots(1, 2, figsize=(11, 5))
+    fig, (side, top) = plt.subplots(1, 2, figsize=(11, 5), layout="constrained")
     for ax, (i, j), name in ((side, (0, 2), "side (x-z)"), (top, (0, 1), "top (x-y)")):
         shown = ax.scatter(p[:, i], p[:, j], c=tilt, s=0.05, cmap="viridis", rasterized=True)
         ax.set(xlabel="xyz"[i] + " (m)", ylabel="xyz"[j] + " (m)", title=f"{name}, {count:,} configurations",
