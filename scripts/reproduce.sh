@@ -22,4 +22,7 @@ done
 .venv/bin/python3 python/examples/spiral_tracking.py "$out/python_spiral.png"
 .venv/bin/python3 python/examples/workspace_cloud.py "$out/python_workspace.png"
 .venv/bin/python3 python/bench/bench_python.py --benchmarks build/release/bench/modalkin_benchmarks --out "$out"
+# The viewer's screenshot, by its browser test's own path (headless Chromium).
+MODALKIN_VIEWER_SCREENSHOT="$out/viewer.png" .venv/bin/python3 -m pytest -q -p no:cacheprovider \
+  python/tests/test_viewer.py
 echo "reproduce: report in $out/report.md, figures in $out/*.png"

@@ -1,13 +1,14 @@
 #!/usr/bin/env bash
 # Everything modalkin needs, on Debian 12 as root: the toolchain and libraries from Debian's packages,
-# a virtual environment (.venv) with the pinned Python packages of the generator, the figures and the
-# Python package's build and tests, and the Python package itself (pip install . into .venv).
+# a virtual environment (.venv) with the pinned Python packages of the generator, the figures, the
+# Python package's build, tests and viewer (viser; Chromium from Debian for its browser test), and the
+# Python package itself (pip install . into .venv).
 # Idempotent: installs only what is missing; the package rebuilds only what changed.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 packages=(build-essential cmake ninja-build libeigen3-dev libnlopt-dev libnlopt-cxx-dev libgtest-dev
-          libbenchmark-dev python3 python3-venv python3-dev)
+          libbenchmark-dev python3 python3-venv python3-dev chromium)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
@@ -24,7 +25,7 @@ if [ ! -x .venv/bin/python3 ]; then
 fi
 stamp=.venv/.requirements
 requirements=(codegen/requirements.txt scripts/requirements-figures.txt python/requirements-build.txt
-              python/requirements-test.txt)
+              python/requirements-test.txt python/requirements-view.txt)
 wanted=$(cat "${requirements[@]}")
 if [ ! -f "$stamp" ] || [ "$(cat "$stamp")" != "$wanted" ]; then
   .venv/bin/python3 -m pip install -q --disable-pip-version-check "${requirements[@]/#/-r}"

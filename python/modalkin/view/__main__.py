@@ -1,0 +1,34 @@
+"""python -m modalkin.view: serves the viewer until interrupted (Ctrl-C)."""
+
+import argparse
+import sys
+import time
+
+import modalkin as mk
+
+from .viewer import ARMS, DEFAULT_ARM, Viewer
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(prog="python -m modalkin.view", description=__doc__)
+    parser.add_argument("--host", default="127.0.0.1", help="address to serve on (0.0.0.0: every interface)")
+    parser.add_argument("--port", type=int, default=8080, help="port (0: any free one)")
+    parser.add_argument("--model", default="msf11", choices=mk.model_names(), help="section model")
+    parser.add_argument("--arm", default=DEFAULT_ARM, choices=list(ARMS), help="the arm to start with")
+    args = parser.parse_args(argv)
+    viewer = Viewer(host=args.host, port=args.port, model=args.model)
+    if args.arm != DEFAULT_ARM:
+        viewer.select_arm(args.arm)
+    print(f"modalkin viewer on {viewer.url} (Ctrl-C stops it)", flush=True)
+    try:
+        while True:
+            time.sleep(3600)
+    except KeyboardInterrupt:
+        pass
+    finally:
+        viewer.stop()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,389 @@
+"""The viewer: a viser server drawing a modalkin arm, with a slider per joint variable, a draggable
+target solved by modalkin's IK on every move, the paper's scenarios and a workspace cloud.
+
+Everything the panel does is also a method (set_joint, set_joints, move_target, play, show_workspace,
+select_arm), so scripts, notebooks and tests drive the same code the browser does.
+"""
+
+import math
+import socket
+import threading
+import time
+from dataclasses import dataclass
+
+import numpy as np
+import viser
+from viser import transforms
+
+import modalkin as mk
+
+from . import scenarios as paper_scenarios
+from .tube import ring_faces, tube_vertices
+
+MODES = ("position", "pose", "aim")
+FRAME = 1 / 60  # s: what "responsive" is measured against
+# On a drag the solve is warm-started from the shape before; far fewer restarts than a cold solve need,
+# and a wall-time cap for the pose solvers, keep an unreachable target's solve within a frame.
+POSITION_OPTIONS = dict(restarts=2)
+POSE_OPTIONS = dict(restarts=4, max_time=0.008)
+SIDES = 16  # vertices around the tube
+POINTS_PER_SECTION = 24  # backbone frames per section
+COLORS = [(232, 121, 44), (62, 140, 200), (95, 180, 110), (170, 110, 190)]  # sections, cycled
+UNREACHED = (200, 60, 60)
+
+
+def _rz(angle):
+    T = np.eye(4)
+    T[:2, :2] = [[math.cos(angle), -math.sin(angle)], [math.sin(angle), math.cos(angle)]]
+    return T
+
+
+def _offsets(n):
+    return np.array([_rz(math.pi / 3)] * n)  # the prototype's eq. 22 offsets, for every kind's demo arm
+
+
+# The arms of the panel's kind choice: the prototype and one arm of every other section kind.
+ARMS = {
+    "prototype: 3 extensor sections": lambda model: mk.prototype_arm(model=model),
+    "prototype: 4 sections (whole-arm)": lambda model: mk.prototype_arm(model=model, sections=4),
+    "extensible bending: 3 sections": lambda model: mk.Arm(
+        [mk.ExtensibleBendingParameters(max_bend=2.0, min_length=0.12, max_length=0.2)] * 3, _offsets(3), model=model),
+    "inextensible bending: 3 sections": lambda model: mk.Arm(
+        [mk.InextensibleBendingParameters(length=0.15, max_bend=2.0)] * 3, _offsets(3), model=model),
+    "tendon pairs, routed motors: 3 sections": lambda model: mk.Arm(
+        [mk.TendonPairsParameters(length=0.15, radius=0.0125, max_pull=0.015)] * 3, _offsets(3), model=model,
+        routed=True),
+    "segmented extensors: 3 x 6 links": lambda model: mk.Arm(
+        [mk.SegmentedSectionParameters(0.15, 0.0125, 0.0, 0.06, 6)] * 3, _offsets(3), model=model),
+}
+DEFAULT_ARM = "prototype: 3 extensor sections"
+
+
+@dataclass
+class Solve:
+    """The last solve: what was asked, the solver's result and how long the C++ call took."""
+
+    mode: str
+    result: mk.SolveResult
+    seconds: float
+
+
+def _tube_radius(arm):
+    section = arm.sections[0]
+    return float(getattr(section, "radius", 0.0125))
+
+
+def _wxyz(R):
+    """A unit quaternion (w, x, y, z) of R's nearest rotation (a truncated MSF's R is orthonormal only
+    to its truncation error)."""
+    U, _, Vt = np.linalg.svd(R)
+    nearest = U @ np.diag([1.0, 1.0, np.linalg.det(U @ Vt)]) @ Vt
+    return transforms.SO3.from_matrix(nearest).wxyz
+
+
+class Viewer:
+    """A running viewer. `Viewer(port=0)` picks a free port; `url` is where to open it; `stop()` ends it
+    (also on leaving a `with` block)."""
+
+    def __init__(self, arm: mk.Arm | None = None, *, host: str = "127.0.0.1", port: int = 8080,
+                 model: str = "msf11", verbose: bool = False):
+        if port == 0:  # any free port: the system's choice, handed to viser
+            with socket.socket() as probe:
+                probe.bind((host, 0))
+                port = probe.getsockname()[1]
+        self.server = viser.ViserServer(host=host, port=port, verbose=verbose)
+        self.server.scene.set_up_direction("+z")  # the paper's base frame: z up the unactuated arm
+        self.server.initial_camera.position = (0.75, -0.75, 0.55)
+        self.server.initial_camera.look_at = (0.0, 0.0, 0.22)
+        self.server.initial_camera.up = (0.0, 0.0, 1.0)
+        self._lock = threading.RLock()  # the arm, q and the scene change under it (callbacks run on threads)
+        self._stop_playback = threading.Event()
+        self._player: threading.Thread | None = None
+        self._section_faces = ring_faces(POINTS_PER_SECTION + 1, SIDES)  # each section's tube, its own mesh
+        self._syncing = False  # set while the sliders follow q, so that their callbacks do not solve
+        self.mode = "position"
+        self.last_solve: Solve | None = None
+        self.solve_times: list[float] = []  # seconds of every solve since the start
+        self.scenario_report = ""
+        self.scenarios = paper_scenarios.all_scenarios()
+        self._sliders = []
+        self._workspace = None
+        self._build_panel(model)
+        self._build_scene()
+        self._custom_arm = arm
+        self.select_arm(DEFAULT_ARM if arm is None else None, model, arm=arm)
+
+    # ---- what scripts and tests use --------------------------------------------------------------
+    @property
+    def port(self) -> int:
+        return self.server.get_port()
+
+    @property
+    def url(self) -> str:
+        return f"http://{self.server.get_host()}:{self.port}"
+
+    @property
+    def sliders(self):
+        """The joint sliders, one per joint variable (set .value to move one, as the panel does)."""
+        return list(self._sliders)
+
+    def tip_pose(self) -> np.ndarray:
+        with self._lock:
+            return self.arm.pose(self.q)
+
+    def set_joint(self, j: int, value: float) -> None:
+        """Moves slider j (forward kinematics): the arm follows, projected into its feasible set."""
+        self._sliders[j].value = float(value)
+
+    def set_joints(self, q) -> None:
+        with self._lock:
+            q = self.arm.project_to_limits(np.asarray(q, dtype=float))
+            self.q = q
+            self._sync_sliders()
+            self._draw_arm(converged=True)
+
+    def move_target(self, position, wxyz=None) -> Solve:
+        """Moves the target handle (as a drag does) and solves for it in the current mode."""
+        self.target.position = tuple(float(x) for x in position)
+        if wxyz is not None:
+            self.target.wxyz = tuple(float(x) for x in wxyz)
+        return self._solve_for_target()
+
+    def set_mode(self, mode: str) -> None:
+        if mode not in MODES:
+            raise ValueError(f"mode = {mode!r}: expected one of {MODES}")
+        self._mode_dropdown.value = mode
+
+    def play(self, name: str, *, wait: bool = False, fps: float = 30.0) -> None:
+        """Plays a scenario of `scenarios` (its button in the panel): each target solved warm-started
+        from the last, drawn at `fps`. wait=True returns when it has ended."""
+        if name not in self.scenarios:
+            raise ValueError(f"scenario {name!r}: expected one of {sorted(self.scenarios)}")
+        self.stop_playback()
+        scenario = self.scenarios[name]
+        needs_start = scenario.start is not None and len(scenario.start) != self.arm.num_joints
+        if scenario.sections != self.arm.num_sections or needs_start:  # the prototype it was written for
+            self._kind_dropdown.value = DEFAULT_ARM if scenario.sections == 3 else "prototype: 4 sections (whole-arm)"
+        self._stop_playback.clear()
+        self._player = threading.Thread(target=self._play, args=(self.scenarios[name], fps), daemon=True)
+        self._player.start()
+        if wait:
+            self._player.join()
+
+    def stop_playback(self) -> None:
+        self._stop_playback.set()
+        if self._player is not None and self._player is not threading.current_thread():
+            self._player.join()
+        self._player = None
+
+    def show_workspace(self, count: int = 100_000, seed: int = 0) -> np.ndarray:
+        """Samples `count` configurations in the feasible set and draws their tips (the batch pose)."""
+        with self._lock:
+            arm = self.arm
+        rng = np.random.default_rng(seed)
+        Q = arm.project_to_limits(rng.uniform(arm.lower_limits, arm.upper_limits, (count, arm.num_joints)))
+        started = time.perf_counter()
+        tips = arm.pose(Q, threads=0)[:, :3, 3]
+        seconds = time.perf_counter() - started
+        height = (tips[:, 2] - tips[:, 2].min()) / max(1e-9, np.ptp(tips[:, 2]))
+        colors = np.stack([60 + 150 * height, 110 + 60 * height, 210 - 150 * height], axis=1).astype(np.uint8)
+        self._hide_workspace()
+        self._workspace = self.server.scene.add_point_cloud("/workspace", tips.astype(np.float32), colors,
+                                                            point_size=0.004)
+        self._workspace_note.content = f"{count:,} configurations: {seconds * 1e3:.0f} ms for the batch pose"
+        return tips
+
+    def select_arm(self, name: str | None, model: str | None = None, *, arm: mk.Arm | None = None) -> None:
+        """Switches the arm: one of ARMS by name (with a model name), or any arm the package builds."""
+        self.stop_playback()
+        with self._lock:
+            model = model or self._model_dropdown.value
+            self.arm = arm if arm is not None else ARMS[name](model)
+            lower, upper = self.arm.lower_limits, self.arm.upper_limits
+            self.q = self.arm.project_to_limits(lower + 0.3 * (upper - lower))
+            self._radius = _tube_radius(self.arm)
+            self._build_sliders()
+            self._arm_note.content = f"`{self.arm!r}`"
+            self._hide_workspace()
+            self._draw_arm(converged=True)
+            T = self.arm.pose(self.q)
+            self.target.position = tuple(T[:3, 3])
+            self.target.wxyz = tuple(_wxyz(T[:3, :3]))
+            self.last_solve = None
+            self._status.content = "Drag the target: the arm follows by IK."
+
+    def stop(self) -> None:
+        self.stop_playback()
+        self.server.stop()
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.stop()
+
+    # ---- panel -------------------------------------------------------------------------------------
+    def _build_panel(self, model):
+        gui = self.server.gui
+        with gui.add_folder("Arm"):
+            self._kind_dropdown = gui.add_dropdown("Kind", tuple(ARMS), initial_value=DEFAULT_ARM)
+            self._model_dropdown = gui.add_dropdown("Model", tuple(mk.model_names()), initial_value=model)
+            self._arm_note = gui.add_markdown("")
+        self._kind_dropdown.on_update(lambda _: self.select_arm(self._kind_dropdown.value))
+        self._model_dropdown.on_update(
+            lambda _: self.select_arm(self._kind_dropdown.value) if self._custom_arm is None else None)
+        self._joints_folder = gui.add_folder("Joints (forward kinematics)")
+        with gui.add_folder("Target (inverse kinematics)"):
+            self._mode_dropdown = gui.add_dropdown("Mode", MODES, initial_value=self.mode)
+            to_tip = gui.add_button("Target to the tip")
+            self._status = gui.add_markdown("")
+        self._mode_dropdown.on_update(self._on_mode)
+        to_tip.on_click(lambda _: self._target_to_tip())
+        with gui.add_folder("The paper's scenarios"):
+            for name in self.scenarios:
+                gui.add_button(name).on_click(lambda _, name=name: self.play(name))
+            gui.add_button("Stop").on_click(lambda _: self._stop_playback.set())
+            self._scenario_note = gui.add_markdown("")
+        with gui.add_folder("Workspace"):
+            sample = gui.add_button("Sample 100,000 configurations")
+            hide = gui.add_button("Hide")
+            self._workspace_note = gui.add_markdown("")
+        sample.on_click(lambda _: self.show_workspace())
+        hide.on_click(lambda _: self._hide_workspace())
+
+    def _hide_workspace(self):
+        if self._workspace is not None:
+            self._workspace.remove()
+            self._workspace = None
+
+    def _build_sliders(self):
+        for s in self._sliders:
+            s.remove()
+        self._sliders = []
+        lower, upper = self.arm.lower_limits, self.arm.upper_limits
+        with self._joints_folder:
+            for j, name in enumerate(self.arm.joint_names):
+                step = (upper[j] - lower[j]) / 600
+                slider = self.server.gui.add_slider(name, float(lower[j]), float(upper[j]), float(step), float(self.q[j]))
+                slider.on_update(lambda _, j=j: self._on_slider(j))
+                self._sliders.append(slider)
+
+    def _sync_sliders(self):
+        self._syncing = True
+        try:
+            for s, value in zip(self._sliders, self.q):
+                s.value = float(value)
+        finally:
+            self._syncing = False
+
+    # ---- scene ---------------------------------------------------------------------------------------
+    def _build_scene(self):
+        scene = self.server.scene
+        scene.add_grid("/ground", width=1.2, height=1.2, cell_size=0.05, position=(0.0, 0.0, 0.0))
+        scene.add_frame("/base", axes_length=0.06, axes_radius=0.003)
+        self._tip = scene.add_frame("/tip", axes_length=0.06, axes_radius=0.004)
+        self.target = scene.add_transform_controls("/target", scale=0.12, line_width=3.0)
+        scene.add_icosphere("/target/marker", radius=0.008, color=(240, 200, 40))
+        # A drag fires start, update per move, end (at the pose of the updates around them): solve on updates.
+        self.target.on_update(lambda event: self._solve_for_target() if event.phase == "update" else None)
+
+    def _draw_arm(self, converged):
+        frames = self.arm.backbone(self.q, POINTS_PER_SECTION * self.arm.num_sections + 1)
+        vertices = tube_vertices(frames, self._radius, SIDES)
+        scene = self.server.scene
+        with self.server.atomic():
+            per_section = POINTS_PER_SECTION * SIDES
+            for k in range(self.arm.num_sections):
+                part = vertices[k * per_section:(k + 1) * per_section + SIDES]  # its rings, the joint's shared
+                color = COLORS[k % len(COLORS)] if converged else UNREACHED
+                scene.add_mesh_simple(f"/arm/section{k + 1}", part, self._section_faces, color=color)
+            for k in range(1, self.arm.num_sections + 1):
+                p = frames[k * POINTS_PER_SECTION, :3, 3]
+                scene.add_icosphere(f"/arm/joint{k}", radius=1.25 * self._radius, color=(60, 60, 60), position=tuple(p))
+            tip = frames[-1]
+            self._tip.position = tuple(tip[:3, 3])
+            self._tip.wxyz = tuple(_wxyz(tip[:3, :3]))
+
+    # ---- callbacks -------------------------------------------------------------------------------------
+    def _on_slider(self, j):
+        if self._syncing:
+            return
+        with self._lock:
+            q = self.q.copy()
+            q[j] = self._sliders[j].value
+            projected = self.arm.project_to_limits(q)
+            self.q = projected
+            if not np.array_equal(projected, q):  # a bending disk: the box corner is not feasible
+                self._sync_sliders()
+            self._draw_arm(converged=True)
+
+    def _on_mode(self, _):
+        self.mode = self._mode_dropdown.value
+        self._solve_for_target()
+
+    def _target_to_tip(self):
+        T = self.tip_pose()
+        self.target.position = tuple(T[:3, 3])
+        self.target.wxyz = tuple(_wxyz(T[:3, :3]))
+
+    def _solve_for_target(self) -> Solve:
+        p = np.array(self.target.position, dtype=float)
+        R = transforms.SO3(np.array(self.target.wxyz, dtype=float)).as_matrix()
+        return self._solve(self.mode, p, R, None)
+
+    def _solve(self, mode, position, rotation, xi) -> Solve:
+        with self._lock:
+            started = time.perf_counter()
+            if mode == "position":
+                r = mk.solve_position(self.arm, position, self.q, xi=xi, **POSITION_OPTIONS)
+            elif mode == "pose":
+                r = mk.solve_pose(self.arm, position, rotation, self.q, xi=xi, **POSE_OPTIONS)
+            else:
+                r = mk.solve_aim(self.arm, position, rotation[:, 2], self.q, xi=xi, **POSE_OPTIONS)
+            seconds = time.perf_counter() - started
+            self.solve_times.append(seconds)
+            self.q = r.q  # the best point found: the closest realizable shape when unreachable
+            self.last_solve = Solve(mode, r, seconds)
+            self._sync_sliders()
+            self._draw_arm(converged=r.ok)
+            self._status.content = self._status_text(self.last_solve, self.solve_times[-200:])
+            return self.last_solve
+
+    @staticmethod
+    def _status_text(s: Solve, recent: list[float]) -> str:
+        r = s.result
+        errors = f"{r.position_error:.1e} m" + (f", {r.orientation_error:.1e} rad" if s.mode != "position" else "")
+        verdict = f"**{r.status.name}**" if r.ok else f"**{r.status.name}**: the closest realizable shape is shown"
+        return (f"{verdict}  \n{s.mode} IK: {errors}, {r.iterations} iterations, solved in {s.seconds * 1e6:.0f} us  \n"
+                f"last {len(recent)} solves: median {1e6 * float(np.median(recent)):.0f} us, slowest "
+                f"{1e3 * max(recent):.2f} ms ({max(recent) / FRAME:.0%} of a 60 Hz frame)")
+
+    def _play(self, scenario, fps):
+        if scenario.start is not None and len(scenario.start) == self.arm.num_joints:
+            self.set_joints(scenario.start)
+        scene = self.server.scene
+        points = np.array([s.position for s in scenario.steps], dtype=np.float32)
+        scene.add_spline_catmull_rom("/scenario/path", points, thickness=0.003, color=(30, 30, 30))
+        for i, (centre, radius) in enumerate(scenario.objects):
+            scene.add_icosphere(f"/scenario/object{i}", radius=radius, color=(150, 150, 160), position=tuple(centre))
+        reached, times = 0, []
+        for step in scenario.steps:
+            if self._stop_playback.is_set():
+                break
+            shown = time.perf_counter()
+            self.target.position = tuple(float(x) for x in step.position)
+            if step.rotation is not None and step.mode == "pose":
+                self.target.wxyz = tuple(_wxyz(step.rotation))
+            rotation = step.rotation if step.rotation is not None else np.eye(3)
+            s = self._solve(step.mode, step.position, rotation, step.xi)
+            reached += s.result.ok
+            times.append(s.seconds)
+            time.sleep(max(0.0, 1.0 / fps - (time.perf_counter() - shown)))
+        self.scenario_report = (f"{scenario.name}: {reached}/{len(times)} targets reached, median solve "
+                                f"{1e6 * float(np.median(times)) if times else 0:.0f} us")
+        self._scenario_note.content = self.scenario_report
+
+
+def view(arm: mk.Arm | None = None, *, host: str = "127.0.0.1", port: int = 8080, model: str = "msf11") -> Viewer:
+    """Starts a viewer and returns it (for notebooks and scripts): open `viewer.url`; `viewer.stop()` ends it."""
+    return Viewer(arm, host=host, port=port, model=model)

@@ -1,0 +1,84 @@
+"""The viewer in a real browser: served on a free localhost port, loaded in headless Chromium with
+software WebGL, screenshotted; then a slider and the target moved through the viewer's Python API.
+Skipped, with the reason, where viser or Chromium is missing (the set-up installs both)."""
+
+import os
+import socket
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+viser = pytest.importorskip("viser", reason="viser is not installed (scripts/setup.sh installs it)")
+
+from modalkin.view import Viewer, browser  # noqa: E402
+from modalkin.view.viewer import COLORS  # noqa: E402
+
+if browser.chromium() is None:
+    pytest.skip("no Chromium (Debian's chromium package; scripts/setup.sh installs it)", allow_module_level=True)
+
+
+def section_pixels(png):
+    """How many pixels have a section's colour (shaded: within a band around it)."""
+    import matplotlib.image
+
+    image = (matplotlib.image.imread(png)[:, :, :3] * 255).astype(int)
+    found = 0
+    for colour in COLORS[:3]:
+        c = np.array(colour)
+        # Lit and shaded surfaces scale the colour; compare its direction, not its brightness.
+        norm = np.linalg.norm(image, axis=2) + 1e-9
+        cosine = (image @ c) / (norm * np.linalg.norm(c))
+        found += int(((cosine > 0.995) & (norm > 80)).sum())
+    return found
+
+
+def port_open(port):
+    with socket.socket() as s:
+        return s.connect_ex(("127.0.0.1", port)) == 0
+
+
+def test_viewer_in_a_browser(tmp_path):
+    with Viewer(port=0) as viewer:
+        port = viewer.port
+        q0, tip0 = viewer.q.copy(), viewer.tip_pose()
+
+        first = browser.screenshot(viewer.url, tmp_path / "first.png")
+        drawn = section_pixels(first)
+        assert drawn > 800, f"the arm is not on the page ({drawn} pixels of its colours)"
+
+        # A slider, as the panel moves it: forward kinematics follows.
+        viewer.sliders[1].value = 0.05
+        assert viewer.q[1] == 0.05 and np.array_equal(np.delete(viewer.q, 1), np.delete(q0, 1))
+        np.testing.assert_array_equal(viewer.tip_pose(), viewer.arm.pose(viewer.q))
+        assert np.linalg.norm(viewer.tip_pose()[:3, 3] - tip0[:3, 3]) > 0.05
+
+        second = browser.screenshot(viewer.url, tmp_path / "second.png")
+        assert section_pixels(second) > 800
+        import matplotlib.image
+        assert np.abs(matplotlib.image.imread(first) - matplotlib.image.imread(second)).max() > 0.2  # it moved
+
+        # The target: a reachable point is solved, an unreachable one gives the closest shape.
+        s = viewer.move_target([0.1, 0.05, 0.4])
+        assert s.result.ok and viewer.last_solve is s
+        assert np.linalg.norm(viewer.tip_pose()[:3, 3] - [0.1, 0.05, 0.4]) <= 1e-9
+        assert "converged" in viewer._status.content and "solved in" in viewer._status.content
+        s = viewer.move_target([0.0, 0.0, 1.5])
+        assert s.result.status.name == "unreachable" and viewer.arm.within_limits(viewer.q)
+        assert "closest realizable shape" in viewer._status.content
+        viewer.set_mode("pose")
+        T = viewer.arm.pose(np.full(9, 0.03))
+        s = viewer.move_target(T[:3, 3], viser.transforms.SO3.from_matrix(T[:3, :3]).wxyz)
+        assert s.mode == "pose" and s.result.ok
+        viewer.set_mode("aim")
+        assert viewer.last_solve.mode == "aim"
+        assert viewer.solve_times and all(t > 0 for t in viewer.solve_times)
+
+        viewer.play("Spiral", wait=True, fps=1000)
+        assert viewer.scenario_report.startswith("Spiral: 100/100 targets reached")
+
+        if os.environ.get("MODALKIN_VIEWER_SCREENSHOT"):  # the README's screenshot, by this same path
+            viewer.set_mode("position")
+            viewer.move_target([0.15, -0.1, 0.38])
+            browser.screenshot(viewer.url, Path(os.environ["MODALKIN_VIEWER_SCREENSHOT"]), size=(1400, 1000))
+    assert not port_open(port), "the server is still running"
