@@ -1,6 +1,6 @@
 # The Python package's compiled part, modalkin._modalkin (nanobind). pyproject.toml has scikit-build-core
 # build it through the top-level project (`pip install .`); its pure-Python part is python/modalkin.
-find_package(Python 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
+find_package(Python 3.10 REQUIRED COMPONENTS Interpreter Development.Module)
 execute_process(COMMAND "${Python_EXECUTABLE}" -m nanobind --cmake_dir
                 OUTPUT_STRIP_TRAILING_WHITESPACE OUTPUT_VARIABLE nanobind_ROOT RESULT_VARIABLE nanobind_missing)
 if(nanobind_missing)

@@ -62,10 +62,13 @@ def test_viewer_in_a_browser(tmp_path):
         s = viewer.move_target([0.1, 0.05, 0.4])
         assert s.result.ok and viewer.last_solve is s
         assert np.linalg.norm(viewer.tip_pose()[:3, 3] - [0.1, 0.05, 0.4]) <= 1e-9
-        assert "converged" in viewer._status.content and "solved in" in viewer._status.content
+        assert "converged" in viewer.status.content and "solved in" in viewer.status.content
+        if os.environ.get("MODALKIN_VIEWER_SCREENSHOT"):  # the README's screenshot, by this same path
+            viewer.move_target([0.15, -0.1, 0.38])
+            browser.screenshot(viewer.url, Path(os.environ["MODALKIN_VIEWER_SCREENSHOT"]), size=(1400, 1000))
         s = viewer.move_target([0.0, 0.0, 1.5])
         assert s.result.status.name == "unreachable" and viewer.arm.within_limits(viewer.q)
-        assert "closest realizable shape" in viewer._status.content
+        assert "closest realizable shape" in viewer.status.content
         viewer.set_mode("pose")
         T = viewer.arm.pose(np.full(9, 0.03))
         s = viewer.move_target(T[:3, 3], viser.transforms.SO3.from_matrix(T[:3, :3]).wxyz)
@@ -76,9 +79,39 @@ def test_viewer_in_a_browser(tmp_path):
 
         viewer.play("Spiral", wait=True, fps=1000)
         assert viewer.scenario_report.startswith("Spiral: 100/100 targets reached")
+        viewer.play("Whole arm", wait=True, fps=1000)  # switches to the 4-section prototype
+        assert viewer.arm.num_sections == 4 and viewer.scenario_report.startswith("Whole arm: 30/30")
 
-        if os.environ.get("MODALKIN_VIEWER_SCREENSHOT"):  # the README's screenshot, by this same path
-            viewer.set_mode("position")
-            viewer.move_target([0.15, -0.1, 0.38])
-            browser.screenshot(viewer.url, Path(os.environ["MODALKIN_VIEWER_SCREENSHOT"]), size=(1400, 1000))
+        # The panel's kind and model choice rebuild the arm and its sliders.
+        viewer.kind_dropdown.value = "extensible bending: 3 sections"
+        viewer.model_dropdown.value = "exact"
+        assert (viewer.arm.kind, viewer.arm.model, len(viewer.sliders)) == ("extensible_bending", "exact", 9)
+        assert viewer.move_target(viewer.arm.pose(viewer.arm.upper_limits * 0.5)[:3, 3]).result.ok
+        viewer.show_workspace(5000)
+        viewer.kind_dropdown.value = "prototype: 3 extensor sections"
+        assert sorted(viewer._arm_nodes) == sorted([f"section{k}" for k in (1, 2, 3)] + [f"joint{k}" for k in (1, 2, 3)])
+
     assert not port_open(port), "the server is still running"
+
+
+def test_command_line():
+    """python -m modalkin.view serves the page and stops on Ctrl-C."""
+    import signal
+    import subprocess
+    import sys
+    import urllib.request
+
+    process = subprocess.Popen([sys.executable, "-m", "modalkin.view", "--port", "0"], stdout=subprocess.PIPE,
+                               stderr=subprocess.DEVNULL, text=True)
+    try:
+        line = ""
+        while "modalkin viewer on" not in line:
+            line = process.stdout.readline()
+            assert line, "the viewer exited before serving"
+        url = line.split(" on ")[1].split()[0]
+        with urllib.request.urlopen(url, timeout=30) as page:
+            assert page.status == 200 and b"<html" in page.read(2000).lower()
+        process.send_signal(signal.SIGINT)
+        assert process.wait(timeout=30) == 0
+    finally:
+        process.kill()

@@ -83,7 +83,10 @@ def _wxyz(R):
 
 class Viewer:
     """A running viewer. `Viewer(port=0)` picks a free port; `url` is where to open it; `stop()` ends it
-    (also on leaving a `with` block)."""
+    (also on leaving a `with` block).
+
+    The panel's controls are attributes (`kind_dropdown`, `model_dropdown`, `mode_dropdown`, `sliders`,
+    `status`): setting a control's `.value` from Python runs the same callback a click does."""
 
     def __init__(self, arm: mk.Arm | None = None, *, host: str = "127.0.0.1", port: int = 8080,
                  model: str = "msf11", verbose: bool = False):
@@ -108,6 +111,8 @@ class Viewer:
         self.scenarios = paper_scenarios.all_scenarios()
         self._sliders = []
         self._workspace = None
+        self._arm_nodes = {}  # name -> scene handle: the tube's sections and the joints
+        self._scenario_nodes = []  # a scenario's path and objects
         self._build_panel(model)
         self._build_scene()
         self._custom_arm = arm
@@ -152,7 +157,7 @@ class Viewer:
     def set_mode(self, mode: str) -> None:
         if mode not in MODES:
             raise ValueError(f"mode = {mode!r}: expected one of {MODES}")
-        self._mode_dropdown.value = mode
+        self.mode_dropdown.value = mode
 
     def play(self, name: str, *, wait: bool = False, fps: float = 30.0) -> None:
         """Plays a scenario of `scenarios` (its button in the panel): each target solved warm-started
@@ -163,7 +168,7 @@ class Viewer:
         scenario = self.scenarios[name]
         needs_start = scenario.start is not None and len(scenario.start) != self.arm.num_joints
         if scenario.sections != self.arm.num_sections or needs_start:  # the prototype it was written for
-            self._kind_dropdown.value = DEFAULT_ARM if scenario.sections == 3 else "prototype: 4 sections (whole-arm)"
+            self.kind_dropdown.value = DEFAULT_ARM if scenario.sections == 3 else "prototype: 4 sections (whole-arm)"
         self._stop_playback.clear()
         self._player = threading.Thread(target=self._play, args=(self.scenarios[name], fps), daemon=True)
         self._player.start()
@@ -197,7 +202,7 @@ class Viewer:
         """Switches the arm: one of ARMS by name (with a model name), or any arm the package builds."""
         self.stop_playback()
         with self._lock:
-            model = model or self._model_dropdown.value
+            model = model or self.model_dropdown.value
             self.arm = arm if arm is not None else ARMS[name](model)
             lower, upper = self.arm.lower_limits, self.arm.upper_limits
             self.q = self.arm.project_to_limits(lower + 0.3 * (upper - lower))
@@ -205,12 +210,13 @@ class Viewer:
             self._build_sliders()
             self._arm_note.content = f"`{self.arm!r}`"
             self._hide_workspace()
+            self._clear_arm()
             self._draw_arm(converged=True)
             T = self.arm.pose(self.q)
             self.target.position = tuple(T[:3, 3])
             self.target.wxyz = tuple(_wxyz(T[:3, :3]))
             self.last_solve = None
-            self._status.content = "Drag the target: the arm follows by IK."
+            self.status.content = "Drag the target: the arm follows by IK."
 
     def stop(self) -> None:
         self.stop_playback()
@@ -226,18 +232,18 @@ class Viewer:
     def _build_panel(self, model):
         gui = self.server.gui
         with gui.add_folder("Arm"):
-            self._kind_dropdown = gui.add_dropdown("Kind", tuple(ARMS), initial_value=DEFAULT_ARM)
-            self._model_dropdown = gui.add_dropdown("Model", tuple(mk.model_names()), initial_value=model)
+            self.kind_dropdown = gui.add_dropdown("Kind", tuple(ARMS), initial_value=DEFAULT_ARM)
+            self.model_dropdown = gui.add_dropdown("Model", tuple(mk.model_names()), initial_value=model)
             self._arm_note = gui.add_markdown("")
-        self._kind_dropdown.on_update(lambda _: self.select_arm(self._kind_dropdown.value))
-        self._model_dropdown.on_update(
-            lambda _: self.select_arm(self._kind_dropdown.value) if self._custom_arm is None else None)
+        self.kind_dropdown.on_update(lambda _: self.select_arm(self.kind_dropdown.value))
+        self.model_dropdown.on_update(
+            lambda _: self.select_arm(self.kind_dropdown.value) if self._custom_arm is None else None)
         self._joints_folder = gui.add_folder("Joints (forward kinematics)")
         with gui.add_folder("Target (inverse kinematics)"):
-            self._mode_dropdown = gui.add_dropdown("Mode", MODES, initial_value=self.mode)
+            self.mode_dropdown = gui.add_dropdown("Mode", MODES, initial_value=self.mode)
             to_tip = gui.add_button("Target to the tip")
-            self._status = gui.add_markdown("")
-        self._mode_dropdown.on_update(self._on_mode)
+            self.status = gui.add_markdown("")
+        self.mode_dropdown.on_update(self._on_mode)
         to_tip.on_click(lambda _: self._target_to_tip())
         with gui.add_folder("The paper's scenarios"):
             for name in self.scenarios:
@@ -288,21 +294,40 @@ class Viewer:
         self.target.on_update(lambda event: self._solve_for_target() if event.phase == "update" else None)
 
     def _draw_arm(self, converged):
+        """The tube (a mesh per section), a sphere at each joint and the tip frame, for q. Existing nodes
+        are updated in place (new ones would fade in on every move); select_arm clears them."""
         frames = self.arm.backbone(self.q, POINTS_PER_SECTION * self.arm.num_sections + 1)
         vertices = tube_vertices(frames, self._radius, SIDES)
-        scene = self.server.scene
+        scene, N = self.server.scene, self.arm.num_sections
+        per_section = POINTS_PER_SECTION * SIDES
         with self.server.atomic():
-            per_section = POINTS_PER_SECTION * SIDES
-            for k in range(self.arm.num_sections):
+            for k in range(N):
                 part = vertices[k * per_section:(k + 1) * per_section + SIDES]  # its rings, the joint's shared
                 color = COLORS[k % len(COLORS)] if converged else UNREACHED
-                scene.add_mesh_simple(f"/arm/section{k + 1}", part, self._section_faces, color=color)
-            for k in range(1, self.arm.num_sections + 1):
-                p = frames[k * POINTS_PER_SECTION, :3, 3]
-                scene.add_icosphere(f"/arm/joint{k}", radius=1.25 * self._radius, color=(60, 60, 60), position=tuple(p))
+                mesh = self._arm_nodes.get(f"section{k + 1}")
+                if mesh is None:
+                    self._arm_nodes[f"section{k + 1}"] = scene.add_mesh_simple(
+                        f"/arm/section{k + 1}", part, self._section_faces, color=color)
+                else:
+                    mesh.vertices = part
+                    mesh.color = color
+                p = tuple(frames[(k + 1) * POINTS_PER_SECTION, :3, 3])
+                joint = self._arm_nodes.get(f"joint{k + 1}")
+                if joint is None:
+                    self._arm_nodes[f"joint{k + 1}"] = scene.add_icosphere(
+                        f"/arm/joint{k + 1}", radius=1.25 * self._radius, color=(60, 60, 60), position=p)
+                else:
+                    joint.position = p
             tip = frames[-1]
             self._tip.position = tuple(tip[:3, 3])
             self._tip.wxyz = tuple(_wxyz(tip[:3, :3]))
+
+    def _clear_arm(self):
+        """Removes the arm's nodes (its tube's radius and section count change with the arm) and what a
+        scenario drew."""
+        for handle in [*self._arm_nodes.values(), *self._scenario_nodes]:
+            handle.remove()
+        self._arm_nodes, self._scenario_nodes = {}, []
 
     # ---- callbacks -------------------------------------------------------------------------------------
     def _on_slider(self, j):
@@ -318,7 +343,7 @@ class Viewer:
             self._draw_arm(converged=True)
 
     def _on_mode(self, _):
-        self.mode = self._mode_dropdown.value
+        self.mode = self.mode_dropdown.value
         self._solve_for_target()
 
     def _target_to_tip(self):
@@ -346,7 +371,7 @@ class Viewer:
             self.last_solve = Solve(mode, r, seconds)
             self._sync_sliders()
             self._draw_arm(converged=r.ok)
-            self._status.content = self._status_text(self.last_solve, self.solve_times[-200:])
+            self.status.content = self._status_text(self.last_solve, self.solve_times[-200:])
             return self.last_solve
 
     @staticmethod
@@ -356,16 +381,20 @@ class Viewer:
         verdict = f"**{r.status.name}**" if r.ok else f"**{r.status.name}**: the closest realizable shape is shown"
         return (f"{verdict}  \n{s.mode} IK: {errors}, {r.iterations} iterations, solved in {s.seconds * 1e6:.0f} us  \n"
                 f"last {len(recent)} solves: median {1e6 * float(np.median(recent)):.0f} us, slowest "
-                f"{1e3 * max(recent):.2f} ms ({max(recent) / FRAME:.0%} of a 60 Hz frame)")
+                f"{1e3 * max(recent):.2f} ms ({max(recent) / FRAME:.1%} of a 60 Hz frame)")
 
     def _play(self, scenario, fps):
         if scenario.start is not None and len(scenario.start) == self.arm.num_joints:
             self.set_joints(scenario.start)
         scene = self.server.scene
+        for handle in self._scenario_nodes:
+            handle.remove()
         points = np.array([s.position for s in scenario.steps], dtype=np.float32)
-        scene.add_spline_catmull_rom("/scenario/path", points, thickness=0.003, color=(30, 30, 30))
+        self._scenario_nodes = [scene.add_spline_catmull_rom("/scenario/path", points, thickness=0.003,
+                                                             color=(30, 30, 30))]
         for i, (centre, radius) in enumerate(scenario.objects):
-            scene.add_icosphere(f"/scenario/object{i}", radius=radius, color=(150, 150, 160), position=tuple(centre))
+            self._scenario_nodes.append(scene.add_icosphere(f"/scenario/object{i}", radius=radius,
+                                                            color=(150, 150, 160), position=tuple(centre)))
         reached, times = 0, []
         for step in scenario.steps:
             if self._stop_playback.is_set():
