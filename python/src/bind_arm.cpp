@@ -25,7 +25,8 @@ constexpr const char* kNDArray = "numpy.typing.NDArray[numpy.float64]";
 double single_xi(const AnyArm& arm, nb::handle xi, const char* what) {
   if (xi.is_none()) return arm.num_sections();
   double value;
-  if (nb::isinstance<nb::bool_>(xi) || !nb::try_cast(xi, value, /*convert=*/true)) {
+  const bool has_axes = nb::hasattr(xi, "shape") && nb::len(nb::object(xi.attr("shape"))) > 0;  // (1,) is not a number
+  if (has_axes || nb::isinstance<nb::bool_>(xi) || !nb::try_cast(xi, value, /*convert=*/true)) {
     throw nb::type_error((std::string(what) + ": xi must be a number (or None for the tip), got " +
                           nb::cast<std::string>(nb::handle(xi.type()).attr("__name__"))).c_str());
   }

@@ -69,6 +69,7 @@ def test_lists_and_views_are_accepted(prototype):
     ("tip", TypeError, r"xi must be a number"),
     (True, TypeError, r"xi must be a number"),
     ([1.0], TypeError, r"xi must be a number"),
+    (np.array([1.0]), TypeError, r"xi must be a number"),
 ])
 def test_bad_xi(prototype, xi, error, message):
     with pytest.raises(error, match=message):
