@@ -22,6 +22,7 @@ done
 .venv/bin/python3 python/examples/spiral_tracking.py "$out/python_spiral.png"
 .venv/bin/python3 python/examples/workspace_cloud.py "$out/python_workspace.png"
 .venv/bin/python3 python/bench/bench_python.py --benchmarks build/release/bench/modalkin_benchmarks --out "$out"
+.venv/bin/python3 python/bench/bench_viewer.py --out "$out"  # the viewer's solve per move of the target
 # The viewer's screenshot, by its browser test's own path (headless Chromium).
 MODALKIN_VIEWER_SCREENSHOT="$out/viewer.png" .venv/bin/python3 -m pytest -q -p no:cacheprovider \
   python/tests/test_viewer.py

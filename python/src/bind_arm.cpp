@@ -24,6 +24,7 @@ constexpr const char* kNDArray = "numpy.typing.NDArray[numpy.float64]";
 // The one xi of a single call: None is the tip (xi = N).
 double single_xi(const AnyArm& arm, nb::handle xi, const char* what) {
   if (xi.is_none()) return arm.num_sections();
+  if (PyFloat_CheckExact(xi.ptr())) return PyFloat_AS_DOUBLE(xi.ptr());  // the common case, without lookups
   double value;
   const bool has_axes = nb::hasattr(xi, "shape") && nb::len(nb::object(xi.attr("shape"))) > 0;  // (1,) is not a number
   if (has_axes || nb::isinstance<nb::bool_>(xi) || !nb::try_cast(xi, value, /*convert=*/true)) {
@@ -97,6 +98,7 @@ void check_rows(const AnyArm& arm, const char* what, const InArray& Q, const Bat
 nb::object pose(const PyArm& self, nb::handle q, nb::handle xi, JointFrame frame, int threads,
                 const std::string& invalid) {
   const AnyArm& arm = *self.impl;
+  const OnInvalid mode = on_invalid(invalid);
   const InArray Q = joints_argument(arm, q);
   if (Q.ndim() == 1) {
     const double at = single_xi(arm, xi, "pose");
@@ -105,7 +107,6 @@ nb::object pose(const PyArm& self, nb::handle q, nb::handle xi, JointFrame frame
     if (arm.pose(joints, at, frame, out.data()) != Status::ok) reject(arm, "pose", joints, at);
     return out.object();
   }
-  const OnInvalid mode = on_invalid(invalid);
   const std::size_t M = Q.shape(0);
   const BatchXiArgument at = batch_xi(arm, xi, M, "pose");
   Workers* workers = thread_pool(threads);
@@ -122,6 +123,7 @@ nb::object pose(const PyArm& self, nb::handle q, nb::handle xi, JointFrame frame
 nb::object jacobian(const PyArm& self, nb::handle q, nb::handle xi, JointFrame frame, bool with_pose, int threads,
                     const std::string& invalid) {
   const AnyArm& arm = *self.impl;
+  const OnInvalid mode = on_invalid(invalid);
   const InArray Q = joints_argument(arm, q);
   const std::size_t n = static_cast<std::size_t>(arm.num_joints());
   if (Q.ndim() == 1) {
@@ -134,7 +136,6 @@ nb::object jacobian(const PyArm& self, nb::handle q, nb::handle xi, JointFrame f
     }
     return with_pose ? nb::object(nb::make_tuple(J.object(), T.object())) : J.object();
   }
-  const OnInvalid mode = on_invalid(invalid);
   const std::size_t M = Q.shape(0);
   const BatchXiArgument at = batch_xi(arm, xi, M, "jacobian");
   Workers* workers = thread_pool(threads);
@@ -152,6 +153,7 @@ nb::object jacobian(const PyArm& self, nb::handle q, nb::handle xi, JointFrame f
 
 nb::object backbone(const PyArm& self, nb::handle q, int count, const std::string& invalid) {
   const AnyArm& arm = *self.impl;
+  const OnInvalid mode = on_invalid(invalid);
   if (count < 2 || count > 1000000) {
     throw nb::value_error(("backbone: count = " + std::to_string(count) +
                            ": expected 2 (base and tip) to 1000000 frames").c_str());
@@ -164,7 +166,6 @@ nb::object backbone(const PyArm& self, nb::handle q, int count, const std::strin
     if (arm.backbone(joints, count, out.data()) != Status::ok) reject(arm, "backbone", joints, 0.0);
     return out.object();
   }
-  const OnInvalid mode = on_invalid(invalid);
   const std::size_t M = Q.shape(0);
   OutArray out = new_array({M, frames, 4, 4});
   std::vector<Status> status(M);
@@ -212,9 +213,10 @@ nb::object project_to_limits(const PyArm& self, nb::handle q) {
 
 // The sections argument: a list of one parameter class, which says the kind.
 template <class Parameters>
-std::vector<Parameters> sections_of(const nb::list& sections, const char* kind_class) {
+std::vector<Parameters> sections_of(const nb::sequence& sections, const char* kind_class) {
   std::vector<Parameters> out;
-  for (std::size_t i = 0; i < sections.size(); ++i) {
+  const std::size_t count = nb::len(sections);
+  for (std::size_t i = 0; i < count; ++i) {
     Parameters p;
     if (!nb::try_cast(sections[i], p)) {
       throw nb::type_error(("sections[" + std::to_string(i) + "] is a " +
@@ -243,10 +245,11 @@ ArmSpec spec_of(std::size_t sections, nb::handle joint_offsets, nb::handle base)
   return spec;
 }
 
-void construct(PyArm* self, nb::list sections, nb::handle joint_offsets, nb::handle base, const std::string& model,
+void construct(PyArm* self, nb::sequence sections, nb::handle joint_offsets, nb::handle base, const std::string& model,
                bool routed) {
-  if (sections.size() == 0) throw nb::value_error("sections: an arm needs at least one section");
-  const ArmSpec spec = spec_of(sections.size(), joint_offsets, base);
+  const std::size_t count = nb::len(sections);
+  if (count == 0) throw nb::value_error("sections: an arm needs at least one section");
+  const ArmSpec spec = spec_of(count, joint_offsets, base);
   nb::handle first = sections[0];
   PyArm made;
   made.routed = routed;

@@ -134,7 +134,8 @@ def test_invalid_arm_arguments():
     with pytest.raises(TypeError, match="sections\\[0\\] is a float"):
         mk.Arm([0.15, 0.01])
     with pytest.raises(TypeError):
-        mk.Arm(s[0])  # not a list
+        mk.Arm(s[0])  # not a sequence
+    assert mk.Arm(tuple(s)).num_sections == 2  # any sequence
     with pytest.raises(ValueError, match="sections = 0"):
         mk.prototype_arm(sections=0)
     with pytest.raises(ValueError, match="ActuatorLayout"):
