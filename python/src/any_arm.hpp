@@ -4,8 +4,8 @@
 // for each). Plain C++ and Eigen here; numpy and the GIL are module.cpp's business.
 //
 // Arrays cross this interface as raw row-major storage (numpy's C order): a pose as 16 doubles,
-// T(i, c) at 4 i + c; a Jacobian as 6 x n, J(i, j) at n i + j. Every call is noexcept and reports a
-// Status, as the C++ hot path does.
+// T(i, c) at 4 i + c; a Jacobian as 6 x n, J(i, j) at n i + j. The kinematics and solver calls are
+// noexcept and report a Status, as the C++ hot path does (the descriptive ones build strings).
 
 #include <cstddef>
 #include <memory>
@@ -71,7 +71,7 @@ class AnyArm {
                             const Vector& q0, const PoseOptions& options) const noexcept = 0;
 };
 
-// The section parameters of each kind, as the factories take them.
+// What every kind's factory takes besides the sections: the joint offsets and the base mount.
 struct ArmSpec {
   std::vector<Eigen::Isometry3d> joint_offsets;  // one per section, after it
   Eigen::Isometry3d base = Eigen::Isometry3d::Identity();
