@@ -103,7 +103,7 @@ class Viewer:
         self._stop_playback = threading.Event()
         self._player: threading.Thread | None = None
         self._section_faces = ring_faces(POINTS_PER_SECTION + 1, SIDES)  # each section's tube, its own mesh
-        self._syncing = False  # set while the sliders follow q, so that their callbacks do not solve
+        self._syncing = False  # set while the sliders follow q, so that their callbacks leave q alone
         self.mode = "position"
         self.last_solve: Solve | None = None
         self.solve_times: list[float] = []  # seconds of every solve since the start
