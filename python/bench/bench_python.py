@@ -8,7 +8,8 @@
 
     .venv/bin/python3 python/bench/bench_python.py --benchmarks build/release/bench/modalkin_benchmarks --out out
 
-Timings are ratios within this run (absolute times on a shared machine vary by 2.5 x between sessions).
+Timings are ratios within this run (absolute times on a shared machine vary by 2.5 x between sessions);
+each figure is the best of 3 rounds of C++ then Python.
 """
 
 import argparse
@@ -23,6 +24,7 @@ import numpy as np
 import modalkin as mk
 
 M = 100_000
+ROUNDS = 3
 
 
 def best_per_call(statement, names, number, repeat=7):
@@ -95,17 +97,20 @@ def main():
     assert np.abs(numpy_fk(exact.sections, exact.joint_offsets, Q[:1000]) - exact.pose(Q[:1000])).max() < 1e-12
 
     g = {"arm": arm, "exact": exact, "q": q, "Q": Q, "np": np, "numpy_fk": numpy_fk}
-    cpp = cpp_times(args.benchmarks)
-    py = {
-        "pose": best_per_call("arm.pose(q)", g, 20000, 9),
-        "jacobian": best_per_call("arm.jacobian(q)", g, 20000, 9),
-        "batch": best_per_call("arm.pose(Q)", g, 3) / M,
-        "batch_exact": best_per_call("exact.pose(Q)", g, 2, 5) / M,
-        "numpy": best_per_call("numpy_fk(exact.sections, exact.joint_offsets, Q)", g, 1, 5) / M,
-    }
-    cpp_after = cpp_times(args.benchmarks)  # again after: the machine's drift during the run
-    for k in cpp:
-        cpp[k] = min(cpp[k], cpp_after[k])
+    # Rounds of C++ then Python, each figure the least disturbed of its rounds: the machine's load
+    # changes within a minute, and a ratio of two timings taken at different loads would measure it.
+    cpp, py = {}, {}
+    for _ in range(ROUNDS):
+        for k, v in cpp_times(args.benchmarks).items():
+            cpp[k] = min(cpp.get(k, v), v)
+        for k, v in {
+            "pose": best_per_call("arm.pose(q)", g, 20000, 9),
+            "jacobian": best_per_call("arm.jacobian(q)", g, 20000, 9),
+            "batch": best_per_call("arm.pose(Q)", g, 3) / M,
+            "batch_exact": best_per_call("exact.pose(Q)", g, 2, 5) / M,
+            "numpy": best_per_call("numpy_fk(exact.sections, exact.joint_offsets, Q)", g, 1, 5) / M,
+        }.items():
+            py[k] = min(py.get(k, v), v)
 
     rows = [
         ("pose(q), prototype msf11: per call", py["pose"], cpp["arm_fk/msf11"]),
