@@ -123,6 +123,17 @@ TEST(Batch, OffsetsBaseMountRuntimeSizeAndKinds) {
   expect_rows_match(mk::Arm<double, 2, mk::Modal<11>, mk::SegmentedExtensors>({g, g}), 23, 10);
 }
 
+TEST(Batch, RoutedArmsGoRowByRow) {
+  // A RoutedArm is not an Arm: the lane kernels cannot read its prepared sections, so its MSF
+  // batches take the row-by-row path (they did not compile before; the Python package batches them).
+  using Tendons = mk::Arm<double, 2, mk::Modal<11>, mk::TendonPairs>;
+  const auto t = mk::TendonPairsParametersd{}.with_length(0.12).with_radius(0.008).with_max_pull(0.012);
+  Tendons::OffsetList twist{};
+  for (auto& T : twist) T = Eigen::Isometry3d(Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitZ()));
+  expect_rows_match(mk::RoutedArm<Tendons>(Tendons({t, t}, twist, tilted_base())), 19, 11);
+  static_assert(!mk::detail::kBatchOnLanes<mk::RoutedArm<Tendons>> && mk::detail::kBatchOnLanes<Tendons>);
+}
+
 TEST(Batch, EmptyBatchesMisalignedAndElementMajorStorage) {
   const auto arm = mk::prototype_arm<double, mk::Modal<11>>();
   EXPECT_EQ(mk::batch_pose(arm, static_cast<const double*>(nullptr), 0, 3.0, nullptr), 0u);
