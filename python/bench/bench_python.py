@@ -1,7 +1,8 @@
 """The Python package's cost over the C++ library, measured in one run (README, "Python"):
 
-- per call: arm.pose(q) and arm.jacobian(q) on the prototype against the C++ calls (Google Benchmark's
-  arm_fk/msf11 and arm_jacobian/msf11, the same machine, the same minute);
+- per call: arm.pose(q) (also into the caller's array, out=) and arm.jacobian(q) on the prototype
+  against the C++ calls (Google Benchmark's arm_fk/msf11 and arm_jacobian/msf11, the same machine, the
+  same minute);
 - per configuration of a batch of 10^5: arm.pose(Q) against the C++ batch_pose on one thread
   (batch_arm_fk/msf11/threads:1, 10^5 rows), and a plain-numpy vectorised implementation of the
   constant-curvature FK of the same arm, which is what a user would write instead.
@@ -96,7 +97,7 @@ def main():
     # The numpy FK is the same arm: the exact model's poses to 1e-12 (checked before it is timed).
     assert np.abs(numpy_fk(exact.sections, exact.joint_offsets, Q[:1000]) - exact.pose(Q[:1000])).max() < 1e-12
 
-    g = {"arm": arm, "exact": exact, "q": q, "Q": Q, "np": np, "numpy_fk": numpy_fk}
+    g = {"arm": arm, "exact": exact, "q": q, "Q": Q, "T": np.empty((4, 4)), "np": np, "numpy_fk": numpy_fk}
     # Rounds of C++ then Python, each figure the least disturbed of its rounds: the machine's load
     # changes within a minute, and a ratio of two timings taken at different loads would measure it.
     cpp, py = {}, {}
@@ -105,6 +106,7 @@ def main():
             cpp[k] = min(cpp.get(k, v), v)
         for k, v in {
             "pose": best_per_call("arm.pose(q)", g, 20000, 9),
+            "pose_out": best_per_call("arm.pose(q, out=T)", g, 20000, 9),
             "jacobian": best_per_call("arm.jacobian(q)", g, 20000, 9),
             "batch": best_per_call("arm.pose(Q)", g, 3) / M,
             "batch_exact": best_per_call("exact.pose(Q)", g, 2, 5) / M,
@@ -114,6 +116,7 @@ def main():
 
     rows = [
         ("pose(q), prototype msf11: per call", py["pose"], cpp["arm_fk/msf11"]),
+        ("pose(q, out=T), the same into an array of the caller's", py["pose_out"], cpp["arm_fk/msf11"]),
         ("jacobian(q), prototype msf11: per call", py["jacobian"], cpp["arm_jacobian/msf11"]),
         ("pose(Q), 10^5 x 9, msf11: per configuration", py["batch"], cpp["batch_arm_fk/msf11/threads:1"]),
         ("pose(Q), 10^5 x 9, exact: per configuration", py["batch_exact"], cpp["batch_arm_fk/exact"]),

@@ -200,6 +200,34 @@ OutArray new_array(std::initializer_list<std::size_t> shape, DType dtype) {
   return OutArray(std::move(array), data);
 }
 
+OutArray out_array(nb::handle out, std::initializer_list<std::size_t> shape) {
+  if (out.is_none()) return new_array(shape);
+  Py_buffer view;
+  if (!PyObject_CheckBuffer(out.ptr()) || PyObject_GetBuffer(out.ptr(), &view, PyBUF_RECORDS) != 0) {
+    PyErr_Clear();
+    throw nb::type_error(("out: expected a writable float64 numpy array, got " + python_type_name(out)).c_str());
+  }
+  const bool is_double = is_float64(view);
+  bool fits = view.ndim == static_cast<int>(shape.size());
+  std::ptrdiff_t stride = 8;
+  for (int i = view.ndim; fits && i-- > 0;) {
+    fits = view.shape[i] == static_cast<Py_ssize_t>(shape.begin()[i]) && (view.shape[i] < 2 || view.strides[i] == stride);
+    stride *= view.shape[i];
+  }
+  void* data = view.buf;
+  PyBuffer_Release(&view);
+  if (!is_double) throw nb::type_error("out: expected a float64 array");
+  if (!fits) {
+    std::ostringstream wanted;
+    wanted << "(";
+    std::size_t i = 0;
+    for (std::size_t n : shape) wanted << (i++ ? ", " : "") << n;
+    wanted << (shape.size() == 1 ? ",)" : ")");
+    throw nb::value_error(("out: expected a C-contiguous array of shape " + wanted.str()).c_str());
+  }
+  return OutArray(nb::borrow(out), data);
+}
+
 nb::object from_vector(const Eigen::VectorXd& v) {
   OutArray a = new_array({static_cast<std::size_t>(v.size())});
   for (Eigen::Index i = 0; i < v.size(); ++i) a.data()[i] = v[i];

@@ -100,6 +100,9 @@ class OutArray {
 
 enum class DType { float64, boolean, uint8, int32 };
 OutArray new_array(std::initializer_list<std::size_t> shape, DType dtype = DType::float64);
+// The caller's `out` argument when given (a writable C-contiguous float64 array of exactly that shape:
+// TypeError or ValueError otherwise), else a new array.
+OutArray out_array(nb::handle out, std::initializer_list<std::size_t> shape);
 
 nb::object from_vector(const Eigen::VectorXd& v);
 nb::object from_matrix(const Eigen::MatrixXd& m);

@@ -96,21 +96,21 @@ void check_rows(const AnyArm& arm, const char* what, const InArray& Q, const Bat
 }
 
 nb::object pose(const PyArm& self, nb::handle q, nb::handle xi, JointFrame frame, int threads,
-                const std::string& invalid) {
+                const std::string& invalid, nb::handle out_argument) {
   const AnyArm& arm = *self.impl;
   const OnInvalid mode = on_invalid(invalid);
   const InArray Q = joints_argument(arm, q);
   if (Q.ndim() == 1) {
     const double at = single_xi(arm, xi, "pose");
     const Eigen::VectorXd joints = to_vector(Q);
-    OutArray out = new_array({4, 4});
+    OutArray out = out_array(out_argument, {4, 4});
     if (arm.pose(joints, at, frame, out.data()) != Status::ok) reject(arm, "pose", joints, at);
     return out.object();
   }
   const std::size_t M = Q.shape(0);
   const BatchXiArgument at = batch_xi(arm, xi, M, "pose");
   Workers* workers = thread_pool(threads);
-  OutArray out = new_array({M, 4, 4});
+  OutArray out = out_array(out_argument, {M, 4, 4});
   std::vector<Status> status(M);
   {
     nb::gil_scoped_release released;
@@ -121,7 +121,7 @@ nb::object pose(const PyArm& self, nb::handle q, nb::handle xi, JointFrame frame
 }
 
 nb::object jacobian(const PyArm& self, nb::handle q, nb::handle xi, JointFrame frame, bool with_pose, int threads,
-                    const std::string& invalid) {
+                    const std::string& invalid, nb::handle out_argument) {
   const AnyArm& arm = *self.impl;
   const OnInvalid mode = on_invalid(invalid);
   const InArray Q = joints_argument(arm, q);
@@ -129,7 +129,7 @@ nb::object jacobian(const PyArm& self, nb::handle q, nb::handle xi, JointFrame f
   if (Q.ndim() == 1) {
     const double at = single_xi(arm, xi, "jacobian");
     const Eigen::VectorXd joints = to_vector(Q);
-    OutArray J = new_array({6, n});
+    OutArray J = out_array(out_argument, {6, n});
     OutArray T = with_pose ? new_array({4, 4}) : OutArray();
     if (arm.jacobian(joints, at, frame, J.data(), with_pose ? T.data() : nullptr) != Status::ok) {
       reject(arm, "jacobian", joints, at);
@@ -139,7 +139,7 @@ nb::object jacobian(const PyArm& self, nb::handle q, nb::handle xi, JointFrame f
   const std::size_t M = Q.shape(0);
   const BatchXiArgument at = batch_xi(arm, xi, M, "jacobian");
   Workers* workers = thread_pool(threads);
-  OutArray J = new_array({M, 6, n});
+  OutArray J = out_array(out_argument, {M, 6, n});
   OutArray T = with_pose ? new_array({M, 4, 4}) : OutArray();
   std::vector<Status> status(M);
   {
@@ -326,30 +326,32 @@ void bind_arm(nb::module_& m) {
            "Raises ValueError naming the section and field of an invalid parameter, or an offset that is\n"
            "not a rigid transform; TypeError for sections of mixed kinds.")
       .def("pose", &pose, "q"_a, "xi"_a.none() = nb::none(), "frame"_a = JointFrame::after_offset, nb::kw_only(),
-           "threads"_a = 1, "invalid"_a = "raise",
+           "threads"_a = 1, "invalid"_a = "raise", "out"_a.none() = nb::none(),
            nb::sig(("def pose(self, q: " + array_like + ", xi: " + xi_type +
-                    " = None, frame: JointFrame = modalkin._modalkin.JointFrame.after_offset, *, threads: int = 1, invalid: str = 'raise') -> " +
-                    ndarray).c_str()),
+                    " = None, frame: JointFrame = modalkin._modalkin.JointFrame.after_offset, *, threads: int = 1, invalid: str = 'raise', "
+                    "out: numpy.typing.NDArray[numpy.float64] | None = None) -> " + ndarray).c_str()),
            "The pose at xi: q of shape (n,) gives (4, 4); a batch q of shape (M, n) gives (M, 4, 4), with\n"
            "xi one number or one per row (M,), computed by the C++ batch functions with the GIL released on\n"
            "`threads` threads (0: one per hardware thread).\n"
            "Raises ValueError for a non-finite q or xi, or xi outside [0, N], naming the entry; for a batch,\n"
-           "invalid='nan' gives NaN rows instead.")
+           "invalid='nan' gives NaN rows instead. out: a C-contiguous float64 array of the result's shape to\n"
+           "write into (and return): no allocation per call, for loops at a controller's rate.")
       .def("jacobian", &jacobian, "q"_a, "xi"_a.none() = nb::none(), "frame"_a = JointFrame::after_offset, nb::kw_only(),
-           "with_pose"_a = false, "threads"_a = 1, "invalid"_a = "raise",
+           "with_pose"_a = false, "threads"_a = 1, "invalid"_a = "raise", "out"_a.none() = nb::none(),
            nb::sig(("def jacobian(self, q: " + array_like + ", xi: " + xi_type +
                     " = None, frame: JointFrame = modalkin._modalkin.JointFrame.after_offset, *, with_pose: bool = False, threads: int = 1, "
-                    "invalid: str = 'raise') -> " + ndarray + " | tuple[" + ndarray + ", " + ndarray + "]").c_str()),
+                    "invalid: str = 'raise', out: numpy.typing.NDArray[numpy.float64] | None = None) -> " + ndarray + " | tuple[" +
+                    ndarray + ", " + ndarray + "]").c_str()),
            "The geometric Jacobian at xi, (6, n): linear velocity (m per unit of q) on top, angular (rad per\n"
            "unit) below, in the base frame; columns of sections beyond xi are zero. A batch q (M, n) gives\n"
-           "(M, 6, n). with_pose=True returns (J, T) with the pose(s) too. Errors as pose().")
+           "(M, 6, n). with_pose=True returns (J, T) with the pose(s) too. Errors and out as pose().")
       .def("backbone", &backbone, "q"_a, "count"_a = 32, nb::kw_only(), "invalid"_a = "raise",
            nb::sig(("def backbone(self, q: " + array_like + ", count: int = 32, *, invalid: str = 'raise') -> " +
                     ndarray).c_str()),
            "Frames at `count` points evenly spaced in xi over [0, N], (count, 4, 4); at integer xi, after the\n"
            "joint offset. A batch q (M, n) gives (M, count, 4, 4).")
       .def("tip_pose",
-           [](const PyArm& self, nb::handle q) { return pose(self, q, nb::none(), JointFrame::after_offset, 1, "raise"); },
+           [](const PyArm& self, nb::handle q) { return pose(self, q, nb::none(), JointFrame::after_offset, 1, "raise", nb::none()); },
            "q"_a, nb::sig(("def tip_pose(self, q: " + array_like + ") -> " + ndarray).c_str()),
            "pose(q) at the tip, xi = N (after the last joint offset: a tool offset).")
       .def("within_limits", &within_limits, "q"_a,
@@ -395,6 +397,11 @@ void bind_arm(nb::module_& m) {
       .def_prop_ro("base", [](const PyArm& self) { return from_transform(self.impl->base()); },
                    nb::sig(("def base(self) -> " + ndarray).c_str()), "(4, 4): the base mount.")
       .def_prop_ro("sections", &sections_list, "The sections' parameters (copies).")
+      .def("__reduce__", [](const PyArm& self) {  // pickle (multiprocessing): rebuilt from its description
+             const nb::object arm = nb::cast(self, nb::rv_policy::reference);
+             return nb::make_tuple(nb::type<PyArm>(), nb::make_tuple(sections_list(self), arm.attr("joint_offsets"),
+                                                                  arm.attr("base"), self.impl->model(), self.routed));
+           })
       .def("__repr__", &repr);
 
   m.def("prototype_arm",

@@ -88,6 +88,7 @@ void bind_types(nb::module_& m) {
         return "SectionParameters(rest_length=" + number(p.rest_length) + ", radius=" + number(p.radius) +
                ", l_min=" + number(p.l_min) + ", l_max=" + number(p.l_max) + ")";
       });
+  extensor.def("__reduce__", [](const Extensor& p) { return nb::make_tuple(nb::type<Extensor>(), nb::make_tuple(p.rest_length, p.radius, p.l_min, p.l_max)); });
   equality(extensor);
 
   using Extensible = ExtensibleBendingParameters<double>;
@@ -105,6 +106,7 @@ void bind_types(nb::module_& m) {
         return "ExtensibleBendingParameters(max_bend=" + number(p.max_bend) + ", min_length=" + number(p.min_length) +
                ", max_length=" + number(p.max_length) + ")";
       });
+  extensible.def("__reduce__", [](const Extensible& p) { return nb::make_tuple(nb::type<Extensible>(), nb::make_tuple(p.max_bend, p.min_length, p.max_length)); });
   equality(extensible);
 
   using Inextensible = InextensibleBendingParameters<double>;
@@ -119,6 +121,7 @@ void bind_types(nb::module_& m) {
       .def("__repr__", [](const Inextensible& p) {
         return "InextensibleBendingParameters(length=" + number(p.length) + ", max_bend=" + number(p.max_bend) + ")";
       });
+  inextensible.def("__reduce__", [](const Inextensible& p) { return nb::make_tuple(nb::type<Inextensible>(), nb::make_tuple(p.length, p.max_bend)); });
   equality(inextensible);
 
   using Tendons = TendonPairsParameters<double>;
@@ -136,6 +139,7 @@ void bind_types(nb::module_& m) {
         return "TendonPairsParameters(length=" + number(p.length) + ", radius=" + number(p.radius) +
                ", max_pull=" + number(p.max_pull) + ")";
       });
+  tendons.def("__reduce__", [](const Tendons& p) { return nb::make_tuple(nb::type<Tendons>(), nb::make_tuple(p.length, p.radius, p.max_pull)); });
   equality(tendons);
 
   using Segmented = SegmentedSectionParameters<double>;
@@ -156,6 +160,7 @@ void bind_types(nb::module_& m) {
                ", l_min=" + number(p.l_min) + ", l_max=" + number(p.l_max) + ", segments=" + std::to_string(p.segments) +
                ")";
       });
+  segmented.def("__reduce__", [](const Segmented& p) { return nb::make_tuple(nb::type<Segmented>(), nb::make_tuple(p.rest_length, p.radius, p.l_min, p.l_max, p.segments)); });
   equality(segmented);
 }
 

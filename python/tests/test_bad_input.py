@@ -170,3 +170,22 @@ def test_solver_inputs(prototype):
     # Not finite: a status, the best point within the limits.
     r = mk.solve_pose(prototype, [0.1, math.inf, 0.4], np.eye(3))
     assert r.status == mk.SolveStatus.invalid_input and prototype.within_limits(r.q)
+
+
+def test_bad_out_arrays(prototype):
+    read_only = np.empty((4, 4))
+    read_only.flags.writeable = False
+    for out, error, message in [
+        (np.empty((4, 4), dtype=np.float32), TypeError, "out: expected a float64 array"),
+        (np.empty((4, 5)), ValueError, r"out: expected a C-contiguous array of shape \(4, 4\)"),
+        (np.empty((4, 4), order="F"), ValueError, "C-contiguous"),
+        (np.empty((8, 8))[::2, ::2], ValueError, "C-contiguous"),
+        (read_only, TypeError, "writable"),
+        ([0.0] * 16, TypeError, "got list"),
+    ]:
+        with pytest.raises(error, match=message):
+            prototype.pose(Q, out=out)
+    with pytest.raises(ValueError, match=r"shape \(3, 4, 4\)"):
+        prototype.pose(np.tile(Q, (3, 1)), out=np.empty((4, 4)))
+    with pytest.raises(ValueError, match=r"shape \(6, 9\)"):
+        prototype.jacobian(Q, out=np.empty((4, 4)))

@@ -148,3 +148,31 @@ def test_limits_and_repr(prototype):
     assert not disk.box_limits and disk.dof == 2
     # The disk: |b| <= max_bend, the box around it is not feasible at its corners.
     assert not disk.within_limits(np.full(4, 0.9 * np.pi))
+
+
+def test_out_arrays_are_written_in_place(prototype):
+    q = np.full(9, 0.02)
+    T = np.empty((4, 4))
+    assert prototype.pose(q, 1.5, out=T) is T
+    np.testing.assert_array_equal(T, prototype.pose(q, 1.5))
+    J = np.empty((6, 9))
+    assert prototype.jacobian(q, out=J) is J
+    np.testing.assert_array_equal(J, prototype.jacobian(q))
+    Q = random_joints(prototype, 10, seed=30)
+    P = np.empty((10, 4, 4))
+    assert prototype.pose(Q, out=P) is P
+    np.testing.assert_array_equal(P, prototype.pose(Q))
+
+
+def test_arms_and_parameters_pickle():
+    import pickle
+
+    for kind, arm in kind_arms("exact").items():
+        copy = pickle.loads(pickle.dumps(arm))
+        assert repr(copy) == repr(arm) and copy.sections == arm.sections
+        q = random_joints(arm, 1, seed=31)[0]
+        np.testing.assert_array_equal(copy.pose(q), arm.pose(q))
+    routed = mk.Arm([mk.TendonPairsParameters(0.2, 0.01, 0.012)] * 2, model="msf38", routed=True)
+    assert pickle.loads(pickle.dumps(routed)).routed
+    s = mk.SegmentedSectionParameters(0.15, 0.01, 0.0, 0.06, 4)
+    assert pickle.loads(pickle.dumps(s)) == s
