@@ -115,3 +115,17 @@ def test_command_line():
         assert process.wait(timeout=30) == 0
     finally:
         process.kill()
+
+
+def test_an_arm_of_ones_own():
+    """view(arm) shows any arm the package builds; a scenario for the prototype switches to it."""
+    import modalkin as mk
+
+    arm = mk.Arm([mk.InextensibleBendingParameters(length=0.2, max_bend=2.0)] * 2, model="exact")
+    with Viewer(arm, port=0) as viewer:
+        assert viewer.arm is arm and len(viewer.sliders) == 4
+        viewer.model_dropdown.value = "msf4"  # no factory for a given arm: it stays
+        assert viewer.arm is arm
+        viewer.play("Arc", wait=True, fps=1000)
+        assert viewer.arm.kind == "extensors" and viewer.arm.num_sections == 3
+        assert viewer.scenario_report.startswith("Arc: 100/100")

@@ -109,13 +109,13 @@ class Viewer:
         self.solve_times: list[float] = []  # seconds of every solve since the start
         self.scenario_report = ""
         self.scenarios = paper_scenarios.all_scenarios()
+        self._custom_arm = arm
         self._sliders = []
         self._workspace = None
         self._arm_nodes = {}  # name -> scene handle: the tube's sections and the joints
         self._scenario_nodes = []  # a scenario's path and objects
         self._build_panel(model)
         self._build_scene()
-        self._custom_arm = arm
         self.select_arm(DEFAULT_ARM if arm is None else None, model, arm=arm)
 
     # ---- what scripts and tests use --------------------------------------------------------------
@@ -168,7 +168,12 @@ class Viewer:
         scenario = self.scenarios[name]
         needs_start = scenario.start is not None and len(scenario.start) != self.arm.num_joints
         if scenario.sections != self.arm.num_sections or needs_start:  # the prototype it was written for
-            self.kind_dropdown.value = DEFAULT_ARM if scenario.sections == 3 else "prototype: 4 sections (whole-arm)"
+            wanted = DEFAULT_ARM if scenario.sections == 3 else "prototype: 4 sections (whole-arm)"
+            self._custom_arm = None
+            if self.kind_dropdown.value != wanted:
+                self.kind_dropdown.value = wanted  # its callback rebuilds the arm
+            else:
+                self.select_arm(wanted)
         self._stop_playback.clear()
         self._player = threading.Thread(target=self._play, args=(self.scenarios[name], fps), daemon=True)
         self._player.start()
@@ -235,7 +240,7 @@ class Viewer:
             self.kind_dropdown = gui.add_dropdown("Kind", tuple(ARMS), initial_value=DEFAULT_ARM)
             self.model_dropdown = gui.add_dropdown("Model", tuple(mk.model_names()), initial_value=model)
             self._arm_note = gui.add_markdown("")
-        self.kind_dropdown.on_update(lambda _: self.select_arm(self.kind_dropdown.value))
+        self.kind_dropdown.on_update(lambda _: self._on_kind())
         self.model_dropdown.on_update(
             lambda _: self.select_arm(self.kind_dropdown.value) if self._custom_arm is None else None)
         self._joints_folder = gui.add_folder("Joints (forward kinematics)")
@@ -341,6 +346,10 @@ class Viewer:
             if not np.array_equal(projected, q):  # a bending disk: the box corner is not feasible
                 self._sync_sliders()
             self._draw_arm(converged=True)
+
+    def _on_kind(self):
+        self._custom_arm = None  # the panel's choice replaces an arm given to the viewer
+        self.select_arm(self.kind_dropdown.value)
 
     def _on_mode(self, _):
         self.mode = self.mode_dropdown.value
