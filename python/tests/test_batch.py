@@ -57,8 +57,9 @@ def test_any_strides_give_the_same_rows(prototype):
     wide[:, 3:12] = Q  # rows with a stride of 20 elements
     doubled = np.repeat(Q, 2, axis=0)[::2]  # every other row of a larger array
     reversed_rows = Q[::-1].copy()[::-1]  # negative row stride
-    for view in (fortran, wide[:, 3:12], doubled, reversed_rows, Q.T.copy().T):
-        assert not (view.flags.c_contiguous and view is not Q) or view.base is None
+    views = (fortran, wide[:, 3:12], doubled, reversed_rows, Q.T.copy().T)
+    assert not any(v.flags.c_contiguous for v in views) and reversed_rows.strides[0] < 0
+    for view in views:
         np.testing.assert_array_equal(prototype.pose(view), expected)
     # A single configuration at a stride.
     np.testing.assert_array_equal(prototype.pose(wide[5, 3:12]), prototype.pose(Q[5]))
