@@ -7,7 +7,10 @@ if(nanobind_missing)
   message(FATAL_ERROR "modalkin: MODALKIN_BUILD_PYTHON needs nanobind in ${Python_EXECUTABLE} "
                       "(pip install -r python/requirements-build.txt, or pip install . which brings it)")
 endif()
-find_package(nanobind CONFIG REQUIRED)
+# The nanobind of this configure's Python: a build isolation's nanobind lives in a temporary folder that a
+# later build of the same tree (scripts/setup.sh's incremental ones) no longer has.
+unset(nanobind_DIR CACHE)
+find_package(nanobind CONFIG REQUIRED PATHS ${nanobind_ROOT} NO_DEFAULT_PATH)
 
 # One file per section kind instantiates its arm for every model; they compile in parallel.
 nanobind_add_module(_modalkin NOMINSIZE NB_SUPPRESS_WARNINGS

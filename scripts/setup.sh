@@ -32,8 +32,12 @@ if [ ! -f "$stamp" ] || [ "$(cat "$stamp")" != "$wanted" ]; then
   printf '%s' "$wanted" > "$stamp"
 fi
 
-# The Python package, as `pip install .` builds it, but against the pinned build requirements above
-# (no build isolation), in build/python so that a second run rebuilds only what changed, and for this
-# machine's CPU like the benchmarks' release build (a plain `pip install .` builds a portable module).
-.venv/bin/python3 -m pip install -q --disable-pip-version-check --no-build-isolation \
+# The Python package, as `pip install .` builds it, in build/python and for this machine's CPU like the
+# benchmarks' release build (a plain `pip install .` builds a portable module). The first build is a
+# user's, with build isolation (pyproject.toml's pinned build requirements, fetched: CI checks them so);
+# later ones reuse build/python without isolation, against the same pins in .venv, and rebuild only
+# what changed.
+isolation=--no-build-isolation
+[ -d build/python ] || isolation=
+.venv/bin/python3 -m pip install -q --disable-pip-version-check $isolation \
   --config-settings=build-dir=build/python --config-settings=cmake.define.MODALKIN_NATIVE=ON .
