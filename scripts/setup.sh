@@ -36,7 +36,7 @@ fi
 # benchmarks' release build (a plain `pip install .` builds a portable module). The first build is a
 # user's, with build isolation (pyproject.toml's pinned build requirements, fetched: CI checks them so);
 # later ones reuse build/python without isolation, against the same pins in .venv, and rebuild only
-# what changed.
+# what changed (the first of them everything once: nanobind's headers are now .venv's).
 isolation=--no-build-isolation
 [ -d build/python ] || isolation=
 .venv/bin/python3 -m pip install -q --disable-pip-version-check $isolation \
