@@ -18,6 +18,18 @@ modalkin_test(test_continuity)
 modalkin_test(test_no_allocation)
 modalkin_test(test_section_kinds)
 modalkin_test(test_batch)
+# The batch kernels again, compiled for this CPU (its widest registers: AVX2, AVX-512), whatever the
+# preset targets; the portable test_batch runs every lane width on baseline registers.
+include(CheckCXXCompilerFlag)
+check_cxx_compiler_flag(-march=native MODALKIN_CXX_HAS_MARCH_NATIVE)
+if(MODALKIN_CXX_HAS_MARCH_NATIVE AND NOT MODALKIN_NATIVE)
+  add_executable(test_batch_native test_batch.cpp)
+  target_link_libraries(test_batch_native PRIVATE modalkin::modalkin modalkin_warnings GTest::gtest_main)
+  # GCC 12 warns inside its own avx512fintrin.h (__Y uninitialised, reached through Eigen): a false
+  # positive that -Werror would make fatal.
+  target_compile_options(test_batch_native PRIVATE -march=native -Wno-uninitialized -Wno-maybe-uninitialized)
+  gtest_discover_tests(test_batch_native TEST_PREFIX native. DISCOVERY_TIMEOUT 60)
+endif()
 
 # The README's usage example, extracted at configure time, built and run.
 file(READ ${PROJECT_SOURCE_DIR}/README.md readme)

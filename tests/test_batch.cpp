@@ -1,11 +1,15 @@
 // Batch evaluation (batch.hpp): each row equals the scalar function (1e-15 of the result's scale), for
 // every model, kinds with a linear and a nonlinear map, a base mount, a runtime-sized arm, batch sizes
 // that are not a multiple of the lane count (and 0 and 1), misaligned and element-major storage, per
-// row xi; bad rows get their own status and spoil no other row; threads change no bit.
+// row xi; bad rows get their own status and spoil no other row; threads change no bit. Every lane
+// width the kernels take (1, 2, 4, 8: SSE2, AVX2 and AVX-512 registers, or several of them) runs
+// whatever the build targets; test_batch_native runs them again compiled for this CPU.
 #include <cmath>
 #include <cstring>
 #include <limits>
 #include <random>
+#include <string>
+#include <type_traits>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -39,15 +43,16 @@ typename Arm::Joints row(const Arm& arm, const double* Q, std::size_t r) {
   return q;
 }
 
-// max |a - b| <= 1e-15 max(1, max |b|): the same numbers up to the rounding of a*b+c contracted or not.
+// max |a - b| <= 2e-15 max(1, max |b|): the same numbers up to the rounding of a*b+c contracted or not
+// (measured: 1.4e-15 for ModalFull's Jacobians compiled for AVX-512 with FMA).
 template <class A, class B>
 void expect_same(const A& batch, const B& scalar, const std::string& what) {
   const double scale = std::max(1.0, scalar.cwiseAbs().maxCoeff());
-  EXPECT_LE((batch - scalar).cwiseAbs().maxCoeff(), 1e-15 * scale) << what << "\nbatch\n" << batch << "\nscalar\n" << scalar;
+  EXPECT_LE((batch - scalar).cwiseAbs().maxCoeff(), 2e-15 * scale) << what << "\nbatch\n" << batch << "\nscalar\n" << scalar;
 }
 
-// Every row of batch_pose and batch_jacobian (with its poses) against try_pose and try_jacobian.
-template <class Arm>
+// Every row of batch_pose and batch_jacobian (with its poses), on W lanes, against try_pose and try_jacobian.
+template <int W, class Arm>
 void expect_rows_match(const Arm& arm, std::size_t M, unsigned seed, std::size_t offset = 0,
                        mk::JointFrame frame = mk::JointFrame::after_offset) {
   std::mt19937_64 rng(seed);
@@ -55,12 +60,12 @@ void expect_rows_match(const Arm& arm, std::size_t M, unsigned seed, std::size_t
   const std::vector<double> buffer = random_rows(arm, M, rng, offset);
   const double* Q = buffer.data() + offset;
   std::vector<double> xi(M);
-  std::uniform_real_distribution<double> along(0.0, double(arm.num_sections()));
+  const mk::test::Uniform along(0.0, double(arm.num_sections()));
   for (std::size_t r = 0; r < M; ++r) xi[r] = r % 3 == 0 ? double(arm.num_sections()) : (r % 3 == 1 ? along(rng) : std::floor(along(rng)));
   std::vector<double> poses(offset + 16 * M), jacobians(offset + 6 * n * M), jacobian_poses(offset + 16 * M);
   std::vector<mk::Status> pose_status(M, mk::Status::invalid_input), jacobian_status(M, mk::Status::invalid_input);
-  EXPECT_EQ(mk::batch_pose(arm, Q, M, xi.data(), poses.data() + offset, pose_status.data(), frame), M);
-  EXPECT_EQ(mk::batch_jacobian(arm, Q, M, xi.data(), jacobians.data() + offset, jacobian_status.data(),
+  EXPECT_EQ(mk::batch_pose<W>(arm, Q, M, xi.data(), poses.data() + offset, pose_status.data(), frame), M);
+  EXPECT_EQ(mk::batch_jacobian<W>(arm, Q, M, xi.data(), jacobians.data() + offset, jacobian_status.data(),
                                jacobian_poses.data() + offset, frame),
             M);
   for (std::size_t r = 0; r < M; ++r) {
@@ -88,18 +93,31 @@ mk::Arm<double, 3, mk::Modal<11>>::Transform tilted_base() {
   return B;
 }
 
-TEST(Batch, EveryModelMatchesTheScalarArm) {
+// The lane count as a type, so that each width is a test of its own (BatchLanes/1, /2, /4, /8).
+template <class Width>
+class BatchLanes : public ::testing::Test {};
+using Widths = ::testing::Types<std::integral_constant<int, 1>, std::integral_constant<int, 2>,
+                                std::integral_constant<int, 4>, std::integral_constant<int, 8>>;
+struct WidthName {
+  template <class Width>
+  static std::string GetName(int) { return std::to_string(Width::value) + "_lanes"; }
+};
+TYPED_TEST_SUITE(BatchLanes, Widths, WidthName);
+
+TYPED_TEST(BatchLanes, EveryModelMatchesTheScalarArm) {
+  constexpr int W = TypeParam::value;
   for (std::size_t M : {std::size_t(1), std::size_t(2), std::size_t(7), std::size_t(17), std::size_t(64), std::size_t(101)}) {
-    expect_rows_match(mk::prototype_arm<double, mk::Modal<11>>(), M, 1);
-    expect_rows_match(mk::prototype_arm<double, mk::ModalFull>(), M, 2);
-    expect_rows_match(mk::prototype_arm<double, mk::Modal<4>>(), M, 3);
-    expect_rows_match(mk::prototype_arm<double, mk::Exact>(), M, 4);
+    expect_rows_match<W>(mk::prototype_arm<double, mk::Modal<11>>(), M, 1);
+    expect_rows_match<W>(mk::prototype_arm<double, mk::ModalFull>(), M, 2);
+    expect_rows_match<W>(mk::prototype_arm<double, mk::Modal<4>>(), M, 3);
+    expect_rows_match<W>(mk::prototype_arm<double, mk::Exact>(), M, 4);
   }
   // CP: its NaN at the straight pose is the scalar path's too (Status::ok, as the paper has it).
-  expect_rows_match(mk::prototype_arm<double, mk::CurveParametric>(), 33, 5);
+  expect_rows_match<W>(mk::prototype_arm<double, mk::CurveParametric>(), 33, 5);
 }
 
-TEST(Batch, OffsetsBaseMountRuntimeSizeAndKinds) {
+TYPED_TEST(BatchLanes, OffsetsBaseMountRuntimeSizeAndKinds) {
+  constexpr int W = TypeParam::value;
   // Joint offsets that translate and tilt, and a base mount.
   using Arm3 = mk::Arm<double, 3, mk::Modal<11>>;
   Arm3::OffsetList offsets{};
@@ -109,18 +127,21 @@ TEST(Batch, OffsetsBaseMountRuntimeSizeAndKinds) {
     offsets[static_cast<std::size_t>(k)].translation() = Eigen::Vector3d(0.001 * k, 0.0, 0.01);
   }
   const auto s = mk::prototype_section<double>();
-  expect_rows_match(Arm3({s, s, s}, offsets, tilted_base()), 37, 6);
-  expect_rows_match(Arm3({s, s, s}, offsets, tilted_base()), 37, 6, 0, mk::JointFrame::before_offset);
+  expect_rows_match<W>(Arm3({s, s, s}, offsets, tilted_base()), 37, 6);
+  expect_rows_match<W>(Arm3({s, s, s}, offsets, tilted_base()), 37, 6, 0, mk::JointFrame::before_offset);
   // A section count chosen at run time.
   using Dyn = mk::Arm<double, Eigen::Dynamic, mk::Modal<11>>;
-  expect_rows_match(Dyn(Dyn::SectionList{s, s, s, s}), 29, 7);
+  expect_rows_match<W>(Dyn(Dyn::SectionList{s, s, s, s}), 29, 7);
   // Kinds with a linear map (on the lanes) and a nonlinear one (lane by lane).
   const auto e = mk::ExtensibleBendingParametersd{}.with_max_bend(kPi / 2).with_length_range(0.1, 0.14);
   const auto t = mk::TendonPairsParametersd{}.with_length(0.12).with_radius(0.008).with_max_pull(0.012);
   const auto g = mk::SegmentedSectionParametersd{}.with_rest_length(0.15).with_radius(0.0125).with_limits(0, 0.06).with_segments(3);
-  expect_rows_match(mk::Arm<double, 2, mk::Modal<11>, mk::ExtensibleBending>({e, e}), 23, 8);
-  expect_rows_match(mk::Arm<double, 2, mk::ModalFull, mk::TendonPairs>({t, t}), 23, 9);
-  expect_rows_match(mk::Arm<double, 2, mk::Modal<11>, mk::SegmentedExtensors>({g, g}), 23, 10);
+  expect_rows_match<W>(mk::Arm<double, 2, mk::Modal<11>, mk::ExtensibleBending>({e, e}), 23, 8);
+  expect_rows_match<W>(mk::Arm<double, 2, mk::ModalFull, mk::TendonPairs>({t, t}), 23, 9);
+  expect_rows_match<W>(mk::Arm<double, 2, mk::Modal<11>, mk::TendonPairs>({t, t}), 23, 9);
+  expect_rows_match<W>(mk::Arm<double, 2, mk::Modal<11>, mk::SegmentedExtensors>({g, g}), 23, 10);
+  const auto i = mk::InextensibleBendingParametersd{}.with_length(0.12).with_max_bend(kPi / 2);
+  expect_rows_match<W>(mk::Arm<double, 3, mk::Modal<11>, mk::InextensibleBending>({i, i, i}), 23, 16);
 }
 
 TEST(Batch, RoutedArmsGoRowByRow) {
@@ -130,18 +151,19 @@ TEST(Batch, RoutedArmsGoRowByRow) {
   const auto t = mk::TendonPairsParametersd{}.with_length(0.12).with_radius(0.008).with_max_pull(0.012);
   Tendons::OffsetList twist{};
   for (auto& T : twist) T = Eigen::Isometry3d(Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitZ()));
-  expect_rows_match(mk::RoutedArm<Tendons>(Tendons({t, t}, twist, tilted_base())), 19, 11);
+  expect_rows_match<mk::simd::kDefaultLanes>(mk::RoutedArm<Tendons>(Tendons({t, t}, twist, tilted_base())), 19, 11);
   static_assert(!mk::detail::kBatchOnLanes<mk::RoutedArm<Tendons>> && mk::detail::kBatchOnLanes<Tendons>);
 }
 
-TEST(Batch, EmptyBatchesMisalignedAndElementMajorStorage) {
+TYPED_TEST(BatchLanes, EmptyBatchesMisalignedAndElementMajorStorage) {
+  constexpr int W = TypeParam::value;
   const auto arm = mk::prototype_arm<double, mk::Modal<11>>();
-  EXPECT_EQ(mk::batch_pose(arm, static_cast<const double*>(nullptr), 0, 3.0, nullptr), 0u);
-  EXPECT_EQ(mk::batch_jacobian(arm, static_cast<const double*>(nullptr), 0, 3.0, nullptr), 0u);
+  EXPECT_EQ(mk::batch_pose<W>(arm, static_cast<const double*>(nullptr), 0, 3.0, nullptr), 0u);
+  EXPECT_EQ(mk::batch_jacobian<W>(arm, static_cast<const double*>(nullptr), 0, 3.0, nullptr), 0u);
   mk::Workers workers(2);
-  EXPECT_EQ(mk::batch_pose(workers, arm, static_cast<const double*>(nullptr), 0, 3.0, nullptr), 0u);
+  EXPECT_EQ(mk::batch_pose<W>(workers, arm, static_cast<const double*>(nullptr), 0, 3.0, nullptr), 0u);
   // Every row one double off its natural alignment.
-  expect_rows_match(arm, 19, 11, 1);
+  expect_rows_match<W>(arm, 19, 11, 1);
   // Element-major storage gives the row-major result, bit for bit.
   std::mt19937_64 rng(12);
   const std::size_t M = 21;
@@ -150,17 +172,17 @@ TEST(Batch, EmptyBatchesMisalignedAndElementMajorStorage) {
   for (std::size_t r = 0; r < M; ++r)
     for (std::size_t j = 0; j < 9; ++j) Qt[M * j + r] = Q[9 * r + j];
   std::vector<double> rows(16 * M), elements(16 * M), J_rows(54 * M), J_elements(54 * M);
-  mk::batch_pose(arm, Q.data(), M, 2.5, rows.data());
-  mk::batch_pose(arm, mk::BatchArray<const double>::elements(Qt.data(), M), M, 2.5,
+  mk::batch_pose<W>(arm, Q.data(), M, 2.5, rows.data());
+  mk::batch_pose<W>(arm, mk::BatchArray<const double>::elements(Qt.data(), M), M, 2.5,
                  mk::BatchArray<double>::elements(elements.data(), M));
-  mk::batch_jacobian(arm, Q.data(), M, 2.5, J_rows.data());
-  mk::batch_jacobian(arm, mk::BatchArray<const double>::elements(Qt.data(), M), M, 2.5,
+  mk::batch_jacobian<W>(arm, Q.data(), M, 2.5, J_rows.data());
+  mk::batch_jacobian<W>(arm, mk::BatchArray<const double>::elements(Qt.data(), M), M, 2.5,
                      mk::BatchArray<double>::elements(J_elements.data(), M));
   // A plain integer reads as one xi for every row (0 too: not a null pointer).
   std::vector<double> at_three(16 * M), at_zero(16 * M), at_zero_double(16 * M);
-  mk::batch_pose(arm, Q.data(), M, 3, at_three.data());
-  mk::batch_pose(arm, Q.data(), M, 0, at_zero.data());
-  mk::batch_pose(arm, Q.data(), M, 0.0, at_zero_double.data());
+  mk::batch_pose<W>(arm, Q.data(), M, 3, at_three.data());
+  mk::batch_pose<W>(arm, Q.data(), M, 0, at_zero.data());
+  mk::batch_pose<W>(arm, Q.data(), M, 0.0, at_zero_double.data());
   EXPECT_EQ(at_zero, at_zero_double);
   EXPECT_NE(at_three, at_zero);
   for (std::size_t r = 0; r < M; ++r) {
@@ -169,7 +191,8 @@ TEST(Batch, EmptyBatchesMisalignedAndElementMajorStorage) {
   }
 }
 
-TEST(Batch, BadRowsGetTheirOwnStatus) {
+TYPED_TEST(BatchLanes, BadRowsGetTheirOwnStatus) {
+  constexpr int W = TypeParam::value;
   const auto arm = mk::prototype_arm<double, mk::Modal<11>>();
   std::mt19937_64 rng(13);
   const std::size_t M = 27;
@@ -184,8 +207,8 @@ TEST(Batch, BadRowsGetTheirOwnStatus) {
   const std::vector<std::size_t> bad = {2, 5, 8, 11, 12, 13};
   std::vector<double> poses(16 * M), J(54 * M);
   std::vector<mk::Status> status(M), jacobian_status(M);
-  EXPECT_EQ(mk::batch_pose(arm, Q.data(), M, xi.data(), poses.data(), status.data()), M - bad.size());
-  EXPECT_EQ(mk::batch_jacobian(arm, Q.data(), M, xi.data(), J.data(), jacobian_status.data()), M - bad.size());
+  EXPECT_EQ(mk::batch_pose<W>(arm, Q.data(), M, xi.data(), poses.data(), status.data()), M - bad.size());
+  EXPECT_EQ(mk::batch_jacobian<W>(arm, Q.data(), M, xi.data(), J.data(), jacobian_status.data()), M - bad.size());
   for (std::size_t r = 0; r < M; ++r) {
     const bool is_bad = std::find(bad.begin(), bad.end(), r) != bad.end();
     typename decltype(arm)::Transform T;
@@ -203,7 +226,8 @@ TEST(Batch, BadRowsGetTheirOwnStatus) {
   }
 }
 
-TEST(Batch, ThreadsChangeNoBit) {
+TYPED_TEST(BatchLanes, ThreadsChangeNoBit) {
+  constexpr int W = TypeParam::value;
   const auto arm = mk::prototype_arm<double, mk::Modal<11>>();
   std::mt19937_64 rng(14);
   const std::size_t M = 1003;
@@ -212,15 +236,15 @@ TEST(Batch, ThreadsChangeNoBit) {
   for (std::size_t r = 0; r < M; ++r) xi[r] = 3.0 * double(r % 97) / 96.0;
   std::vector<double> P1(16 * M), J1(54 * M);
   std::vector<mk::Status> s1(M);
-  mk::batch_pose(arm, Q.data(), M, xi.data(), P1.data(), s1.data());
-  mk::batch_jacobian(arm, Q.data(), M, xi.data(), J1.data());
+  mk::batch_pose<W>(arm, Q.data(), M, xi.data(), P1.data(), s1.data());
+  mk::batch_jacobian<W>(arm, Q.data(), M, xi.data(), J1.data());
   for (unsigned threads : {1u, 2u, 3u}) {
     mk::Workers workers(threads);
     ASSERT_EQ(workers.size(), threads);
     std::vector<double> P(16 * M), J(54 * M);
     std::vector<mk::Status> s(M);
-    EXPECT_EQ(mk::batch_pose(workers, arm, Q.data(), M, xi.data(), P.data(), s.data()), M);
-    EXPECT_EQ(mk::batch_jacobian(workers, arm, Q.data(), M, xi.data(), J.data()), M);
+    EXPECT_EQ(mk::batch_pose<W>(workers, arm, Q.data(), M, xi.data(), P.data(), s.data()), M);
+    EXPECT_EQ(mk::batch_jacobian<W>(workers, arm, Q.data(), M, xi.data(), J.data()), M);
     EXPECT_EQ(std::memcmp(P.data(), P1.data(), P.size() * sizeof(double)), 0) << threads << " threads";
     EXPECT_EQ(std::memcmp(J.data(), J1.data(), J.size() * sizeof(double)), 0) << threads << " threads";
     EXPECT_EQ(s, s1);

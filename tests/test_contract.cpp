@@ -1,7 +1,7 @@
 // The README's contract, one test per clause.
-#include <chrono>
 #include <cmath>
 #include <limits>
+#include <string>
 #include <type_traits>
 
 #include <gtest/gtest.h>
@@ -145,20 +145,67 @@ TEST(Contract, SolversAlwaysReturnRealizableQAndRejectInvalidInput) {
             mk::SolveStatus::invalid_input);
 }
 
-// Clause: the pose solver respects its time budget (time_limit with the best point so far).
+// Clause: the pose solver stops at its time budget (time_limit with the best point so far). With a
+// million restarts on an unreachable target only the clock can end it; how far past the budget it
+// ends is measured by the benchmarks (bench_ik), never asserted here.
 TEST(Contract, PoseSolverStopsAtItsTimeBudget) {
   const Arm arm = mk::prototype_arm<double, mk::Modal<11>>();
   mk::PoseOptions options;
   options.max_time = 0.002;
   options.restarts = 1000000;
-  const auto started = std::chrono::steady_clock::now();
   const auto r = mk::solve_pose(arm, Eigen::Vector3d(0, 0, 0.63),
                                 Eigen::AngleAxisd(1.5, Eigen::Vector3d::UnitX()).toRotationMatrix(), Arm::Joints::Zero(),
                                 options);
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   EXPECT_EQ(r.status, mk::SolveStatus::time_limit);
-  EXPECT_LT(seconds, 0.05);  // the budget plus one NLopt run, with a wide margin for slow machines
+  EXPECT_LT(r.restarts, 1000000);
   EXPECT_TRUE(arm.within_limits(r.q));
+}
+
+// Clause: every invalid option of either solver is invalid_input, naming the option.
+TEST(Contract, EveryInvalidSolverOptionIsRejectedByName) {
+  const Arm arm = mk::prototype_arm<double, mk::Modal<11>>();
+  const Eigen::Vector3d p(0.1, 0.0, 0.4);
+  const Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+  const Arm::Joints q0 = Arm::Joints::Constant(0.02);
+  const auto expect_position = [&](const char* name, auto spoil) {
+    for (double bad : {0.0, -1.0, kNaN, kInf}) {
+      mk::PositionOptions o;
+      if (!spoil(o, bad)) continue;
+      const auto r = mk::solve_position(arm, p, q0, o);
+      EXPECT_EQ(r.status, mk::SolveStatus::invalid_input) << name << " = " << bad;
+      EXPECT_NE(std::string(r.detail).find(name), std::string::npos) << r.detail;
+      EXPECT_TRUE(std::isinf(r.position_error));
+      EXPECT_EQ(r.q, q0);  // the (feasible) start, untouched
+    }
+  };
+  // spoil() sets the option to `bad` where that value is invalid for it, and says whether it did.
+  expect_position("options.tolerance", [](mk::PositionOptions& o, double v) { return o.tolerance = v, true; });
+  expect_position("options.gain", [](mk::PositionOptions& o, double v) { return o.gain = v, true; });
+  expect_position("options.max_step", [](mk::PositionOptions& o, double v) { return o.max_step = v, !(v > 0); });
+  expect_position("options.max_iterations", [](mk::PositionOptions& o, double v) { return o.max_iterations = int(v == v && std::abs(v) < 2 ? v : 0), true; });
+  expect_position("options.restarts", [](mk::PositionOptions& o, double v) { return o.restarts = -1, v == 0.0; });
+  expect_position("options.xi", [](mk::PositionOptions& o, double v) { return o.xi = v, !std::isfinite(v); });
+
+  const auto expect_pose = [&](const char* name, auto spoil) {
+    for (double bad : {0.0, -1.0, kNaN, kInf}) {
+      mk::PoseOptions o;
+      if (!spoil(o, bad)) continue;
+      for (const auto& r : {mk::solve_pose(arm, p, R, q0, o), mk::solve_orientation(arm, R, q0, o),
+                            mk::solve_aim(arm, p, Eigen::Vector3d::UnitZ(), q0, o)}) {
+        EXPECT_EQ(r.status, mk::SolveStatus::invalid_input) << name << " = " << bad;
+        EXPECT_NE(std::string(r.detail).find(name), std::string::npos) << r.detail;
+        EXPECT_TRUE(std::isinf(r.position_error) && std::isinf(r.orientation_error));
+        EXPECT_EQ(r.q, q0);
+      }
+    }
+  };
+  expect_pose("options.position_tolerance", [](mk::PoseOptions& o, double v) { return o.position_tolerance = v, !(v > 0); });
+  expect_pose("options.orientation_tolerance", [](mk::PoseOptions& o, double v) { return o.orientation_tolerance = v, !(v > 0); });
+  expect_pose("options.orientation_weight", [](mk::PoseOptions& o, double v) { return o.orientation_weight = v, true; });
+  expect_pose("options.max_evaluations", [](mk::PoseOptions& o, double v) { return o.max_evaluations = v == 0.0 ? 0 : -1, v == 0.0 || v == -1.0; });
+  expect_pose("options.max_time", [](mk::PoseOptions& o, double v) { return o.max_time = v, !(v > 0); });
+  expect_pose("options.restarts", [](mk::PoseOptions& o, double v) { return o.restarts = -1, v == 0.0; });
+  expect_pose("options.xi", [](mk::PoseOptions& o, double v) { return o.xi = v, !std::isfinite(v); });
 }
 
 // Clause: ZXZ angles of any rotation are finite, including the straight arm.

@@ -12,6 +12,7 @@
 
 #include "modalkin/ik/pose.hpp"
 #include "test_support.hpp"
+#include "untimed.hpp"
 
 namespace mk = modalkin;
 
@@ -212,16 +213,21 @@ TEST(CustomArm, PoseSolverAcceptsTheModelsOwnPosesAndConvergesOnThem) {
   const Transform own = arm.tip_pose(bent);
   const Eigen::Matrix3d R = own.linear();
   EXPECT_GT((R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff(), 1e-2);  // far from SO(3)
-  const auto r = mk::solve_pose(arm, own, Joints::Zero());
+  const auto r = mk::solve_pose(arm, own, Joints::Zero(), mk::test::untimed());
   EXPECT_EQ(r.status, mk::SolveStatus::converged) << to_string(r.status) << " " << r.detail;
+  EXPECT_TRUE(mk::test::reached(arm, r, own.translation(), own.linear(), 1e-7 * (1 + 1e-9), 1.05e-6));
   std::mt19937_64 rng(7);
-  int converged = 0, unreachable = 0;
+  int converged = 0, reached = 0, unreachable = 0;
   const int trials = 2000;
   for (int n = 0; n < trials; ++n) {
-    const auto fit = mk::solve_pose(arm, arm.tip_pose(mk::test::random_joints(arm, rng)), Joints::Zero());
+    const Transform target = arm.tip_pose(mk::test::random_joints(arm, rng));
+    const auto fit = mk::solve_pose(arm, target, Joints::Zero(), mk::test::untimed());
+    mk::test::expect_converged_is_true(arm, fit, target.translation(), target.linear());
     converged += fit.status == mk::SolveStatus::converged ? 1 : 0;
+    reached += mk::test::reached(arm, fit, target.translation(), target.linear(), 1e-6, 1e-5) ? 1 : 0;
     unreachable += fit.status == mk::SolveStatus::unreachable ? 1 : 0;
   }
+  EXPECT_EQ(reached, trials);
   EXPECT_EQ(converged, trials);  // on the landed commit 4a484bd: 1949 of 2000, 49 near misses "unreachable"
   EXPECT_EQ(unreachable, 0);
 }
@@ -251,9 +257,13 @@ TEST(CustomArm, InvalidInputNeverReadsAsAPerfectSolve) {
 TEST(CustomArm, UnreachableIsAStationaryPointAboveTolerance) {
   const auto arm = custom_arm<mk::Exact>();
   using Joints = Arm2<mk::Exact>::Joints;
-  const auto far = mk::solve_pose(arm, Eigen::Vector3d(0.0, 0.0, 0.6), Eigen::Matrix3d::Identity(), Joints::Zero());
+  const auto far = mk::solve_pose(arm, Eigen::Vector3d(0.0, 0.0, 0.6), Eigen::Matrix3d::Identity(), Joints::Zero(),
+                                  mk::test::untimed());
   EXPECT_EQ(far.status, mk::SolveStatus::unreachable);
-  EXPECT_NEAR(far.position_error, 0.6 - (0.28 + 0.17 + 0.01), 1e-6);  // straight, every actuator at l_max
+  // straight, every actuator at l_max, judged by the arm's pose at the returned q
+  EXPECT_NEAR(mk::test::miss(arm, far.q, Eigen::Vector3d(0.0, 0.0, 0.6), Eigen::Matrix3d::Identity()).position,
+              0.6 - (0.28 + 0.17 + 0.01), 1e-6);
+  EXPECT_NEAR(far.position_error, 0.6 - (0.28 + 0.17 + 0.01), 1e-6);
   EXPECT_TRUE(arm.within_limits(far.q));
 }
 

@@ -9,6 +9,7 @@
 #include "modalkin/ik/pose.hpp"
 #include "modalkin/paper_scenarios.hpp"
 #include "test_support.hpp"
+#include "untimed.hpp"
 
 namespace mk = modalkin;
 
@@ -19,7 +20,7 @@ using ArmM = mk::Arm<double, 3, mk::Modal<11>>;
 TEST(PoseIk, RandomReachablePosesColdStarted) {
   const auto arm = mk::prototype_arm<double, mk::Modal<11>>();
   std::mt19937_64 rng(2016);
-  mk::PoseOptions options;  // 1e-7 m, 1e-6 rad, L-BFGS, restarts within 50 ms
+  const mk::PoseOptions options = mk::test::untimed();  // 1e-7 m, 1e-6 rad, L-BFGS, 20 restarts
   int reached = 0, outside = 0, restarted = 0;
   double total_seconds = 0, worst_seconds = 0;
   const int n = 1000;
@@ -30,12 +31,14 @@ TEST(PoseIk, RandomReachablePosesColdStarted) {
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     total_seconds += seconds;
     worst_seconds = std::max(worst_seconds, seconds);
-    reached += r.status == mk::SolveStatus::converged && r.position_error <= 1e-6 && r.orientation_error <= 1e-5 ? 1 : 0;
+    const bool ok = mk::test::reached(arm, r, target.translation(), target.linear(), 1e-6, 1e-5);
+    mk::test::expect_converged_is_true(arm, r, target.translation(), target.linear());
+    reached += ok ? 1 : 0;
     outside += arm.within_limits(r.q) ? 0 : 1;
     restarted += r.restarts > 0 ? 1 : 0;
   }
   std::printf("pose IK, %d random reachable poses from q = 0: %.1f %% within 1e-6 m and 1e-5 rad, "
-              "%d needed restarts, mean %.0f us per solve, worst %.1f ms (budget 50 ms)\n",
+              "%d needed restarts, mean %.0f us per solve, worst %.1f ms (no time limit)\n",
               n, 100.0 * reached / n, restarted, 1e6 * total_seconds / n, 1e3 * worst_seconds);
   EXPECT_GE(reached, 990);
   EXPECT_EQ(outside, 0);
@@ -52,11 +55,10 @@ double objective(const ArmM& arm, const ArmM::Joints& q, const Eigen::Vector3d& 
 // algorithm (SLSQP), no restarts. Returns the best objective found.
 double multistart_best(const ArmM& arm, const Eigen::Vector3d& p, const Eigen::Matrix3d& R, int starts) {
   std::mt19937_64 rng(777);
-  mk::PoseOptions options;
+  mk::PoseOptions options = mk::test::untimed();
   options.algorithm = mk::PoseAlgorithm::slsqp;
   options.restarts = 0;
   options.max_evaluations = 300;
-  options.max_time = 1.0;
   double best = INFINITY;
   for (int s = 0; s < starts; ++s) {
     const auto r = mk::solve_pose(arm, p, R, mk::test::random_joints(arm, rng), options);
@@ -70,8 +72,7 @@ double multistart_best(const ArmM& arm, const Eigen::Vector3d& p, const Eigen::M
 // either reached (1e-6 m, 1e-5 rad) or shown by an independent multistart to be no better reachable.
 TEST(PoseIk, Section54LineWithFixedOrientationsAndOrientationSweep) {
   const auto arm = mk::prototype_arm<double, mk::Modal<11>>();
-  mk::PoseOptions options;
-  options.max_time = 0.2;
+  const mk::PoseOptions options = mk::test::untimed();
   const auto orientations = mk::paper::line_orientations();
   const int points = 20;
   for (int c = 0; c < 4; ++c) {
@@ -83,7 +84,7 @@ TEST(PoseIk, Section54LineWithFixedOrientationsAndOrientationSweep) {
                                                             : mk::paper::sweep_orientation(t));
       const auto r = mk::solve_pose(arm, p, R, q, options);
       EXPECT_TRUE(arm.within_limits(r.q));
-      if (r.position_error <= 1e-6 && r.orientation_error <= 1e-5) {
+      if (mk::test::reached(arm, r, p, R, 1e-6, 1e-5)) {
         ++reached;
         q = r.q;  // warm start along the path
         continue;
@@ -113,18 +114,60 @@ TEST(PoseIk, OrientationAloneAndTargetForms) {
   std::mt19937_64 rng(61);
   for (int n = 0; n < 50; ++n) {
     const auto T = arm.tip_pose(mk::test::random_joints(arm, rng));
-    const auto r = mk::solve_orientation(arm, Eigen::Matrix3d(T.linear()), arm.zero_joints());
+    const auto r = mk::solve_orientation(arm, Eigen::Matrix3d(T.linear()), arm.zero_joints(), mk::test::untimed());
     EXPECT_EQ(r.status, mk::SolveStatus::converged);
-    EXPECT_LE(r.orientation_error, 1e-6);
+    const double angle = mk::test::miss(arm, r.q, Eigen::Vector3d::Zero(), T.linear()).angle;
+    EXPECT_LE(angle, 1e-6);
+    EXPECT_TRUE(mk::test::orientations_agree(r.orientation_error, angle, T.linear(), arm.tip_pose(r.q).linear()));
+    EXPECT_EQ(r.position_error, 0.0);  // not asked for
     EXPECT_TRUE(arm.within_limits(r.q));
   }
+  // One target, stated three ways; each judged against the rotation the test builds itself (the
+  // nearest rotation to the model's matrix: a quaternion or ZXZ angles can only state a rotation).
   const auto T = arm.tip_pose(mk::test::random_joints(arm, rng));
   const Eigen::Vector3d p = T.translation();
-  const auto by_matrix = mk::solve_pose(arm, p, Eigen::Matrix3d(T.linear()), arm.zero_joints());
-  const auto by_quaternion = mk::solve_pose(arm, p, Eigen::Quaterniond(T.linear()), arm.zero_joints());
-  const auto by_zxz = mk::solve_pose_zxz(arm, p, mk::zxz_from_rotation(T.linear()), arm.zero_joints());
-  EXPECT_TRUE(by_matrix.ok() && by_quaternion.ok() && by_zxz.ok());
+  const Eigen::Matrix3d R = mk::test::nearest_rotation(T.linear());
+  const auto by_matrix = mk::solve_pose(arm, p, R, arm.zero_joints(), mk::test::untimed());
+  const auto by_quaternion = mk::solve_pose(arm, p, Eigen::Quaterniond(R), arm.zero_joints(), mk::test::untimed());
+  EXPECT_TRUE(mk::test::reached(arm, by_matrix, p, R, 1e-6, 1e-5));
+  EXPECT_TRUE(mk::test::reached(arm, by_quaternion, p, R, 1e-6, 1e-5));
   EXPECT_LT((by_matrix.q - by_quaternion.q).norm(), 1e-6);
+  // ZXZ angles (eq. 14) chosen here, the rotation Rz(alpha) Rx(beta) Rz(gamma) multiplied out here.
+  const auto Rz = [](double a) { return (Eigen::Matrix3d() << std::cos(a), -std::sin(a), 0, std::sin(a), std::cos(a), 0, 0, 0, 1).finished(); };
+  const auto Rx = [](double a) { return (Eigen::Matrix3d() << 1, 0, 0, 0, std::cos(a), -std::sin(a), 0, std::sin(a), std::cos(a)).finished(); };
+  const Eigen::Vector3d zxz = mk::zxz_from_rotation(R);
+  const Eigen::Matrix3d by_hand = Rz(zxz[0]) * Rx(zxz[1]) * Rz(zxz[2]);
+  ASSERT_LT((by_hand - R).cwiseAbs().maxCoeff(), 1e-14);
+  const auto by_zxz = mk::solve_pose_zxz(arm, p, zxz, arm.zero_joints(), mk::test::untimed());
+  EXPECT_TRUE(mk::test::reached(arm, by_zxz, p, by_hand, 1e-6, 1e-5)) << "zxz = " << zxz.transpose();
+}
+
+// Aim (section 5.5): the tip at a position with its z axis along a direction; judged by the angle
+// between the tip's z axis and the direction, computed here.
+TEST(PoseIk, AimReachesPositionAndDirection) {
+  const auto arm = mk::prototype_arm<double, mk::Modal<11>>();
+  std::mt19937_64 rng(62);
+  int reached = 0;
+  for (int n = 0; n < 100; ++n) {
+    const auto T = arm.tip_pose(mk::test::random_joints(arm, rng));
+    const Eigen::Vector3d p = T.translation(), direction = 2.5 * T.linear().col(2);
+    const auto r = mk::solve_aim(arm, p, direction, arm.zero_joints(), mk::test::untimed());
+    EXPECT_TRUE(arm.within_limits(r.q));
+    const auto at = arm.tip_pose(r.q);
+    const double position = (at.translation() - p).norm();
+    const Eigen::Vector3d z = at.linear().col(2).normalized();  // a truncated model's z is not of unit length
+    const double angle = 2 * std::asin(std::min(1.0, (z - direction.normalized()).norm() / 2));
+    const bool ok = position <= 1e-6 && angle <= 1e-5;
+    if (ok) {
+      EXPECT_NEAR(r.position_error, position, 1e-12);
+      EXPECT_NEAR(r.orientation_error, angle, 1e-9);
+    }
+    if (r.ok()) {
+      EXPECT_TRUE(position <= 1e-7 && angle <= 1e-6 + 1e-12) << position << " m, " << angle << " rad";
+    }
+    reached += ok;
+  }
+  EXPECT_EQ(reached, 100);
 }
 
 TEST(PoseIk, UnreachableAndInvalidTargets) {
@@ -132,11 +175,14 @@ TEST(PoseIk, UnreachableAndInvalidTargets) {
   const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
   // Straight up is the only way to 0.63 m; tilted by 90 degrees it cannot be had.
   const Eigen::Matrix3d tilted = Eigen::AngleAxisd(EIGEN_PI / 2, Eigen::Vector3d::UnitX()).toRotationMatrix();
-  const auto r = mk::solve_pose(arm, Eigen::Vector3d(0, 0, 0.63), tilted, arm.zero_joints());
+  const auto r = mk::solve_pose(arm, Eigen::Vector3d(0, 0, 0.63), tilted, arm.zero_joints(), mk::test::untimed());
   EXPECT_NE(r.status, mk::SolveStatus::converged);
   EXPECT_NE(r.status, mk::SolveStatus::invalid_input);
   EXPECT_TRUE(arm.within_limits(r.q));
-  EXPECT_GT(r.position_error + r.orientation_error, 1e-3);
+  const auto m = mk::test::miss(arm, r.q, Eigen::Vector3d(0, 0, 0.63), tilted);
+  EXPECT_GT(m.position + m.angle, 1e-3);
+  EXPECT_NEAR(r.position_error, m.position, 1e-12);
+  EXPECT_NEAR(r.orientation_error, m.angle, 1e-9 + 1e-6 * m.angle);
 
   const double nan = std::nan("");
   EXPECT_EQ(mk::solve_pose(arm, Eigen::Vector3d(nan, 0, 0.3), I, arm.zero_joints()).status,

@@ -35,8 +35,13 @@ Rate cold_start_rate(bool random_start, int targets = 1000) {
     const auto r = mk::solve_position(arm, Eigen::Vector3d(T.translation()), start);
     ++rate.total;
     rate.outside_limits += arm.within_limits(r.q) ? 0 : 1;
-    // Success is judged on the model's own forward kinematics and on the returned status.
-    if (r.status == mk::SolveStatus::converged && r.position_error <= 1e-6) ++rate.converged;
+    // Success is judged on the model's own forward kinematics at the returned q (computed here), and
+    // a converged status must be true by it.
+    const Eigen::Vector3d target = T.translation();
+    if (mk::test::reached_position(arm, r, target, 1e-6)) ++rate.converged;
+    if (r.ok()) {
+      EXPECT_LE(mk::test::miss(arm, r.q, target, Eigen::Matrix3d::Identity()).position, 1e-9 * (1 + 1e-9));
+    }
     rate.worst = std::max(rate.worst, double(r.position_error));
   }
   return rate;
@@ -95,7 +100,7 @@ TEST(PositionIk, TracksTheSpiralAndTheArcOfSection53) {
     decltype(modal11)::Joints q = mk::test::random_joints(modal11, rng);
     for (double t : mk::paper::samples(100)) {
       const auto r = mk::solve_position(modal11, trajectory(t), q);
-      modal11_ok += r.status == mk::SolveStatus::converged && r.position_error <= 1e-6 ? 1 : 0;
+      modal11_ok += mk::test::reached_position(modal11, r, trajectory(t), 1e-6) ? 1 : 0;
       EXPECT_TRUE(modal11.within_limits(r.q));
       q = r.q;
     }

@@ -78,9 +78,12 @@ TEST(Jacobian, CurveParametricMatchesAwayFromStraightAndFailsNearIt) {
 #endif
     EXPECT_LT((J - exact.jacobian(q, 3.0)).cwiseAbs().maxCoeff(), 1e-8 * J.cwiseAbs().maxCoeff());
   }
+  // 1/32 m: u of eq. (2) is exactly 0 at h = 0 on any IEEE machine (no rounding in its products), and
+  // at h = 1e-12 its rounding (~1e-19 in u^2 = 1e-24) leaves no correct digit; both are certain failures.
+  // At h = 1e-9 the outcome depends on the last bits of u: printed, not asserted.
   int cp_failures = 0;
   for (double h : {0.0, 1e-12, 1e-9}) {
-    decltype(cp)::Joints q = decltype(cp)::Joints::Constant(0.03);
+    decltype(cp)::Joints q = decltype(cp)::Joints::Constant(0.03125);
     q[0] += h;
     q[4] -= h;
     q[8] += 0.5 * h;
@@ -88,14 +91,14 @@ TEST(Jacobian, CurveParametricMatchesAwayFromStraightAndFailsNearIt) {
     decltype(cp)::Jacobian J_cp;
     const bool cp_ok = cp.try_jacobian(q, 3.0, J_cp) == mk::Status::ok && J_cp.allFinite() &&
                        (J_cp - J_exact).cwiseAbs().maxCoeff() < 1e-6 * J_exact.cwiseAbs().maxCoeff();
-    cp_failures += cp_ok ? 0 : 1;
+    cp_failures += cp_ok || h > 1e-10 ? 0 : 1;
     std::printf("h = %g: CP Jacobian %s (max |J_cp - J_exact| = %.3g)\n", h, cp_ok ? "ok" : "WRONG",
                 (J_cp - J_exact).cwiseAbs().maxCoeff());
     EXPECT_TRUE(J_exact.allFinite());
     const auto modal = mk::prototype_arm<double, mk::ModalFull>();
     EXPECT_LT((modal.jacobian(q, 3.0) - J_exact).cwiseAbs().maxCoeff(), 1e-12 * J_exact.cwiseAbs().maxCoeff());
   }
-  EXPECT_EQ(cp_failures, 3);
+  EXPECT_EQ(cp_failures, 2);
 }
 
 TEST(Jacobian, SectionsBeyondXiDoNotMove) {

@@ -1,7 +1,9 @@
 // Inverse kinematics on the configuration-space kinds: cold-start success on 1000 seeded random
 // reachable targets for 2- and 3-section arms, extensible and inextensible, bending up to 90 degrees
-// per section; every returned q inside the kind's feasible set (a disk of bending, not a box). The
-// times printed are for the record (README, issue notes), never asserted.
+// per section; every returned q inside the kind's feasible set (a disk of bending, not a box), judged
+// here from the section parameters. Success is judged by the forward kinematics at the returned q.
+// The times printed are for the record (README, issue notes), never asserted; the solvers run with
+// no wall-time limit, so the counts do not depend on the machine's load.
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -10,6 +12,7 @@
 
 #include "modalkin/ik/pose.hpp"
 #include "test_support.hpp"
+#include "untimed.hpp"
 
 namespace mk = modalkin;
 
@@ -40,22 +43,42 @@ struct Tally {
   }
 };
 
+// The feasible set of a configuration-space section, from its parameters (not the arm's within_limits):
+// |b| <= max_bend and s within [min_length, max_length] for each section (q = bx, by[, s]).
 template <class Arm>
-void expect_solves(const Arm& arm, const char* name) {
+bool feasible(const Arm& arm, const typename Arm::Joints& q, double max_bend, double min_length, double max_length) {
+  const int per = arm.num_joints() / arm.num_sections();
+  for (int k = 0; k < arm.num_sections(); ++k) {
+    const double bx = q[per * k], by = q[per * k + 1];
+    if (!(std::hypot(bx, by) <= max_bend * (1 + 1e-12))) return false;
+    if (per == 3 && !(q[per * k + 2] >= min_length && q[per * k + 2] <= max_length)) return false;
+  }
+  return true;
+}
+
+template <class Arm>
+void expect_solves(const Arm& arm, const char* name, double max_bend, double min_length, double max_length) {
   std::mt19937_64 rng(2024 + Arm::kSections);
   Tally position, pose;
   for (int n = 0; n < kTargets; ++n) {
     const typename Arm::Joints q_true = mk::test::random_feasible(arm, rng);
     const auto target = arm.tip_pose(q_true);
     const auto started = std::chrono::steady_clock::now();
-    const auto p = mk::solve_position(arm, Eigen::Vector3d(target.translation()), arm.zero_joints());
+    const Eigen::Vector3d p_target = target.translation();
+    const Eigen::Matrix3d R_target = target.linear();
+    const auto p = mk::solve_position(arm, p_target, arm.zero_joints());
     const auto middle = std::chrono::steady_clock::now();
-    const auto r = mk::solve_pose(arm, target, arm.zero_joints());
+    const auto r = mk::solve_pose(arm, target, arm.zero_joints(), mk::test::untimed());
     const auto done = std::chrono::steady_clock::now();
-    ASSERT_TRUE(arm.within_limits(p.q)) << name << " position q = " << p.q.transpose();
-    ASSERT_TRUE(arm.within_limits(r.q)) << name << " pose q = " << r.q.transpose();
-    position.add(p.position_error <= 1e-6, std::chrono::duration<double, std::micro>(middle - started).count());
-    pose.add(r.position_error <= 1e-6 && r.orientation_error <= 1e-5,
+    ASSERT_TRUE(feasible(arm, p.q, max_bend, min_length, max_length)) << name << " position q = " << p.q.transpose();
+    ASSERT_TRUE(feasible(arm, r.q, max_bend, min_length, max_length)) << name << " pose q = " << r.q.transpose();
+    mk::test::expect_converged_is_true(arm, r, p_target, R_target);
+    if (p.ok()) {
+      EXPECT_LE(mk::test::miss(arm, p.q, p_target, R_target).position, 1e-9 * (1 + 1e-9));
+    }
+    position.add(mk::test::reached_position(arm, p, p_target, 1e-6),
+                 std::chrono::duration<double, std::micro>(middle - started).count());
+    pose.add(mk::test::reached(arm, r, p_target, R_target, 1e-6, 1e-5),
              std::chrono::duration<double, std::micro>(done - middle).count());
   }
   std::printf("%-34s position %4d/%d (mean %6.1f us, worst %7.1f us)  pose %4d/%d (mean %6.1f us, worst %7.1f us)\n",
@@ -70,19 +93,19 @@ const auto kInextensible = mk::InextensibleBendingParametersd{}.with_length(0.12
 
 TEST(KindIk, ExtensibleBendingTwoSections) {
   expect_solves(bending_arm<mk::Arm<double, 2, mk::Modal<11>, mk::ExtensibleBending>>(kExtensible),
-                "extensible_bending x2 / msf11");
+                "extensible_bending x2 / msf11", kPi / 2, 0.10, 0.14);
 }
 TEST(KindIk, ExtensibleBendingThreeSections) {
   expect_solves(bending_arm<mk::Arm<double, 3, mk::Modal<11>, mk::ExtensibleBending>>(kExtensible),
-                "extensible_bending x3 / msf11");
+                "extensible_bending x3 / msf11", kPi / 2, 0.10, 0.14);
 }
 TEST(KindIk, InextensibleBendingTwoSections) {
   expect_solves(bending_arm<mk::Arm<double, 2, mk::Modal<11>, mk::InextensibleBending>>(kInextensible),
-                "inextensible_bending x2 / msf11");
+                "inextensible_bending x2 / msf11", kPi / 2, 0.12, 0.12);
 }
 TEST(KindIk, InextensibleBendingThreeSections) {
   expect_solves(bending_arm<mk::Arm<double, 3, mk::Modal<11>, mk::InextensibleBending>>(kInextensible),
-                "inextensible_bending x3 / msf11");
+                "inextensible_bending x3 / msf11", kPi / 2, 0.12, 0.12);
 }
 
 // Sections that differ in kind, described in configuration space (README): a fixed-length section is
@@ -97,9 +120,11 @@ TEST(KindIk, AFixedLengthSectionAmongExtensibleOnesKeepsItsLength) {
     ASSERT_EQ(q[2], 0.12);
     const auto target = arm.tip_pose(q);
     const auto p = mk::solve_position(arm, Eigen::Vector3d(target.translation()), arm.zero_joints());
+    EXPECT_TRUE(mk::test::reached_position(arm, p, target.translation(), 1e-9 * (1 + 1e-9)));
     EXPECT_EQ(p.status, mk::SolveStatus::converged);
     EXPECT_EQ(p.q[2], 0.12);
-    const auto r = mk::solve_pose(arm, target, arm.zero_joints());
+    const auto r = mk::solve_pose(arm, target, arm.zero_joints(), mk::test::untimed());
+    EXPECT_TRUE(mk::test::reached(arm, r, target.translation(), target.linear(), 1e-7 * (1 + 1e-9), 1e-6 * 1.05));
     EXPECT_EQ(r.status, mk::SolveStatus::converged);
     EXPECT_EQ(r.q[2], 0.12);
   }
@@ -117,9 +142,9 @@ TEST(KindIk, TargetsBeyondTheBendingDiskGiveAFeasibleClosestPoint) {
     if (arm.within_limits(q_wide)) continue;
     const auto target = wide.tip_pose(q_wide);
     const auto p = mk::solve_position(arm, Eigen::Vector3d(target.translation()), arm.zero_joints());
-    EXPECT_TRUE(arm.within_limits(p.q));
-    const auto r = mk::solve_pose(arm, target, arm.zero_joints());
-    EXPECT_TRUE(arm.within_limits(r.q));
+    EXPECT_TRUE(feasible(arm, p.q, kPi / 2, 0.12, 0.12));
+    const auto r = mk::solve_pose(arm, target, arm.zero_joints(), mk::test::untimed());
+    EXPECT_TRUE(feasible(arm, r.q, kPi / 2, 0.12, 0.12));
     if (r.status != mk::SolveStatus::converged) {
       EXPECT_NE(r.status, mk::SolveStatus::invalid_input);
       ++beyond;

@@ -136,7 +136,7 @@ TEST(Msf, FullPrecisionOrderMatchesExactEverywhereInThePrototypeLimits) {
   double worst = 0, worst_partial = 0;
   for (int n = 0; n < 200000; ++n) {
     const auto q = mk::test::random_section_q<double>(rng);
-    std::uniform_real_distribution<double> uxi(0.0, 1.0);
+    const mk::test::Uniform uxi(0.0, 1.0);
     const double xi = n % 4 == 0 ? 1.0 : uxi(rng);
     mk::ElementVector<double> exact, modal;
     mk::ElementPartials<double> dexact, dmodal;
@@ -151,17 +151,91 @@ TEST(Msf, FullPrecisionOrderMatchesExactEverywhereInThePrototypeLimits) {
   EXPECT_LT(worst_partial, 1e-13);
 }
 
+// max_element_error<Modal<order>>(s, grid) for an order chosen at run time (1..15 or the full order).
+template <int... Orders>
+double element_error_of_order(int order, const mk::SectionParametersd& s, int grid, std::integer_sequence<int, Orders...>) {
+  double e = NAN;
+  ((order == Orders + 1 ? (e = mk::max_element_error<mk::Modal<Orders + 1>>(s, grid), 0) : 0), ...);
+  if (order == mk::generated::msf_full_precision_order) e = mk::max_element_error<mk::ModalFull>(s, grid);
+  return e;
+}
+double element_error_of_order(int order, const mk::SectionParametersd& s) {
+  return element_error_of_order(order, s, 21, std::make_integer_sequence<int, mk::generated::msf_highest_paper_order>{});
+}
+
+// select_order's answer is the smallest that meets the target (order - 1 does not), pinned to the
+// README's figures ("Which model": 6 / 8, 10 / 13, 13 / 38, 38 / 38 for 1 % and 0.01 %), and eq. (8)
+// pinned to the README's 14 for the prototype.
 TEST(Msf, OrderSelection) {
   const auto section = mk::prototype_section<double>();
   EXPECT_NEAR(mk::max_bending_angle(section) * 180 / EIGEN_PI, 183.35, 0.01);
-  const int ours = mk::select_order(section, 1.0);
   const int paper = mk::paper_order(mk::max_bending_angle(section), 1.0);
-  std::printf("1 %% at phi_max = 184 deg: measured order %d, eq. (8) order %d (paper chose 11)\n", ours, paper);
-  EXPECT_LE(mk::max_element_error<mk::Modal<11>>(section), 1.0);
-  EXPECT_GE(ours, 1);
-  EXPECT_LE(ours, 11);
-  EXPECT_GT(mk::max_element_error<mk::Modal<9>>(section, 21), 1.0 * (ours <= 9 ? 0 : 1));
+  std::printf("1 %% at phi_max = 184 deg: measured order %d, eq. (8) order %d (paper chose 11)\n",
+              mk::select_order(section, 1.0), paper);
+  EXPECT_EQ(paper, 14);
+  EXPECT_LE(mk::max_element_error<mk::Modal<11>>(section), 1.0);  // the paper's choice meets 1 % too
+  const struct {
+    double l_max;
+    int one_percent, hundredth;
+  } rows[] = {{0.03, 6, 8}, {0.06, 10, 13}, {0.08, 13, 38}, {0.12, 38, 38}};
+  for (const auto& row : rows) {
+    const auto s = mk::SectionParametersd{}.with_rest_length(0.15).with_radius(0.0125).with_limits(0.0, row.l_max);
+    for (const auto& [percent, expected] : {std::pair{1.0, row.one_percent}, std::pair{0.01, row.hundredth}}) {
+      const int order = mk::select_order(s, percent);
+      EXPECT_EQ(order, expected) << "l_max " << row.l_max << ", " << percent << " %";
+      EXPECT_LE(element_error_of_order(order, s), percent) << "order " << order << " misses the target";
+      if (order <= mk::generated::msf_highest_paper_order && order > 1) {
+        EXPECT_GT(element_error_of_order(order - 1, s), percent) << "order " << order - 1 << " meets it too";
+      }
+      if (order == mk::generated::msf_full_precision_order) {  // none of the orders 1..15 meets it
+        EXPECT_GT(element_error_of_order(mk::generated::msf_highest_paper_order, s), percent);
+      }
+    }
+  }
   EXPECT_EQ(mk::select_order(section, 1e-30), mk::generated::msf_full_precision_order);
+}
+
+// The README's accuracy table ("Which model"), each figure to the digits printed there: element error
+// in percent and tip error of one section, worst over the actuator box (section_accuracy, grid 21).
+TEST(Msf, ReadmeAccuracyTable) {
+  struct Figure {
+    double l_max;
+    int order;
+    double percent, tip;  // tip < 0: not printed
+  };
+  const Figure figures[] = {
+      {0.03, 5, 2.2, 0.58e-3}, {0.03, 8, 0.009, 3.7e-6}, {0.03, 11, 6e-5, 10e-9},   {0.03, 15, 8.5e-9, -1},
+      {0.06, 5, 62, 35e-3},    {0.06, 8, 4.4, 1.8e-3},   {0.06, 11, 0.11, 40e-6},   {0.06, 15, 3e-4, 87.5e-9},
+      {0.08, 5, 307, -1},      {0.08, 8, 55, 24e-3},     {0.08, 11, 3.4, 1.25e-3},  {0.08, 15, 0.027, 8.6e-6},
+      {0.12, 5, 2600, 1.9},    {0.12, 8, 1760, 0.86},    {0.12, 11, 399, 0.155},    {0.12, 15, 17, 5.5e-3},
+  };
+  // Half a unit of the figure's last printed digit (its significant digits, at most three).
+  const auto half_unit = [](double v) {
+    const double lead = std::floor(std::log10(std::abs(v)) + 1e-12);
+    for (int digits = 0; digits < 3; ++digits) {
+      const double unit = std::pow(10, lead - digits);
+      if (std::abs(v / unit - std::round(v / unit)) < 1e-6) return 0.5 * unit * (1 + 1e-9);
+    }
+    return 0.5 * std::pow(10, lead - 2) * (1 + 1e-9);
+  };
+  for (const auto& f : figures) {
+    const auto s = mk::SectionParametersd{}.with_rest_length(0.15).with_radius(0.0125).with_limits(0.0, f.l_max);
+    mk::SectionAccuracy a;
+    switch (f.order) {
+      case 5: a = mk::section_accuracy<mk::Modal<5>>(s, 21); break;
+      case 8: a = mk::section_accuracy<mk::Modal<8>>(s, 21); break;
+      case 11: a = mk::section_accuracy<mk::Modal<11>>(s, 21); break;
+      default: a = mk::section_accuracy<mk::Modal<15>>(s, 21); break;
+    }
+    EXPECT_NEAR(a.element_error_percent, f.percent, half_unit(f.percent)) << "l_max " << f.l_max << ", Modal<" << f.order << ">";
+    if (f.tip > 0) {
+      EXPECT_NEAR(a.tip_position_error, f.tip, half_unit(f.tip)) << "l_max " << f.l_max << ", Modal<" << f.order << ">";
+    }
+  }
+  for (double l_max : {0.03, 0.06, 0.08, 0.12}) {  // ModalFull: rounding only (printed 1e-13 % and below)
+    const auto s = mk::SectionParametersd{}.with_rest_length(0.15).with_radius(0.0125).with_limits(0.0, l_max);
+    EXPECT_LT(mk::section_accuracy<mk::ModalFull>(s, 21).element_error_percent, 1e-12);
+  }
 }
 
 }  // namespace

@@ -90,8 +90,9 @@ TEST(PaperResults, Table3TipErrorOfThePapersOrder11) {
 void expect_reachability(int reading_index, const std::array<int, 4>& expected_reached, int points) {
   const auto reading = mk::paper::frame_readings()[static_cast<std::size_t>(reading_index)];
   for (int line = 0; line < 4; ++line) {
+    // No wall-time limit: the counts depend on the solver's restarts and evaluations alone.
     const auto r = mk::paper::track_figure19_line<mk::Modal<11>>(reading, line, points, 20,
-                                                               [](double, const auto&, const auto&) {});
+                                                               [](double, const auto&, const auto&) {}, INFINITY);
     EXPECT_EQ(r.reached + r.confirmed, r.points) << reading.name << " line " << char('a' + line);
     if (expected_reached[static_cast<std::size_t>(line)] >= 0) {
       EXPECT_EQ(r.reached, expected_reached[static_cast<std::size_t>(line)]) << reading.name << " line " << char('a' + line);

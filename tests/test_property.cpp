@@ -18,7 +18,7 @@ namespace {
 // One actuator value from a mixture of the cases the contract names.
 double draw(std::mt19937_64& rng, double base) {
   std::uniform_int_distribution<int> kind(0, 9);
-  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const mk::test::Uniform u(0.0, 1.0);
   switch (kind(rng)) {
     case 0: return 0.0;                                               // at l_min
     case 1: return 0.06;                                              // at l_max
@@ -38,10 +38,10 @@ void check_kinematics(int n, std::mt19937_64& rng, int& overflowed) {
   using Arm = std::decay_t<decltype(arm)>;
   typename Arm::Transform T;
   typename Arm::Jacobian J;
-  std::uniform_real_distribution<double> uxi(0.0, 3.0);
+  const mk::test::Uniform uxi(0.0, 3.0);
   for (int i = 0; i < n; ++i) {
     typename Arm::Joints q;
-    const double base = 0.06 * std::uniform_real_distribution<double>(0, 1)(rng);
+    const double base = 0.06 * mk::test::Uniform(0, 1)(rng);
     for (int j = 0; j < 9; ++j) q[j] = draw(rng, base);
     const double xi = i % 3 == 0 ? 3.0 : uxi(rng);
     const mk::Status sp = arm.try_pose(q, xi, T);
@@ -77,7 +77,7 @@ TEST(Property, RandomInputsSolvers) {
   const auto arm = mk::prototype_arm<double, mk::Modal<11>>();
   using Arm = std::decay_t<decltype(arm)>;
   std::mt19937_64 rng(77);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const mk::test::Uniform u(-1.0, 1.0);
   int counts[5] = {0, 0, 0, 0, 0};
   mk::PositionOptions options;
   options.restarts = 2;
@@ -103,8 +103,10 @@ TEST(Property, RandomInputsSolvers) {
     for (int j = 0; j < 9; ++j) q0[j] = draw(rng, 0.03);
     const Eigen::Vector3d p(u(rng), u(rng), u(rng));
     const Eigen::Matrix3d R = Eigen::Quaterniond(u(rng), u(rng), u(rng), u(rng)).normalized().toRotationMatrix();
-    mk::PoseOptions po;
-    po.max_time = 0.002;
+    mk::PoseOptions po;  // bounded by evaluations, not by the clock: every run takes the same path
+    po.max_time = INFINITY;
+    po.max_evaluations = 60;
+    po.restarts = 2;
     const auto r = mk::solve_pose(arm, p, R, q0, po);
     ASSERT_TRUE(arm.within_limits(r.q));
     ASSERT_TRUE(std::isfinite(r.position_error) && std::isfinite(r.orientation_error));

@@ -195,7 +195,7 @@ TEST(SectionKinds, PaperExtensorsEqualTheSameShapeAsAnExtensibleBendingSection) 
 
 TEST(SectionKinds, ConversionsToAndFromCurvatureCoordinatesRoundTrip) {
   std::mt19937_64 rng(4);
-  std::uniform_real_distribution<double> kappa(0.0, 20.0), phi(-kPi + 1e-9, kPi), ell(0.05, 0.3);
+  const mk::test::Uniform kappa(0.0, 20.0), phi(-kPi + 1e-9, kPi), ell(0.05, 0.3);
   for (int n = 0; n < 500; ++n) {
     const mk::CurvatureCoordinates<double> c{kappa(rng), phi(rng), ell(rng)};
     const Eigen::Vector2d b = mk::bending_vector(c);
@@ -219,7 +219,7 @@ TEST(SectionKinds, ConversionsToAndFromCurvatureCoordinatesRoundTrip) {
 
 TEST(SectionKinds, SectionConfigurationReadsBackAConstantCurvatureTransform) {
   std::mt19937_64 rng(6);
-  std::uniform_real_distribution<double> bend(-2.0, 2.0), length(0.05, 0.3);
+  const mk::test::Uniform bend(-2.0, 2.0), length(0.05, 0.3);
   for (int n = 0; n < 500; ++n) {
     Eigen::Vector2d b(bend(rng), bend(rng));
     if (n % 50 == 0) b *= 1e-10 * (n / 50);  // at and next to straight
@@ -257,7 +257,7 @@ TEST(ActuatorLayouts, FourTendonsRoundTripAndTheirRedundantConstraintIsReported)
   const auto p = tendons();
   const auto layout = mk::ActuatorLayout<double>::evenly_spaced(4, p.radius);
   std::mt19937_64 rng(10);
-  std::uniform_real_distribution<double> pull(-p.max_pull, p.max_pull);
+  const mk::test::Uniform pull(-p.max_pull, p.max_pull);
   for (int n = 0; n < 100; ++n) {
     const Eigen::Vector2d q(pull(rng), pull(rng));  // TendonPairs' joints: pulls on the 0 and 90 degree tendons
     const Eigen::Vector2d b = shape_of(p, q).head<2>();
@@ -287,7 +287,7 @@ TEST(ActuatorLayouts, FourTendonsRoundTripAndTheirRedundantConstraintIsReported)
 TEST(ActuatorLayouts, ThreeTendonsOnAnInextensibleBackboneRoundTrip) {
   const auto layout = mk::ActuatorLayout<double>({0.3, 0.3 + 2 * kPi / 3, 0.3 + 4 * kPi / 3}, {0.01, 0.01, 0.01});
   std::mt19937_64 rng(12);
-  std::uniform_real_distribution<double> bend(-1.0, 1.0);
+  const mk::test::Uniform bend(-1.0, 1.0);
   for (int n = 0; n < 100; ++n) {
     const Eigen::Vector2d b(bend(rng), bend(rng));
     const Eigen::VectorXd d = layout.displacements(b);

@@ -1,6 +1,8 @@
 // Section models: the exact closed form against the paper's CP model, its behaviour at and near the
 // straight pose, orthonormal rotations, and the curve parameters of Figure 15.
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include <gtest/gtest.h>
 
@@ -25,6 +27,9 @@ mk::ElementVector<Scalar> elements(const mk::Vector3<Scalar>& q, Scalar xi = Sca
   return e;
 }
 
+// Modal<11>'s worst rotation defect max |R^T R - I| over the prototype's actuator box, measured.
+constexpr double kModal11RotationDefect = 4.618e-3;
+
 template <class Scalar>
 class SectionModelsTyped : public ::testing::Test {};
 using Scalars = ::testing::Types<float, double>;
@@ -36,9 +41,10 @@ TYPED_TEST(SectionModelsTyped, RotationsAreOrthonormalWithUnitDeterminant) {
   using Scalar = TypeParam;
   std::mt19937_64 rng(7);
   const Scalar tol = mk::test::Tolerance<Scalar>::tight;
+  double worst11 = 0;
   for (int n = 0; n < 2000; ++n) {
     const mk::Vector3<Scalar> q = random_section_q<Scalar>(rng);
-    std::uniform_real_distribution<double> uxi(0.0, 1.0);
+    const mk::test::Uniform uxi(0.0, 1.0);
     const Scalar xi = Scalar(uxi(rng));
     for (const auto& R : {mk::rotation_from_elements(elements<mk::Exact>(q, xi)),
                           mk::rotation_from_elements(elements<mk::ModalFull>(q, xi))}) {
@@ -51,8 +57,14 @@ TYPED_TEST(SectionModelsTyped, RotationsAreOrthonormalWithUnitDeterminant) {
       EXPECT_NEAR(R.determinant(), Scalar(1), 4 * tol);
     }
     const auto R11 = mk::rotation_from_elements(elements<mk::Modal<11>>(q, xi));
-    EXPECT_LT(((R11.transpose() * R11) - mk::Matrix3<Scalar>::Identity()).cwiseAbs().maxCoeff(), Scalar(2e-2));
+    worst11 = std::max(worst11, double(((R11.transpose() * R11) - mk::Matrix3<Scalar>::Identity()).cwiseAbs().maxCoeff()));
   }
+  // Modal<11>'s truncation: never more than the worst over the actuator box at the tip (the grid
+  // includes the corner of largest bend), which is pinned to its measured figure.
+  const double box = mk::section_accuracy<mk::Modal<11>>(mk::prototype_section<double>(), 21).rotation_defect;
+  std::printf("Modal<11> max |R^T R - I|: %.4g over 2000 random points, %.4g over the box\n", worst11, box);
+  EXPECT_NEAR(box, kModal11RotationDefect, 0.01 * kModal11RotationDefect);
+  EXPECT_LE(worst11, box * (1 + 1e-3) + 4 * double(tol));
 }
 
 TEST(SectionModels, ExactAgreesWithCurveParametricAwayFromStraightPose) {
@@ -63,7 +75,7 @@ TEST(SectionModels, ExactAgreesWithCurveParametricAwayFromStraightPose) {
     const mk::Vector3<double> q = random_section_q<double>(rng);
     if (mk::test::bend_measure(q) < 1e-3) continue;  // the CP model loses digits as u -> 0
     ++compared;
-    std::uniform_real_distribution<double> uxi(0.0, 1.0);
+    const mk::test::Uniform uxi(0.0, 1.0);
     const double xi = uxi(rng);
     worst = std::max(worst, (elements<mk::Exact>(q, xi) - elements<mk::CurveParametric>(q, xi)).cwiseAbs().maxCoeff());
   }
@@ -71,10 +83,11 @@ TEST(SectionModels, ExactAgreesWithCurveParametricAwayFromStraightPose) {
   EXPECT_LT(worst, 1e-12);
 }
 
-// Where u of eq. (2) evaluates to exactly 0 (l = 0, l = 0.045 m in double) the CP position is inf * 0;
-// at other equal lengths rounding leaves u ~ 1e-18 and the position is finite but only to ~1e-9 m.
+// Where u of eq. (2) is exactly 0 the CP position is inf * 0. Lengths with few binary digits (0, and
+// 1/32 m) make every product and sum in u exact, so it is 0 on any IEEE machine, contracted or not;
+// at other equal lengths rounding may leave u ~ 1e-18 and the position finite but only to ~1e-9 m.
 TEST(SectionModels, CurveParametricIsNaNAtTheStraightPoseAsThePaperSays) {
-  for (double l : {0.0, 0.045}) {
+  for (double l : {0.0, 0.03125}) {
     const double q[3] = {l, l, l};
     const auto e = elements<mk::CurveParametric>(q);
     EXPECT_TRUE(std::isnan(e[mk::kPx]) && std::isnan(e[mk::kPy]) && std::isnan(e[mk::kPz])) << "l = " << l;

@@ -11,13 +11,14 @@
 //   status   M         per row, as the scalar function would return it (may be null)
 // Element-major storage (BatchArray::elements: row strides 1) is the fastest: whole-register loads
 // and stores.
-// A row's result is the scalar function's to 1e-15 of its scale (SIMD contracts a*b+c differently);
+// A row's result is the scalar function's to 2e-15 of its scale (SIMD contracts a*b+c differently);
 // rows that are not ok hold NaN and spoil no other row. Each returns how many rows are ok.
 //
 // The MSF models run vectorised, lanes = configurations (detail/batch_kernels.hpp, simd/lanes.hpp);
 // the others (exact, CP) row by row. noexcept, no allocation for a compile-time section count. Given
 // Workers (workers.hpp), the rows are shared among its threads, with results bit-identical to the
-// single-threaded call.
+// single-threaded call. The lane count is the first template argument (batch_pose<4>(...)), by default
+// the widest the build targets (simd::kDefaultLanes); any power of two works on any build.
 
 #include <atomic>
 #include <cmath>
@@ -234,27 +235,27 @@ std::size_t shared_rows(Workers& workers, std::size_t M, std::size_t grain, Rows
 }  // namespace detail
 
 // ---- poses: element 4 i + c of a row is T(i, c) ---------------------------------------------------
-template <class Arm>
+template <int Lanes = simd::kDefaultLanes, class Arm>
 std::size_t batch_pose(const Arm& arm, BatchArray<const double> Q, std::size_t M, BatchXi xi,
                        BatchArray<double> poses, Status* status = nullptr,
                        JointFrame frame = JointFrame::after_offset) noexcept {
   static_assert(std::is_same_v<typename Arm::Scalar, double>, "batch_pose: an arm of doubles");
   if (M == 0) return 0;
   if constexpr (detail::kBatchOnLanes<Arm>) {
-    return detail::pose_rows<Arm, simd::kDefaultLanes>(arm, Q, 0, M, xi, frame, poses, status);
+    return detail::pose_rows<Arm, Lanes>(arm, Q, 0, M, xi, frame, poses, status);
   } else {
     return detail::pose_rows_scalar(arm, Q, 0, M, xi, frame, poses, status);
   }
 }
 
-template <class Arm>
+template <int Lanes = simd::kDefaultLanes, class Arm>
 std::size_t batch_pose(Workers& workers, const Arm& arm, BatchArray<const double> Q, std::size_t M, BatchXi xi,
                        BatchArray<double> poses, Status* status = nullptr,
                        JointFrame frame = JointFrame::after_offset) noexcept {
   static_assert(std::is_same_v<typename Arm::Scalar, double>, "batch_pose: an arm of doubles");
-  return detail::shared_rows(workers, M, simd::kDefaultLanes, [&](std::size_t begin, std::size_t end) {
+  return detail::shared_rows(workers, M, Lanes, [&](std::size_t begin, std::size_t end) {
     if constexpr (detail::kBatchOnLanes<Arm>) {
-      return detail::pose_rows<Arm, simd::kDefaultLanes>(arm, Q, begin, end, xi, frame, poses, status);
+      return detail::pose_rows<Arm, Lanes>(arm, Q, begin, end, xi, frame, poses, status);
     } else {
       return detail::pose_rows_scalar(arm, Q, begin, end, xi, frame, poses, status);
     }
@@ -262,7 +263,7 @@ std::size_t batch_pose(Workers& workers, const Arm& arm, BatchArray<const double
 }
 
 // ---- Jacobians: element n i + j of a row is J(i, j); the poses with them when `poses` is given ----
-template <class Arm>
+template <int Lanes = simd::kDefaultLanes, class Arm>
 std::size_t batch_jacobian(const Arm& arm, BatchArray<const double> Q, std::size_t M, BatchXi xi,
                            BatchArray<double> jacobians, Status* status = nullptr,
                            const BatchArray<double>* poses = nullptr,
@@ -270,21 +271,21 @@ std::size_t batch_jacobian(const Arm& arm, BatchArray<const double> Q, std::size
   static_assert(std::is_same_v<typename Arm::Scalar, double>, "batch_jacobian: an arm of doubles");
   if (M == 0) return 0;
   if constexpr (detail::kBatchOnLanes<Arm>) {
-    return detail::jacobian_rows<Arm, simd::kDefaultLanes>(arm, Q, 0, M, xi, frame, jacobians, status, poses);
+    return detail::jacobian_rows<Arm, Lanes>(arm, Q, 0, M, xi, frame, jacobians, status, poses);
   } else {
     return detail::jacobian_rows_scalar(arm, Q, 0, M, xi, frame, jacobians, status, poses);
   }
 }
 
-template <class Arm>
+template <int Lanes = simd::kDefaultLanes, class Arm>
 std::size_t batch_jacobian(Workers& workers, const Arm& arm, BatchArray<const double> Q, std::size_t M, BatchXi xi,
                            BatchArray<double> jacobians, Status* status = nullptr,
                            const BatchArray<double>* poses = nullptr,
                            JointFrame frame = JointFrame::after_offset) noexcept {
   static_assert(std::is_same_v<typename Arm::Scalar, double>, "batch_jacobian: an arm of doubles");
-  return detail::shared_rows(workers, M, simd::kDefaultLanes, [&](std::size_t begin, std::size_t end) {
+  return detail::shared_rows(workers, M, Lanes, [&](std::size_t begin, std::size_t end) {
     if constexpr (detail::kBatchOnLanes<Arm>) {
-      return detail::jacobian_rows<Arm, simd::kDefaultLanes>(arm, Q, begin, end, xi, frame, jacobians, status, poses);
+      return detail::jacobian_rows<Arm, Lanes>(arm, Q, begin, end, xi, frame, jacobians, status, poses);
     } else {
       return detail::jacobian_rows_scalar(arm, Q, begin, end, xi, frame, jacobians, status, poses);
     }
@@ -312,34 +313,34 @@ std::size_t batch_solve_position(Workers& workers, const Arm& arm, BatchArray<co
 }
 
 // ---- C-order shorthands: raw pointers to row-major storage ---------------------------------------
-template <class Arm>
+template <int Lanes = simd::kDefaultLanes, class Arm>
 std::size_t batch_pose(const Arm& arm, const double* Q, std::size_t M, BatchXi xi, double* poses,
                        Status* status = nullptr, JointFrame frame = JointFrame::after_offset) noexcept {
-  return batch_pose(arm, BatchArray<const double>::rows(Q, static_cast<std::size_t>(arm.num_joints())), M, xi,
+  return batch_pose<Lanes>(arm, BatchArray<const double>::rows(Q, static_cast<std::size_t>(arm.num_joints())), M, xi,
                     BatchArray<double>::rows(poses, 16), status, frame);
 }
-template <class Arm>
+template <int Lanes = simd::kDefaultLanes, class Arm>
 std::size_t batch_pose(Workers& workers, const Arm& arm, const double* Q, std::size_t M, BatchXi xi, double* poses,
                        Status* status = nullptr, JointFrame frame = JointFrame::after_offset) noexcept {
-  return batch_pose(workers, arm, BatchArray<const double>::rows(Q, static_cast<std::size_t>(arm.num_joints())), M,
+  return batch_pose<Lanes>(workers, arm, BatchArray<const double>::rows(Q, static_cast<std::size_t>(arm.num_joints())), M,
                     xi, BatchArray<double>::rows(poses, 16), status, frame);
 }
-template <class Arm>
+template <int Lanes = simd::kDefaultLanes, class Arm>
 std::size_t batch_jacobian(const Arm& arm, const double* Q, std::size_t M, BatchXi xi, double* jacobians,
                            Status* status = nullptr, double* poses = nullptr,
                            JointFrame frame = JointFrame::after_offset) noexcept {
   const std::size_t n = static_cast<std::size_t>(arm.num_joints());
   const BatchArray<double> P = BatchArray<double>::rows(poses, 16);
-  return batch_jacobian(arm, BatchArray<const double>::rows(Q, n), M, xi, BatchArray<double>::rows(jacobians, 6 * n),
+  return batch_jacobian<Lanes>(arm, BatchArray<const double>::rows(Q, n), M, xi, BatchArray<double>::rows(jacobians, 6 * n),
                         status, poses != nullptr ? &P : nullptr, frame);
 }
-template <class Arm>
+template <int Lanes = simd::kDefaultLanes, class Arm>
 std::size_t batch_jacobian(Workers& workers, const Arm& arm, const double* Q, std::size_t M, BatchXi xi,
                            double* jacobians, Status* status = nullptr, double* poses = nullptr,
                            JointFrame frame = JointFrame::after_offset) noexcept {
   const std::size_t n = static_cast<std::size_t>(arm.num_joints());
   const BatchArray<double> P = BatchArray<double>::rows(poses, 16);
-  return batch_jacobian(workers, arm, BatchArray<const double>::rows(Q, n), M, xi,
+  return batch_jacobian<Lanes>(workers, arm, BatchArray<const double>::rows(Q, n), M, xi,
                         BatchArray<double>::rows(jacobians, 6 * n), status, poses != nullptr ? &P : nullptr, frame);
 }
 // q0_stride: n for a start per row, 0 for one start for all.

@@ -91,7 +91,8 @@ double multistart_objective(const Arm& arm, const Eigen::Vector3d& p, const Eige
     typename Arm::Joints q0(arm.num_joints());
     for (int j = 0; j < arm.num_joints(); ++j) {
       const auto& sec = arm.sections()[static_cast<std::size_t>(j / 3)];
-      q0[j] = std::uniform_real_distribution<double>(sec.l_min, sec.l_max)(rng);
+      // mt19937_64's output mapped by hand (the standard fixes it; distributions differ by library)
+      q0[j] = sec.l_min + double(rng() >> 11) * 0x1p-53 * (sec.l_max - sec.l_min);
     }
     const auto r = solve_pose(arm, p, R, q0, options);
     best = std::min(best, pose_objective(arm, r.q, p, R, frame, options.orientation_weight));
@@ -101,15 +102,16 @@ double multistart_objective(const Arm& arm, const Eigen::Vector3d& p, const Eige
 
 // Tracks line `line` at `points` samples, warm-started from reached points (as a tracking controller
 // would), under `reading`, on the prototype with the model of `Arm`. `on_point(t, result)` sees
-// every solve (for CSV output); pass nullptr-like no-op lambdas when not needed.
+// every solve (for CSV output); pass nullptr-like no-op lambdas when not needed. `max_time` bounds each
+// solve's wall time (tests pass infinity: their outcome then depends on evaluation counts alone).
 template <class Model, class OnPoint>
 LineResult track_figure19_line(const FrameReading& reading, int line, int points, int multistart_starts,
-                               OnPoint&& on_point) {
+                               OnPoint&& on_point, double max_time = 0.2) {
   const auto arm = prototype_arm<double, Model>(reading.joint_offset_angle);
   using Arm = std::decay_t<decltype(arm)>;
   PoseOptions options;
   options.frame = reading.tip_frame;
-  options.max_time = 0.2;
+  options.max_time = max_time;
   LineResult out;
   typename Arm::Joints q = Arm::Joints::Constant(0.03);
   for (double t : samples(points)) {
