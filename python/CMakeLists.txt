@@ -29,5 +29,16 @@ configure_file(modalkin/__init__.py ${package_dir}/modalkin/__init__.py COPYONLY
 nanobind_add_stub(_modalkin_stub MODULE modalkin._modalkin OUTPUT _modalkin.pyi MARKER_FILE py.typed
                   PYTHON_PATH ${package_dir} DEPENDS _modalkin)
 
+# The sources' fingerprint (modalkin._build.SOURCE_HASH): the tests refuse a module built from others.
+file(GLOB_RECURSE fingerprint_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/include/*.hpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/src/* ${CMAKE_CURRENT_SOURCE_DIR}/modalkin/*.py)
+add_custom_command(OUTPUT ${package_dir}/modalkin/_build.py
+  COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -DOUTPUT=${package_dir}/modalkin/_build.py
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/fingerprint.cmake
+  DEPENDS ${fingerprint_sources} ${CMAKE_CURRENT_SOURCE_DIR}/CMakeLists.txt ${CMAKE_CURRENT_SOURCE_DIR}/fingerprint.cmake
+  COMMENT "modalkin: the sources' fingerprint")
+add_custom_target(_modalkin_fingerprint ALL DEPENDS ${package_dir}/modalkin/_build.py)
+
 install(TARGETS _modalkin LIBRARY DESTINATION modalkin COMPONENT python)
+install(FILES ${package_dir}/modalkin/_build.py DESTINATION modalkin COMPONENT python)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/_modalkin.pyi ${CMAKE_CURRENT_BINARY_DIR}/py.typed DESTINATION modalkin COMPONENT python)

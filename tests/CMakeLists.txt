@@ -78,7 +78,7 @@ if(MODALKIN_WITH_NLOPT)
   add_executable(python_reference python_reference.cpp)
   target_link_libraries(python_reference PRIVATE modalkin::nlopt modalkin_warnings)
   add_test(NAME python_package COMMAND ${MODALKIN_WITH_VENV} --needs modalkin,pytest,numpy --
-                                       -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/python/tests)
+                                       -m pytest -q -rs -p no:cacheprovider ${PROJECT_SOURCE_DIR}/python/tests)
   set_tests_properties(python_package PROPERTIES SKIP_RETURN_CODE 77
                        ENVIRONMENT "MODALKIN_CPP_REFERENCE=$<TARGET_FILE:python_reference>")
 endif()

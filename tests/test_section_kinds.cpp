@@ -396,6 +396,9 @@ TEST(SectionKinds, JacobiansOfEveryKindMatchCentralDifferencesAndAutoDiff) {
   expect_jacobians<mk::InextensibleBending, mk::Modal<11>>(inextensible(), Eigen::Vector2d(0, 0));
   expect_jacobians<mk::InextensibleBending, mk::Exact>(inextensible(), Eigen::Vector2d(0, 0));
   expect_jacobians<mk::TendonPairs, mk::Modal<11>>(tendons(), Eigen::Vector2d(0, 0));
+  expect_jacobians<mk::TendonPairs, mk::Exact>(tendons(), Eigen::Vector2d(0, 0));
+  expect_jacobians<mk::TendonPairs, mk::ModalFull>(tendons(), Eigen::Vector2d(0, 0));
+  expect_jacobians<mk::TendonPairs, mk::Modal<5>>(tendons(), Eigen::Vector2d(0, 0));
   expect_jacobians<mk::SegmentedExtensors, mk::Modal<11>>(segmented(), Eigen::Vector3d(0.02, 0.02, 0.02));
   expect_jacobians<mk::SegmentedExtensors, mk::Exact>(segmented(), Eigen::Vector3d(0.02, 0.02, 0.02));
 }
@@ -447,15 +450,18 @@ TEST(TendonRouting, MotorPullsAreTheTendonsShorteningAlongTheWholeArm) {
     const mk::RoutedArm<TendonArm> routed(tendon_arm(twist));
     const auto& arm = routed.arm();
     std::mt19937_64 rng(21);
-    const TendonArm::Joints q = mk::test::random_feasible(arm, rng);
-    const TendonArm::Joints mu = routed.motors(q);
-    EXPECT_LT((routed.section_joints(mu) - q).cwiseAbs().maxCoeff(), 1e-17);
-    const TendonArm::Joints straight = TendonArm::Joints::Zero();
-    for (int k = 0; k < 3; ++k) {
-      const double r = arm.section(k).radius;
-      for (int m = 0; m < 2; ++m) {  // section k's tendons at 0 and 90 degrees
-        const double pull = tendon_path(arm, straight, k, m * kPi / 2, r) - tendon_path(arm, q, k, m * kPi / 2, r);
-        EXPECT_NEAR(mu[2 * k + m], pull, 1e-9) << "twist " << twist << ", section " << k + 1 << ", tendon " << m + 1;
+    for (int n = 0; n < 8; ++n) {  // several shapes per twist: the map is linear, its slope is what is checked
+      const TendonArm::Joints q = mk::test::random_feasible(arm, rng);
+      const TendonArm::Joints mu = routed.motors(q);
+      EXPECT_LT((routed.section_joints(mu) - q).cwiseAbs().maxCoeff(), 1e-17);
+      const TendonArm::Joints straight = TendonArm::Joints::Zero();
+      for (int k = 0; k < 3; ++k) {
+        const double r = arm.section(k).radius;
+        for (int m = 0; m < 2; ++m) {  // section k's tendons at 0 and 90 degrees
+          const double pull = tendon_path(arm, straight, k, m * kPi / 2, r) - tendon_path(arm, q, k, m * kPi / 2, r);
+          // 5e-9: the 4000-frame polyline's own error at the strongest bends drawn (1.7e-9 seen)
+          EXPECT_NEAR(mu[2 * k + m], pull, 5e-9) << "twist " << twist << ", section " << k + 1 << ", tendon " << m + 1;
+        }
       }
     }
     // Block lower-triangular with identity blocks: a section's motors move only it and what lies beyond.
@@ -537,6 +543,136 @@ TEST(SectionKinds, InvalidParametersOfEveryKindAreRejectedNamingSectionFieldAndV
   contains(ext.diagnose(q, 1.0), "q[4] (section 2, by) = nan");
   Eigen::Isometry3d T;
   EXPECT_EQ(ext.try_pose(q, 1.0, T), mk::Status::invalid_input);
+}
+
+// The bending disk's projection: its Jacobian (d project / dq, outside the disk) against central
+// differences of the projection itself; on the circle, the held directions are the circle's tangent,
+// which is what the projection's derivative is just outside; inside, nothing is held.
+template <class Kind>
+void expect_disk_derivatives(const typename Kind::template Parameters<double>& p) {
+  using Joints = typename Kind::template Joints<double>;
+  using Square = Eigen::Matrix<double, Kind::kDof, Kind::kDof>;
+  const auto project = [&](Joints q) {
+    Kind::project(p, q);
+    return q;
+  };
+  std::mt19937_64 rng(33);
+  for (int n = 0; n < 200; ++n) {
+    const double angle = mk::test::uniform(rng, -kPi, kPi), radius = mk::test::uniform(rng, 1.05, 3.0) * p.max_bend;
+    Joints q = Joints::Zero();
+    q[0] = radius * std::cos(angle);
+    q[1] = radius * std::sin(angle);
+    if constexpr (Kind::kDof == 3) q[2] = 0.5 * (p.min_length + p.max_length);
+    Square J;
+    Joints projected = q;
+    Kind::project(p, projected, &J);
+    EXPECT_NEAR(std::hypot(projected[0], projected[1]), p.max_bend, 1e-12 * p.max_bend);
+    Square numeric;
+    for (int j = 0; j < Kind::kDof; ++j) {
+      const double h = 1e-6 * p.max_bend;
+      Joints plus = q, minus = q;
+      plus[j] += h;
+      minus[j] -= h;
+      numeric.col(j) = (project(plus) - project(minus)) / (2 * h);
+    }
+    EXPECT_LT((J - numeric).cwiseAbs().maxCoeff(), 1e-8) << "q = " << q.transpose() << "\nJ\n" << J << "\nnumeric\n" << numeric;
+    // On the circle with a descent outward: the held set is the tangent, the derivative just outside.
+    const Joints on_circle = projected;
+    Joints outward = on_circle;
+    outward[0] *= 1 + 1e-9;
+    outward[1] *= 1 + 1e-9;
+    Joints descent = Joints::Zero();
+    descent[0] = on_circle[0];
+    descent[1] = on_circle[1];
+    const Square P = Kind::free_directions(p, on_circle, descent);
+    Square just_outside;
+    Joints at = outward;
+    Kind::project(p, at, &just_outside);
+    EXPECT_LT((P.template topLeftCorner<2, 2>() - just_outside.template topLeftCorner<2, 2>()).cwiseAbs().maxCoeff(), 1e-8);
+    const Eigen::Vector2d tangent(-on_circle[1], on_circle[0]);
+    EXPECT_LT((P.template topLeftCorner<2, 2>() * tangent - tangent).norm(), 1e-12 * tangent.norm());
+    EXPECT_LT((P.template topLeftCorner<2, 2>() * Eigen::Vector2d(on_circle[0], on_circle[1])).norm(), 1e-12 * p.max_bend);
+    // A descent inward, or a point inside the disk: every direction free.
+    EXPECT_TRUE(Kind::free_directions(p, on_circle, Joints(-descent)).isIdentity(0.0));
+    Joints inside = on_circle * 0.5;
+    if constexpr (Kind::kDof == 3) inside[2] = on_circle[2];
+    EXPECT_TRUE(Kind::free_directions(p, inside, descent).isIdentity(0.0));
+    // The projection lands in the feasible set judged here, from the parameters.
+    EXPECT_LE(projected[0] * projected[0] + projected[1] * projected[1], p.max_bend * p.max_bend);
+  }
+}
+
+TEST(BendingDisk, ProjectionJacobianAndHeldDirectionsMatchCentralDifferences) {
+  expect_disk_derivatives<mk::InextensibleBending>(mk::InextensibleBendingParametersd{}.with_length(0.12).with_max_bend(kPi / 2));
+  expect_disk_derivatives<mk::ExtensibleBending>(
+      mk::ExtensibleBendingParametersd{}.with_max_bend(2.5).with_length_range(0.1, 0.2));
+}
+
+// ActuatorLayout::map() is the derivative of displacements() (which is linear): columns by differences.
+TEST(ActuatorLayouts, MapIsTheSlopeOfTheDisplacements) {
+  const mk::ActuatorLayout<double> four = mk::ActuatorLayout<double>::evenly_spaced(4, 0.01, 0.3);
+  const auto A = four.map();
+  ASSERT_EQ(A.rows(), 4);
+  ASSERT_EQ(A.cols(), 3);
+  const Eigen::Vector2d b(0.4, -0.7);
+  const double e = 0.02;
+  const Eigen::VectorXd d = four.displacements(b, e);
+  EXPECT_LT((A * Eigen::Vector3d(b[0], b[1], e) - d).cwiseAbs().maxCoeff(), 1e-17);
+  for (int c = 0; c < 3; ++c) {
+    Eigen::Vector3d x(b[0], b[1], e);
+    x[c] += 1.0;
+    EXPECT_LT(((four.displacements(Eigen::Vector2d(x[0], x[1]), x[2]) - d) - A.col(c)).cwiseAbs().maxCoeff(), 1e-15) << c;
+  }
+  // Tendon m at angle 0.3 + m pi / 2, radius 0.01: a pull where the bend points at it.
+  EXPECT_NEAR(A(0, 0), -0.01 * std::cos(0.3), 1e-17);
+  EXPECT_NEAR(A(1, 1), -0.01 * std::sin(0.3 + kPi / 2), 1e-17);
+}
+
+// float arms of every kind: poses and Jacobians against the double arm at the same q (float's
+// rounding, scaled), and position IK in float judged by the double arm's forward kinematics.
+template <class Kind, class Model>
+void expect_float_matches_double(const typename Kind::template Parameters<double>& p) {
+  using ArmD = mk::Arm<double, 2, Model, Kind>;
+  using ArmF = mk::Arm<float, 2, Model, Kind>;
+  const ArmD armd({p, p});
+  const ArmF armf({p.template cast<float>(), p.template cast<float>()});
+  std::mt19937_64 rng(44);
+  int converged = 0;
+  for (int n = 0; n < 50; ++n) {
+    const typename ArmF::Joints qf = mk::test::random_feasible(armf, rng);
+    const typename ArmD::Joints qd = qf.template cast<double>();
+    for (double xi : {0.7, 2.0}) {
+      const Eigen::Matrix4d Td = armd.pose(qd, xi).matrix();
+      const Eigen::Matrix4d Tf = armf.pose(qf, float(xi)).matrix().template cast<double>();
+      EXPECT_LT((Td - Tf).cwiseAbs().maxCoeff(), 2e-6) << Kind::name() << " xi " << xi;
+      const Eigen::MatrixXd Jd = armd.jacobian(qd, xi);
+      const Eigen::MatrixXd Jf = armf.jacobian(qf, float(xi)).template cast<double>();
+      EXPECT_LT((Jd - Jf).cwiseAbs().maxCoeff(), 2e-5 * std::max(1.0, Jd.cwiseAbs().maxCoeff())) << Kind::name();
+    }
+    const Eigen::Vector3f target = armf.tip_pose(qf).translation();
+    mk::PositionOptions options;
+    options.tolerance = 1e-5;  // float carries ~1e-7 m at these sizes; 1e-5 leaves the solver room
+    const auto r = mk::solve_position(armf, target, armf.zero_joints(), options);
+    EXPECT_TRUE(armf.within_limits(r.q));
+    const double judged = (armd.tip_pose(r.q.template cast<double>()).translation() - target.template cast<double>()).norm();
+    if (r.ok()) {
+      EXPECT_LE(judged, 1.1e-5) << Kind::name();
+    }
+    converged += r.ok() && judged <= 1.1e-5;
+  }
+  EXPECT_EQ(converged, 50) << Kind::name();
+}
+
+TEST(SectionKinds, FloatArmsOfEveryKindMatchDoubleAndSolve) {
+  expect_float_matches_double<mk::Extensors, mk::Modal<11>>(mk::prototype_section<double>());
+  expect_float_matches_double<mk::Extensors, mk::Exact>(mk::prototype_section<double>());
+  expect_float_matches_double<mk::ExtensibleBending, mk::Exact>(
+      mk::ExtensibleBendingParametersd{}.with_max_bend(kPi / 2).with_length_range(0.1, 0.14));
+  expect_float_matches_double<mk::InextensibleBending, mk::Modal<11>>(
+      mk::InextensibleBendingParametersd{}.with_length(0.12).with_max_bend(kPi / 2));
+  expect_float_matches_double<mk::TendonPairs, mk::Exact>(tendons());
+  expect_float_matches_double<mk::SegmentedExtensors, mk::Modal<11>>(
+      mk::SegmentedSectionParametersd{}.with_rest_length(0.15).with_radius(0.0125).with_limits(0, 0.06).with_segments(3));
 }
 
 }  // namespace

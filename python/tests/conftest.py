@@ -1,6 +1,8 @@
 """Shared arms for the tests. Run with the set-up's .venv: .venv/bin/python3 -m pytest python/tests"""
 
 import math
+import os
+from typing import NamedTuple
 
 import numpy as np
 import pytest
@@ -12,6 +14,15 @@ from constant_curvature import rigid
 
 def pytest_report_header(config):
     return f"modalkin {mk.__version__} from {mk.__file__}"
+
+
+def pytest_sessionfinish(session, exitstatus):
+    """In CI (CI=true) a skipped test fails the run: a skip there means something is missing."""
+    reporter = session.config.pluginmanager.get_plugin("terminalreporter")
+    skipped = reporter.stats.get("skipped", []) if reporter is not None else []
+    if skipped and os.environ.get("CI") == "true" and exitstatus == 0:
+        print(f"\nFAILED: {len(skipped)} skipped in CI, which allows no skip (see the short summary above)")
+        session.exitstatus = 1
 
 
 def tilted_offsets(n):
@@ -36,13 +47,31 @@ def random_joints(arm, count, seed=0):
     return arm.project_to_limits(Q)
 
 
-# One arm per section kind, with offsets that tilt and translate and a base mount.
-def kind_arms(model):
+class Design(NamedTuple):
+    """What a test builds an arm from: the numpy reference reads these, never the arm's own data."""
+    sections: list
+    offsets: np.ndarray
+    base: np.ndarray
+    dof: int
+
+
+# One arm per section kind, with offsets that tilt and translate and a base mount (none for one kind).
+def kind_designs():
     offsets3, offsets2 = tilted_offsets(3), tilted_offsets(2)
     return {
-        "extensors": mk.Arm([mk.SectionParameters(0.15, 0.0125, -0.01, 0.06)] * 3, offsets3, base_mount(), model=model),
-        "extensible_bending": mk.Arm([mk.ExtensibleBendingParameters(2.5, 0.1, 0.2)] * 3, offsets3, base_mount(),
-                                     model=model),
-        "inextensible_bending": mk.Arm([mk.InextensibleBendingParameters(0.12, math.pi)] * 2, offsets2, model=model),
-        "tendon_pairs": mk.Arm([mk.TendonPairsParameters(0.2, 0.01, 0.012)] * 2, offsets2, base_mount(), model=model),
+        "extensors": Design([mk.SectionParameters(0.15, 0.0125, -0.01, 0.06)] * 3, offsets3, base_mount(), 3),
+        "extensible_bending": Design([mk.ExtensibleBendingParameters(2.5, 0.1, 0.2)] * 3, offsets3, base_mount(), 3),
+        "inextensible_bending": Design([mk.InextensibleBendingParameters(0.12, math.pi)] * 2, offsets2, np.eye(4), 2),
+        "tendon_pairs": Design([mk.TendonPairsParameters(0.2, 0.01, 0.012)] * 2, offsets2, base_mount(), 2),
     }
+
+
+def kind_arms(model):
+    return {kind: mk.Arm(d.sections, d.offsets, d.base, model=model) for kind, d in kind_designs().items()}
+
+
+def prototype_design():
+    """The paper's prototype as the paper describes it: three extensor sections, Rz(pi/3) offsets."""
+    rz = np.eye(4)
+    rz[:2, :2] = [[math.cos(math.pi / 3), -math.sin(math.pi / 3)], [math.sin(math.pi / 3), math.cos(math.pi / 3)]]
+    return Design([mk.SectionParameters(0.15, 0.0125, 0.0, 0.06)] * 3, np.array([rz] * 3), np.eye(4), 3)

@@ -66,10 +66,11 @@ def arm_pose(configurations, offsets, xi, base=None):
     return T
 
 
-def pose_of(arm, q, xi, configuration):
-    dof = arm.dof
-    configs = [configuration(section, q[dof * k:dof * (k + 1)]) for k, section in enumerate(arm.sections)]
-    return arm_pose(configs, arm.joint_offsets, xi, arm.base)
+def pose_of(design, q, xi, configuration):
+    """design: the values the test built the arm from (conftest.Design), never read back from the arm."""
+    dof = design.dof
+    configs = [configuration(section, q[dof * k:dof * (k + 1)]) for k, section in enumerate(design.sections)]
+    return arm_pose(configs, design.offsets, xi, design.base)
 
 
 def rz(angle):

@@ -1,6 +1,12 @@
 """Python against C++: the same arms (the prototype at its compile-time size among them) give the same
 poses, Jacobians and solves as the C++ library. ctest runs tests/python_reference.cpp and names it in
-MODALKIN_CPP_REFERENCE; without it these tests are skipped."""
+MODALKIN_CPP_REFERENCE; without it these tests are skipped (a failure in CI, conftest.py).
+
+The two are different builds: the module is compiled for this CPU by the set-up (FMA, AVX-512), the
+reference portably. So the comparison is to a tolerance that no contraction of a*b+c can reach
+(1e-13 of the scale) and on solve outcomes that do not hang on the last bit: the status, the point
+reached judged by the module's own pose, and the solution found from the same start (to 1e-9);
+never the iteration counts."""
 
 import json
 import os
@@ -53,12 +59,12 @@ def test_poses_and_jacobians_are_the_cpp_ones(cases):
         poses = np.array([e["pose"] for e in case["evaluations"]]).reshape(-1, 4, 4)
         jacobians = np.array([e["jacobian"] for e in case["evaluations"]]).reshape(len(Q), 6, -1)
         for q, x, T, J in zip(Q, xi, poses, jacobians):
-            # The same C++ code on a runtime-sized arm: equal to the last bits (1e-15 of the scale).
-            np.testing.assert_allclose(arm.pose(q, x), T, rtol=0, atol=1e-15, err_msg=str(case["kind"]))
-            np.testing.assert_allclose(arm.jacobian(q, x), J, rtol=0, atol=1e-14 * max(1, np.abs(J).max()))
+            # The same C++ code on a runtime-sized arm, another build: to rounding (1e-13 of the scale).
+            np.testing.assert_allclose(arm.pose(q, x), T, rtol=0, atol=1e-13, err_msg=str(case["kind"]))
+            np.testing.assert_allclose(arm.jacobian(q, x), J, rtol=0, atol=1e-13 * max(1, np.abs(J).max()))
         # And the batch calls.
-        np.testing.assert_allclose(arm.pose(Q, xi), poses, rtol=0, atol=1e-15)
-        np.testing.assert_allclose(arm.jacobian(Q, xi), jacobians, rtol=0, atol=1e-14 * max(1, np.abs(jacobians).max()))
+        np.testing.assert_allclose(arm.pose(Q, xi), poses, rtol=0, atol=1e-13)
+        np.testing.assert_allclose(arm.jacobian(Q, xi), jacobians, rtol=0, atol=1e-13 * max(1, np.abs(jacobians).max()))
 
 
 def test_solves_are_the_cpp_ones(cases):
@@ -67,8 +73,11 @@ def test_solves_are_the_cpp_ones(cases):
         for solve in case["solves"]:
             r = mk.solve_position(arm, solve["target"], np.zeros(arm.num_joints))
             assert r.status.name == solve["status"], case["kind"]
-            assert r.iterations == solve["iterations"] and r.restarts == solve["restarts"]
-            np.testing.assert_allclose(r.q, solve["q"], rtol=0, atol=1e-12)
+            reached = np.linalg.norm(arm.pose(r.q)[:3, 3] - np.asarray(solve["target"]))
+            if r.status == mk.SolveStatus.converged:
+                assert reached <= 1e-9 * (1 + 1e-9), (case["kind"], reached)
+            np.testing.assert_allclose(r.position_error, reached, rtol=0, atol=1e-12)
+            np.testing.assert_allclose(r.q, solve["q"], rtol=0, atol=1e-9)
 
 
 def test_paper_scenarios_are_the_cpp_ones():
@@ -76,6 +85,6 @@ def test_paper_scenarios_are_the_cpp_ones():
 
     expected = reference("--scenarios")
     for name in ("spiral", "arc", "line", "sweep_orientations"):
-        np.testing.assert_allclose(getattr(paper, name)(7), expected[name], rtol=0, atol=1e-15, err_msg=name)
-    np.testing.assert_allclose(paper.line_orientations(), expected["line_orientations"], rtol=0, atol=1e-15)
+        np.testing.assert_allclose(getattr(paper, name)(7), expected[name], rtol=0, atol=1e-13, err_msg=name)
+    np.testing.assert_allclose(paper.line_orientations(), expected["line_orientations"], rtol=0, atol=1e-13)
     np.testing.assert_array_equal(paper.sweep_position(), expected["sweep_position"])

@@ -5,7 +5,7 @@ import pytest
 
 import modalkin as mk
 
-from conftest import kind_arms, random_joints
+from conftest import kind_arms, kind_designs, prototype_design, random_joints
 import constant_curvature as cc
 
 CONFIGURATION = {
@@ -24,21 +24,29 @@ def xis(arm):
 @pytest.mark.parametrize("model", ["exact", "msf38"])
 @pytest.mark.parametrize("kind", sorted(CONFIGURATION))
 def test_pose_is_the_constant_curvature_arm(kind, model):
-    arm = kind_arms(model)[kind]
+    arm, design = kind_arms(model)[kind], kind_designs()[kind]
     assert arm.kind == kind and arm.model == model
     for q in random_joints(arm, 20, seed=1):
         for xi in xis(arm):
-            expected = cc.pose_of(arm, q, xi, CONFIGURATION[kind])
+            expected = cc.pose_of(design, q, xi, CONFIGURATION[kind])
             np.testing.assert_allclose(arm.pose(q, xi), expected, rtol=0, atol=1e-12)
+
+
+# The largest msf11 tip error of the 50 seeded configurations below, measured (numpy's PCG64 draws the
+# same numbers on every machine).
+WORST_MSF11_TIP = 3.414e-5
 
 
 def test_prototype_is_the_constant_curvature_arm_to_its_truncation(prototype):
     # msf11 is the paper's truncation: within 1e-4 m of the exact shape over the prototype's range
-    # (the paper's Figure 12 bound), and exact at the straight pose.
+    # (the paper's Figure 12 bound; the largest seen here is pinned), and exact at the straight pose.
     exact = mk.prototype_arm(model="exact")
+    worst = 0.0
     for q in random_joints(prototype, 50, seed=2):
-        np.testing.assert_allclose(exact.pose(q), cc.pose_of(exact, q, 3.0, cc.extensor_configuration), atol=1e-12)
-        assert np.abs(prototype.pose(q)[:3, 3] - exact.pose(q)[:3, 3]).max() < 1e-4
+        np.testing.assert_allclose(exact.pose(q), cc.pose_of(prototype_design(), q, 3.0, cc.extensor_configuration),
+                                   atol=1e-12)
+        worst = max(worst, np.abs(prototype.pose(q)[:3, 3] - exact.pose(q)[:3, 3]).max())
+    assert WORST_MSF11_TIP * 0.99 < worst < WORST_MSF11_TIP * 1.01, worst
     np.testing.assert_allclose(prototype.pose(np.zeros(9))[:3, 3], [0, 0, 0.45], rtol=0, atol=1e-15)
 
 
@@ -54,7 +62,8 @@ def test_frames_at_a_joint():
 def numeric_jacobian(arm, q, xi, h=1e-7):
     """Central differences of the numpy arm: linear velocity dp/dq, angular vee(dR/dq R^T)."""
     J = np.zeros((6, arm.num_joints))
-    pose = lambda x: cc.pose_of(arm, x, xi, CONFIGURATION[arm.kind])
+    design = kind_designs()[arm.kind]
+    pose = lambda x: cc.pose_of(design, x, xi, CONFIGURATION[arm.kind])
     R = pose(q)[:3, :3]
     for j in range(arm.num_joints):
         dq = np.zeros(arm.num_joints)
