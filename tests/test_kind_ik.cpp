@@ -154,3 +154,33 @@ TEST(KindIk, TargetsBeyondTheBendingDiskGiveAFeasibleClosestPoint) {
 }
 
 }  // namespace
+
+namespace {
+
+// Pose IK in motor space on a routed tendon arm (each section's tendons run through the proximal
+// sections): targets from random feasible motor commands, judged by the forward kinematics there.
+TEST(KindIk, RoutedTendonArmPoseIkInMotorSpace) {
+  using Tendons = mk::Arm<double, 2, mk::Exact, mk::TendonPairs>;
+  const auto t = mk::TendonPairsParametersd{}.with_length(0.12).with_radius(0.008).with_max_pull(0.012);
+  Tendons::OffsetList twist{};
+  for (auto& T : twist) T = Eigen::Isometry3d(Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitZ()));
+  const mk::RoutedArm<Tendons> routed(Tendons({t, t}, twist));
+  std::mt19937_64 rng(71);
+  int reached = 0, evaluations = 0;
+  double bend = 0;
+  for (int n = 0; n < 200; ++n) {
+    const Tendons::Joints mu = mk::test::random_feasible(routed, rng);
+    const auto target = routed.tip_pose(mu);
+    const auto r = mk::solve_pose(routed, target, routed.zero_joints(), mk::test::untimed());
+    EXPECT_TRUE(routed.within_limits(r.q));
+    mk::test::expect_converged_is_true(routed, r, target.translation(), target.linear());
+    reached += mk::test::reached(routed, r, target.translation(), target.linear(), 1e-6, 1e-5);
+    bend += mu.norm();
+    evaluations += r.iterations;
+  }
+  std::printf("routed tendon arm, pose IK in motor space: %d/200 reached, mean |mu| %.4f m, %.1f evaluations per solve\n",
+              reached, bend / 200, evaluations / 200.0);
+  EXPECT_EQ(reached, 200);
+}
+
+}  // namespace
