@@ -167,7 +167,7 @@ TEST(KindIk, RoutedTendonArmPoseIkInMotorSpace) {
   const mk::RoutedArm<Tendons> routed(Tendons({t, t}, twist));
   std::mt19937_64 rng(71);
   int reached = 0, evaluations = 0;
-  double bend = 0;
+  double pull = 0;
   for (int n = 0; n < 200; ++n) {
     const Tendons::Joints mu = mk::test::random_feasible(routed, rng);
     const auto target = routed.tip_pose(mu);
@@ -175,11 +175,11 @@ TEST(KindIk, RoutedTendonArmPoseIkInMotorSpace) {
     EXPECT_TRUE(routed.within_limits(r.q));
     mk::test::expect_converged_is_true(routed, r, target.translation(), target.linear());
     reached += mk::test::reached(routed, r, target.translation(), target.linear(), 1e-6, 1e-5);
-    bend += mu.norm();
+    pull += mu.norm();
     evaluations += r.iterations;
   }
   std::printf("routed tendon arm, pose IK in motor space: %d/200 reached, mean |mu| %.4f m, %.1f evaluations per solve\n",
-              reached, bend / 200, evaluations / 200.0);
+              reached, pull / 200, evaluations / 200.0);
   EXPECT_EQ(reached, 200);
 }
 

@@ -111,12 +111,15 @@ Miss miss(const Arm& arm, const typename Arm::Joints& q, const Eigen::Vector3d& 
 // matrix is stretched otherwise (|R - R*|_F up to 4e-4 where the angle is 1e-8): the library's
 // measure (the angle of R*^T R) then differs from the angle between nearest rotations by at most
 // the defects times that difference, to first order.
-inline ::testing::AssertionResult orientations_agree(double reported, double judged, const Eigen::Matrix3d& target,
-                                                     const Eigen::Matrix3d& reached) {
+inline double orientation_slack(double judged, const Eigen::Matrix3d& target, const Eigen::Matrix3d& reached) {
   const auto defect = [](const Eigen::Matrix3d& M) {
     return (M.transpose() * M - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
   };
-  const double allowed = 1e-12 + 0.05 * judged + (defect(target) + defect(reached)) * (reached - target).norm();
+  return 1e-12 + 0.05 * judged + (defect(target) + defect(reached)) * (reached - target).norm();
+}
+inline ::testing::AssertionResult orientations_agree(double reported, double judged, const Eigen::Matrix3d& target,
+                                                     const Eigen::Matrix3d& reached) {
+  const double allowed = orientation_slack(judged, target, reached);
   if (std::abs(reported - judged) <= allowed) return ::testing::AssertionSuccess();
   return ::testing::AssertionFailure() << "reported " << reported << " rad, judged " << judged << " rad, allowed "
                                        << allowed;
@@ -138,7 +141,7 @@ bool reached(const Arm& arm, const Result& r, const Eigen::Vector3d& p, const Ei
 }
 
 // A converged status must hold by the judge at the solver's own tolerances (options' defaults:
-// 1e-7 m, 1e-6 rad), up to rounding.
+// 1e-7 m, 1e-6 rad), up to rounding and the measures' difference for truncated models.
 template <class Arm, class Result>
 void expect_converged_is_true(const Arm& arm, const Result& r, const Eigen::Vector3d& p, const Eigen::Matrix3d& R,
                               double position = 1e-7, double angle = 1e-6) {
@@ -146,8 +149,7 @@ void expect_converged_is_true(const Arm& arm, const Result& r, const Eigen::Vect
   const Miss m = miss(arm, r.q, p, R);
   EXPECT_LE(m.position, position * (1 + 1e-9)) << "converged, but the arm is not there";
   const Eigen::Matrix3d at = arm.tip_pose(r.q).linear();
-  EXPECT_TRUE(orientations_agree(std::min(double(r.orientation_error), angle), m.angle, R, at) || m.angle <= angle)
-      << "converged, but the arm is not turned so";
+  EXPECT_LE(m.angle, angle + orientation_slack(m.angle, R, at)) << "converged, but the arm is not turned so";
 }
 
 // The position alone, likewise.

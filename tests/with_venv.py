@@ -65,10 +65,10 @@ def main():
             continue
         lacking = missing(python, needs)
         if not lacking:
-            if "modalkin" in needs and built_hash(python) != source_hash():
+            built, checkout = (built_hash(python), source_hash()) if "modalkin" in needs else (None, None)
+            if built != checkout:
                 print(f"FAILED: the modalkin module of {python} was built from other sources than this checkout's "
-                      f"(fingerprint {built_hash(python)}, checkout {source_hash()}); "
-                      "`bash scripts/setup.sh` rebuilds it")
+                      f"(fingerprint {built}, checkout {checkout}); `bash scripts/setup.sh` rebuilds it")
                 return 1
             sys.stdout.flush()
             os.execv(python, [python, *command])
