@@ -17,7 +17,7 @@ if(PROJECT_IS_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYP
 endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-find_package(Threads REQUIRED)  # modalkin/workers.hpp: the batch functions' threads
+find_package(Threads REQUIRED)  # modalkin/batch/workers.hpp: the batch functions' threads
 
 # The library: headers only, Eigen (and the platform's threads, for the batch functions) only.
 add_library(modalkin INTERFACE)

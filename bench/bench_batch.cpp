@@ -7,8 +7,9 @@
 
 #include <benchmark/benchmark.h>
 
-#include "modalkin/batch.hpp"
+#include "modalkin/batch/batch.hpp"
 #include "modalkin/modalkin.hpp"
+#include "modalkin/paper/prototype.hpp"
 
 namespace mk = modalkin;
 
@@ -40,7 +41,7 @@ mk::Workers& workers() {
 
 template <class Model>
 void batch_section_htm(benchmark::State& state) {
-  const auto arm = mk::Arm<double, 1, Model>({mk::prototype_section<double>()});
+  const auto arm = mk::Arm<double, 1, Model>({mk::paper::prototype_section<double>()});
   const std::vector<double> Q = uniform_rows(kBatch, 3, 0.06, 1);
   std::vector<double> poses(16 * kBatch);
   std::vector<mk::Status> status(kBatch);
@@ -64,7 +65,7 @@ mk::Workers& workers_of() {
 
 template <class Model, Run How>
 void batch_arm_fk(benchmark::State& state) {
-  const auto arm = mk::prototype_arm<double, Model>();
+  const auto arm = mk::paper::prototype_arm<double, Model>();
   constexpr std::size_t M = rows_of<How>();
   const std::vector<double> Q = uniform_rows(M, 9, 0.06, 2);
   std::vector<double> poses(16 * M);
@@ -87,7 +88,7 @@ void batch_arm_fk(benchmark::State& state) {
 
 template <class Model, Run How>
 void batch_arm_jacobian(benchmark::State& state) {
-  const auto arm = mk::prototype_arm<double, Model>();
+  const auto arm = mk::paper::prototype_arm<double, Model>();
   constexpr std::size_t M = rows_of<How>();
   const std::vector<double> Q = uniform_rows(M, 9, 0.06, 3);
   std::vector<double> J(54 * M);
@@ -112,7 +113,7 @@ void batch_arm_jacobian(benchmark::State& state) {
 template <class Model, Run How>
 void batch_ik_position(benchmark::State& state) {
   constexpr std::size_t kTargets = 256;
-  const auto arm = mk::prototype_arm<double, Model>();
+  const auto arm = mk::paper::prototype_arm<double, Model>();
   const std::vector<double> Qt = uniform_rows(kTargets, 9, 0.06, 4);
   std::vector<double> poses(16 * kTargets), targets(3 * kTargets);
   mk::batch_pose(arm, Qt.data(), kTargets, 3.0, poses.data());

@@ -9,7 +9,8 @@
 
 #include "bench_inputs.hpp"
 #include "modalkin/ik/pose.hpp"
-#include "modalkin/paper_scenarios.hpp"
+#include "modalkin/paper/prototype.hpp"
+#include "modalkin/paper/scenarios.hpp"
 
 namespace mk = modalkin;
 
@@ -28,7 +29,7 @@ Joints9 seeded_start() {  // the paper starts its tracking from a random point
 // Position tracking: warm-started from the previous point, from the seeded start at each pass.
 template <class Model>
 void ik1_tracking(benchmark::State& state, Eigen::Vector3d (*trajectory)(double)) {
-  const auto arm = mk::prototype_arm<double, Model>();
+  const auto arm = mk::paper::prototype_arm<double, Model>();
   std::vector<Eigen::Vector3d> targets;
   for (double t : mk::paper::samples(100)) targets.push_back(trajectory(t));
   const mk::PositionOptions options;
@@ -76,7 +77,7 @@ mk::PoseOptions tracking_pose_options() {
 
 template <class Model>
 void ik2_orientation(benchmark::State& state) {
-  const auto arm = mk::prototype_arm<double, Model>();
+  const auto arm = mk::paper::prototype_arm<double, Model>();
   const auto targets = section54_targets();
   const auto options = tracking_pose_options();
   int solved = 0;
@@ -105,7 +106,7 @@ void ik2_orientation(benchmark::State& state) {
 // random start, can end in a local minimum that every warm start after it inherits.
 template <class Model>
 void ik2_line_a(benchmark::State& state, double joint_offset_angle) {
-  const auto arm = mk::prototype_arm<double, Model>(joint_offset_angle);
+  const auto arm = mk::paper::prototype_arm<double, Model>(joint_offset_angle);
   const Eigen::Matrix3d R = mk::rotation_from_zxz(mk::paper::line_orientations()[0]);
   std::vector<Eigen::Vector3d> targets;
   for (double t : mk::paper::samples(25)) targets.push_back(mk::paper::line_point(t));
@@ -131,13 +132,13 @@ void ik2_line_a(benchmark::State& state, double joint_offset_angle) {
 // Reachable targets: forward kinematics of seeded random q, solved from q = 0.
 template <class Model>
 std::vector<Eigen::Isometry3d> reachable_poses(int n) {
-  const auto arm = mk::prototype_arm<double, Model>();
-  const auto exact = mk::prototype_arm<double, mk::Exact>();
+  const auto arm = mk::paper::prototype_arm<double, Model>();
+  const auto exact = mk::paper::prototype_arm<double, mk::Exact>();
   std::vector<Eigen::Isometry3d> poses;
   for (int k = 0; k < n; ++k) {
     const auto& q = mk::bench::arm_inputs()[static_cast<std::size_t>(k)];
     Eigen::Isometry3d T;
-    if (arm.try_pose(q, 3.0, T) != mk::Status::ok || !T.matrix().allFinite()) T = exact.tip_pose(q);
+    if (mk::try_pose(arm, q, 3.0, T) != mk::Status::ok || !T.matrix().allFinite()) T = mk::tip_pose(exact, q);
     poses.push_back(T);
   }
   return poses;
@@ -145,7 +146,7 @@ std::vector<Eigen::Isometry3d> reachable_poses(int n) {
 
 template <class Model>
 void ik_position_cold(benchmark::State& state) {
-  const auto arm = mk::prototype_arm<double, Model>();
+  const auto arm = mk::paper::prototype_arm<double, Model>();
   const auto poses = reachable_poses<Model>(256);
   int solved = 0;
   for (const auto& T : poses) solved += mk::solve_position(arm, Eigen::Vector3d(T.translation()), Joints9::Zero()).ok();
@@ -159,7 +160,7 @@ void ik_position_cold(benchmark::State& state) {
 }
 
 void ik_pose_cold(benchmark::State& state, mk::PoseAlgorithm algorithm) {
-  const auto arm = mk::prototype_arm<double, mk::Modal<11>>();
+  const auto arm = mk::paper::prototype_arm<double, mk::Modal<11>>();
   const auto poses = reachable_poses<mk::Modal<11>>(128);
   mk::PoseOptions options;
   options.algorithm = algorithm;
@@ -184,7 +185,7 @@ void register_model(const std::string& name) {
   benchmark::RegisterBenchmark(("ik1_spiral/" + name).c_str(), ik1_tracking<Model>, &mk::paper::spiral_point);
   benchmark::RegisterBenchmark(("ik1_arc/" + name).c_str(), ik1_tracking<Model>, &mk::paper::arc_point);
   benchmark::RegisterBenchmark(("ik2_orientation/" + name).c_str(), ik2_orientation<Model>);
-  benchmark::RegisterBenchmark(("ik2_line_a/" + name).c_str(), ik2_line_a<Model>, mk::kPrototypeJointOffsetAngle);
+  benchmark::RegisterBenchmark(("ik2_line_a/" + name).c_str(), ik2_line_a<Model>, mk::paper::kPrototypeJointOffsetAngle);
   benchmark::RegisterBenchmark(("ik2_line_a_no_offset/" + name).c_str(), ik2_line_a<Model>, 0.0);
   benchmark::RegisterBenchmark(("ik_position_cold/" + name).c_str(), ik_position_cold<Model>);
 }

@@ -8,6 +8,7 @@
 #include <Eigen/StdVector>
 
 #include "modalkin/modalkin.hpp"
+#include "modalkin/paper/prototype.hpp"
 
 namespace modalkin::bench {
 

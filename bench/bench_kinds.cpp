@@ -10,6 +10,7 @@
 
 #include "bench_inputs.hpp"
 #include "modalkin/ik/pose.hpp"
+#include "modalkin/paper/prototype.hpp"
 
 namespace mk = modalkin;
 using mk::bench::kInputs;
@@ -23,7 +24,7 @@ template <class Kind>
 struct Setup;
 template <>
 struct Setup<mk::Extensors> {
-  static mk::SectionParametersd section() { return mk::prototype_section<double>(); }
+  static mk::SectionParametersd section() { return mk::paper::prototype_section<double>(); }
 };
 template <>
 struct Setup<mk::ExtensibleBending> {
@@ -56,7 +57,7 @@ mk::Arm<double, Sections, Model, Kind> kind_arm() {
   typename mk::Arm<double, Sections, Model, Kind>::OffsetList o;
   for (int k = 0; k < Sections; ++k) {
     s[k] = Setup<Kind>::section();
-    o[k] = mk::prototype_joint_offset<double>();
+    o[k] = mk::paper::prototype_joint_offset<double>();
   }
   return mk::Arm<double, Sections, Model, Kind>(s, o);
 }
@@ -65,12 +66,12 @@ template <class Arm>
 std::vector<typename Arm::Joints> feasible_inputs(const Arm& arm, int count, unsigned seed) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u(0.0, 1.0);
-  const typename Arm::Joints lo = arm.lower_limits(), hi = arm.upper_limits();
+  const typename Arm::Joints lo = mk::lower_limits(arm), hi = mk::upper_limits(arm);
   std::vector<typename Arm::Joints> inputs;
   while (static_cast<int>(inputs.size()) < count) {
     typename Arm::Joints q;
     for (int j = 0; j < arm.num_joints(); ++j) q[j] = lo[j] + u(rng) * (hi[j] - lo[j]);
-    if (arm.within_limits(q)) inputs.push_back(q);
+    if (mk::within_limits(arm, q)) inputs.push_back(q);
   }
   return inputs;
 }
@@ -95,7 +96,7 @@ void arm_fk(benchmark::State& state) {
   Eigen::Isometry3d T;
   int i = 0;
   for (auto _ : state) {
-    benchmark::DoNotOptimize(arm.try_pose(inputs[i++ & (kInputs - 1)], 3.0, T));
+    benchmark::DoNotOptimize(mk::try_pose(arm, inputs[i++ & (kInputs - 1)], 3.0, T));
     benchmark::DoNotOptimize(T);
   }
 }
@@ -108,7 +109,7 @@ void arm_jacobian(benchmark::State& state) {
   typename Arm::Jacobian J;
   int i = 0;
   for (auto _ : state) {
-    benchmark::DoNotOptimize(arm.try_jacobian(inputs[i++ & (kInputs - 1)], 3.0, J));
+    benchmark::DoNotOptimize(mk::try_jacobian(arm, inputs[i++ & (kInputs - 1)], 3.0, J));
     benchmark::DoNotOptimize(J);
   }
 }
@@ -118,7 +119,7 @@ template <class Arm>
 void pose_cold(benchmark::State& state, const Arm& arm) {
   const auto qs = feasible_inputs(arm, 128, 3);
   std::vector<typename Arm::Transform, Eigen::aligned_allocator<typename Arm::Transform>> poses;
-  for (const auto& q : qs) poses.push_back(arm.tip_pose(q));
+  for (const auto& q : qs) poses.push_back(mk::tip_pose(arm, q));
   int solved = 0;
   for (const auto& T : poses) solved += mk::solve_pose(arm, T, arm.zero_joints()).ok() ? 1 : 0;
   std::size_t i = 0;

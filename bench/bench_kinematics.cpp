@@ -13,48 +13,48 @@ namespace {
 
 template <class Model>
 void section_htm(benchmark::State& state) {
-  const auto section = mk::prototype_section<double>();
+  const auto section = mk::paper::prototype_section<double>();
   const auto& inputs = mk::bench::section_inputs();
   mk::ElementVector<double> e;
   int i = 0;
   for (auto _ : state) {
-    Model::evaluate(section, inputs[i++ & (kInputs - 1)], 1.0, e);
+    mk::evaluate_extensor_section<Model>(section, inputs[i++ & (kInputs - 1)], 1.0, e);
     benchmark::DoNotOptimize(e);
   }
 }
 
 template <class Model>
 void arm_fk(benchmark::State& state) {
-  const auto arm = mk::prototype_arm<double, Model>();
+  const auto arm = mk::paper::prototype_arm<double, Model>();
   const auto& inputs = mk::bench::arm_inputs();
   Eigen::Isometry3d T;
   int i = 0;
   for (auto _ : state) {
-    benchmark::DoNotOptimize(arm.try_pose(inputs[i++ & (kInputs - 1)], 3.0, T));
+    benchmark::DoNotOptimize(mk::try_pose(arm, inputs[i++ & (kInputs - 1)], 3.0, T));
     benchmark::DoNotOptimize(T);
   }
 }
 
 template <class Model>
 void arm_jacobian(benchmark::State& state) {
-  const auto arm = mk::prototype_arm<double, Model>();
+  const auto arm = mk::paper::prototype_arm<double, Model>();
   const auto& inputs = mk::bench::arm_inputs();
   Eigen::Matrix<double, 6, 9> J;
   int i = 0;
   for (auto _ : state) {
-    benchmark::DoNotOptimize(arm.try_jacobian(inputs[i++ & (kInputs - 1)], 3.0, J));
+    benchmark::DoNotOptimize(mk::try_jacobian(arm, inputs[i++ & (kInputs - 1)], 3.0, J));
     benchmark::DoNotOptimize(J);
   }
 }
 
 template <class Model>
 void backbone(benchmark::State& state) {
-  const auto arm = mk::prototype_arm<double, Model>();
+  const auto arm = mk::paper::prototype_arm<double, Model>();
   const auto& inputs = mk::bench::arm_inputs();
   Eigen::Isometry3d frames[100];
   int i = 0;
   for (auto _ : state) {
-    benchmark::DoNotOptimize(arm.try_backbone(inputs[i++ & (kInputs - 1)], frames, 100));
+    benchmark::DoNotOptimize(mk::try_backbone(arm, inputs[i++ & (kInputs - 1)], frames, 100));
     benchmark::DoNotOptimize(frames);
     benchmark::ClobberMemory();
   }
@@ -82,18 +82,18 @@ Eigen::Matrix<double, 9, 1> fk2_joints(int step) {
 
 template <class Model, bool Straight>
 void forward_motion(benchmark::State& state) {
-  const auto arm = mk::prototype_arm<double, Model>();
+  const auto arm = mk::paper::prototype_arm<double, Model>();
   std::vector<Eigen::Matrix<double, 9, 1>> path(kSteps);
   for (int k = 0; k < kSteps; ++k) path[static_cast<std::size_t>(k)] = Straight ? fk1_joints(k) : fk2_joints(k);
   Eigen::Isometry3d T;
   int nan_steps = 0;
   for (const auto& q : path) {
-    arm.try_pose(q, 3.0, T);
+    mk::try_pose(arm, q, 3.0, T);
     nan_steps += T.matrix().allFinite() ? 0 : 1;
   }
   int i = 0;
   for (auto _ : state) {
-    benchmark::DoNotOptimize(arm.try_pose(path[static_cast<std::size_t>(i)], 3.0, T));
+    benchmark::DoNotOptimize(mk::try_pose(arm, path[static_cast<std::size_t>(i)], 3.0, T));
     benchmark::DoNotOptimize(T);
     i = i + 1 == kSteps ? 0 : i + 1;
   }

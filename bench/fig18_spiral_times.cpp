@@ -9,13 +9,14 @@
 #include <vector>
 
 #include "modalkin/modalkin.hpp"
-#include "modalkin/paper_scenarios.hpp"
+#include "modalkin/paper/prototype.hpp"
+#include "modalkin/paper/scenarios.hpp"
 
 namespace mk = modalkin;
 
 template <class Model>
 void time_spiral(const char* name, std::FILE* out) {
-  const auto arm = mk::prototype_arm<double, Model>();
+  const auto arm = mk::paper::prototype_arm<double, Model>();
   const auto ts = mk::paper::samples(100);
   constexpr int kPasses = 21;
   std::vector<std::vector<double>> times(ts.size());

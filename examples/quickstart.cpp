@@ -7,13 +7,14 @@
 
 #include "example_support.hpp"
 #include "modalkin/modalkin.hpp"
+#include "modalkin/paper/prototype.hpp"
 
 namespace mk = modalkin;
 using Arm = mk::Arm<double, 3, mk::Modal<11>>;
 
 int main(int argc, char** argv) {
   const auto args = example::parse(argc, argv);
-  const Arm arm = mk::prototype_arm<double, mk::Modal<11>>();  // set-up: validated here
+  const Arm arm = mk::paper::prototype_arm<double, mk::Modal<11>>();  // set-up: validated here
 
   // The loop: a target that moves on a small circle; each cycle solves IK warm-started from the last.
   Arm::Joints q = Arm::Joints::Constant(0.03);
@@ -28,7 +29,7 @@ int main(int argc, char** argv) {
     const Eigen::Vector3d target(0.15 + 0.05 * std::cos(2 * EIGEN_PI * t), 0.05 * std::sin(2 * EIGEN_PI * t), 0.45);
     const auto started = std::chrono::steady_clock::now();
     const auto ik = mk::solve_position(arm, target, q);                 // noexcept, no allocation
-    const mk::Status s = arm.try_jacobian(ik.q, 3.0, J, &tip);          // J and the tip pose together
+    const mk::Status s = mk::try_jacobian(arm, ik.q, 3.0, J, &tip);          // J and the tip pose together
     const double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - started).count();
     if (s != mk::Status::ok) return example::verdict("quickstart", false, "jacobian rejected its input");
     q = ik.q;
@@ -38,7 +39,7 @@ int main(int argc, char** argv) {
     std::fprintf(csv.get(), "%d,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.3e,%.3f\n", k, target.x(), target.y(), target.z(),
                  tip.translation().x(), tip.translation().y(), tip.translation().z(), ik.position_error, us);
   }
-  const bool ok = converged == cycles && worst <= 1e-6 && arm.within_limits(q);
+  const bool ok = converged == cycles && worst <= 1e-6 && mk::within_limits(arm, q);
   return example::verdict("quickstart", ok,
                           std::to_string(converged) + "/" + std::to_string(cycles) + " cycles converged, worst " +
                               example::sci(worst) + " m, mean " + std::to_string(total_us / cycles) + " us per cycle");

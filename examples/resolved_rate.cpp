@@ -13,13 +13,14 @@
 
 #include "example_support.hpp"
 #include "modalkin/modalkin.hpp"
+#include "modalkin/paper/prototype.hpp"
 
 namespace mk = modalkin;
 using Arm = mk::Arm<double, 3, mk::Modal<11>>;
 
 int main(int argc, char** argv) {
   const auto args = example::parse(argc, argv);
-  const Arm arm = mk::prototype_arm<double, mk::Modal<11>>();
+  const Arm arm = mk::paper::prototype_arm<double, mk::Modal<11>>();
   const double dt = 1e-3, gain = 50.0, mu = 1e-6;
   const int cycles = args.short_run ? 2000 : 10000;  // seconds / 1000
   const Eigen::Vector3d centre(0.1, 0.0, 0.45);
@@ -39,14 +40,14 @@ int main(int argc, char** argv) {
     const double t = k * dt;
     const auto [target, velocity] = target_at(t);
     const auto started = std::chrono::steady_clock::now();
-    arm.try_jacobian(q, 3.0, J, &tip);
+    mk::try_jacobian(arm, q, 3.0, J, &tip);
     const Eigen::Vector3d e = target - tip.translation();
     const Eigen::Matrix<double, 3, 9> Jv = J.topRows<3>();
     Eigen::Matrix3d A = Jv * Jv.transpose();
     A.diagonal().array() += mu;
     const Eigen::Matrix<double, 9, 1> dq = Jv.transpose() * (A.inverse() * (velocity + gain * e));
     q += dq * dt;
-    arm.clamp_to_limits(q);
+    mk::project_to_limits(arm, q);
     cycle_us[static_cast<std::size_t>(k)] =
         std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - started).count();
     if (t > 0.5) worst_error = std::max(worst_error, e.norm());  // after the start transient
@@ -58,7 +59,7 @@ int main(int argc, char** argv) {
   }
   std::sort(cycle_us.begin(), cycle_us.end());
   const double median = cycle_us[cycle_us.size() / 2], worst = cycle_us.back();
-  const bool ok = worst_error < 1e-3 && arm.within_limits(q) && median < 1000.0;
+  const bool ok = worst_error < 1e-3 && mk::within_limits(arm, q) && median < 1000.0;
   return example::verdict("resolved_rate", ok,
                           "tracking error after 0.5 s at most " + example::sci(worst_error) + " m; cycle median " +
                               std::to_string(median) + " us, worst " + std::to_string(worst) + " us (budget 1000 us)");

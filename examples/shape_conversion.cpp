@@ -45,7 +45,7 @@ int main(int argc, char** argv) {
       Eigen::Isometry3d previous = Eigen::Isometry3d::Identity();  // the base tracker
       Arm::Joints fitted;
       for (int k = 0; k < 3; ++k) {
-        Eigen::Isometry3d tracker = arm.pose(q, k + 1.0);
+        Eigen::Isometry3d tracker = mk::pose(arm, q, k + 1.0);
         if (noisy == 1) {
           const Eigen::Vector3d axis = Eigen::Vector3d(angle_noise(rng), angle_noise(rng), angle_noise(rng));
           tracker.linear() = (Eigen::AngleAxisd(axis.norm(), axis.normalized()) * tracker.linear()).eval();
@@ -72,10 +72,10 @@ int main(int argc, char** argv) {
                      fit.position_residual, fit.rotation_residual, d[0], d[1], d[2], d[3], l[0], l[1], l[2]);
       }
       if (n == samples / 3) {  // the shape read back, drawn over the recorded one
-        const auto backbone = arm.backbone(fitted, 61);
+        const auto backbone = mk::backbone(arm, fitted, 61);
         for (int i = 0; i < 61; ++i) example::write_frame(shapes.get(), noisy ? "noisy_fit" : "exact_fit", i, backbone[i]);
         if (noisy == 0) {
-          const auto recorded = arm.backbone(q, 61);
+          const auto recorded = mk::backbone(arm, q, 61);
           for (int i = 0; i < 61; ++i) example::write_frame(shapes.get(), "recorded", i, recorded[i]);
         }
       }

@@ -44,16 +44,16 @@ int main(int argc, char** argv) {
   bool within = true;
   for (int k = 0; k < points; ++k) {
     const double t = double(k) / (points - 1);
-    const Eigen::Isometry3d target = arm.tip_pose(motors_at(t));
+    const Eigen::Isometry3d target = mk::tip_pose(arm, motors_at(t));
     const auto started = std::chrono::steady_clock::now();
     const auto result = mk::solve_pose(arm, target, command);  // motor space, warm start
     const double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - started).count();
     total_us += us;
     command = result.q;
     converged += result.status == mk::SolveStatus::converged;
-    within = within && arm.within_limits(command);
+    within = within && mk::within_limits(arm, command);
     // What the commanded motors do.
-    const Eigen::Isometry3d tip = arm.tip_pose(command);
+    const Eigen::Isometry3d tip = mk::tip_pose(arm, command);
     const double dp = (tip.translation() - target.translation()).norm();
     const double dtheta = mk::rotation_angle_between<double>(target.linear(), tip.linear());
     worst_position = std::max(worst_position, dp);
@@ -65,7 +65,7 @@ int main(int argc, char** argv) {
                  dtheta, command[0], command[1], command[2], command[3], truth[0], truth[1], truth[2], truth[3], q[0],
                  q[1], q[2], q[3], int(result.status), us);
     if (k % (points / 5) == 0) {
-      const auto backbone = arm.backbone(command, 41);
+      const auto backbone = mk::backbone(arm, command, 41);
       for (int i = 0; i < 41; ++i) example::write_frame(arms.get(), "t" + std::to_string(k), i, backbone[i]);
     }
   }

@@ -7,6 +7,7 @@
 #include <cstring>
 
 #include "modalkin/modalkin.hpp"
+#include "modalkin/paper/prototype.hpp"
 
 namespace mk = modalkin;
 
@@ -14,15 +15,15 @@ namespace {
 
 template <class Model>
 void check(const double* v) {
-  static const auto arm = mk::prototype_arm<double, Model>();
+  static const auto arm = mk::paper::prototype_arm<double, Model>();
   using Arm = mk::Arm<double, 3, Model>;
   typename Arm::Joints q;
   for (int j = 0; j < 9; ++j) q[j] = v[j];
   const double xi = v[9];
   typename Arm::Transform T = Arm::Transform::Identity();
   typename Arm::Jacobian J;
-  const mk::Status sp = arm.try_pose(q, xi, T);
-  const mk::Status sj = arm.try_jacobian(q, xi, J);
+  const mk::Status sp = mk::try_pose(arm, q, xi, T);
+  const mk::Status sj = mk::try_jacobian(arm, q, xi, J);
   const bool valid_in = q.allFinite() && xi >= 0 && xi <= 3;
   if (!valid_in && (sp == mk::Status::ok || sj == mk::Status::ok)) std::abort();  // accepted bad input
   if (sp == mk::Status::ok && !T.matrix().allFinite()) std::abort();              // NaN out of finite in
@@ -32,7 +33,7 @@ void check(const double* v) {
   options.max_iterations = 30;
   options.restarts = 1;
   const auto r = mk::solve_position(arm, Eigen::Vector3d(v[10], v[11], v[12]), q, options);
-  if (!arm.within_limits(r.q)) std::abort();                                     // unrealizable answer
+  if (!mk::within_limits(arm, r.q)) std::abort();                                     // unrealizable answer
   if (static_cast<int>(r.status) > 4) std::abort();
 }
 

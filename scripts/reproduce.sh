@@ -11,13 +11,15 @@ mkdir -p "$out"
 cmake --preset release -DMODALKIN_BUILD_TESTS=OFF >/dev/null
 cmake --build --preset release -j "$(nproc)"
 
-for example in msf_accuracy quickstart forward_motions tracking orientation_tracking inspection \
-               whole_arm_manipulation workspace resolved_rate error_accumulation figure19_frames \
-               tendon_arm shape_conversion; do
+for example in quickstart resolved_rate tendon_arm shape_conversion; do
   "build/release/examples/$example" "$out"
 done
+for example in msf_accuracy forward_motions tracking orientation_tracking inspection \
+               whole_arm_manipulation workspace error_accumulation figure19_frames; do
+  "build/release/examples/paper/$example" "$out"
+done
 .venv/bin/python3 bench/report.py --build build/release --out "$out"  # reads the examples' CSV too
-.venv/bin/python3 examples/plot_figures.py "$out" --check
+.venv/bin/python3 examples/paper/plot_figures.py "$out" --check
 # The Python package (the set-up built it for this machine): its figures and its cost over C++.
 .venv/bin/python3 python/examples/spiral_tracking.py "$out/python_spiral.png"
 .venv/bin/python3 python/examples/workspace_cloud.py "$out/python_workspace.png"

@@ -6,17 +6,19 @@
 #include <Eigen/Core>
 #include <unsupported/Eigen/AutoDiff>
 
+#include "modalkin/kinematics/kinematics.hpp"
+
 namespace modalkin::test {
 
 template <class Arm>
 typename Arm::Jacobian central_differences(const Arm& arm, const typename Arm::Joints& q, double xi, double h) {
   typename Arm::Jacobian J(6, arm.num_joints());
-  const Eigen::Matrix3d R = arm.pose(q, xi).linear();
+  const Eigen::Matrix3d R = modalkin::pose(arm, q, xi).linear();
   for (int j = 0; j < arm.num_joints(); ++j) {
     auto qp = q, qm = q;
     qp[j] += h;
     qm[j] -= h;
-    const auto Tp = arm.pose(qp, xi), Tm = arm.pose(qm, xi);
+    const auto Tp = modalkin::pose(arm, qp, xi), Tm = modalkin::pose(arm, qm, xi);
     J.col(j).template head<3>() = (Tp.translation() - Tm.translation()) / (2 * h);
     const Eigen::Matrix3d W = (Tp.linear() - Tm.linear()) / (2 * h) * R.transpose();
     J.col(j).template tail<3>() = 0.5 * Eigen::Vector3d(W(2, 1) - W(1, 2), W(0, 2) - W(2, 0), W(1, 0) - W(0, 1));
@@ -32,7 +34,7 @@ typename Arm::Jacobian autodiff_jacobian(const Arm& arm, const typename Arm::Joi
   const auto arm_ad = arm.template cast<AD>();
   typename decltype(arm_ad)::Joints q_ad(arm.num_joints());
   for (int j = 0; j < arm.num_joints(); ++j) q_ad[j] = AD(q[j], Derivatives, j);
-  const auto T = arm_ad.pose(q_ad, AD(xi));
+  const auto T = modalkin::pose(arm_ad, q_ad, AD(xi));
   typename Arm::Jacobian J(6, arm.num_joints());
   Eigen::Matrix3d R, dR;
   for (int r = 0; r < 3; ++r)

@@ -1,14 +1,15 @@
 // The C++ results the Python tests compare with (python/tests/test_cpp_reference.py): for arms of every
 // kind, the prototype at its compile-time size among them, each arm's description, poses, Jacobians and
 // solves at fixed configurations, as JSON on stdout (17 significant digits: every double exactly).
-// With --scenarios: the paper's scenarios (modalkin/paper_scenarios.hpp) for python/modalkin/paper.py.
+// With --scenarios: the paper's scenarios (modalkin/paper/scenarios.hpp) for python/modalkin/paper.py.
 #include <cstdio>
 #include <string>
 #include <vector>
 
 #include <modalkin/ik/pose.hpp>
 #include <modalkin/modalkin.hpp>
-#include <modalkin/paper_scenarios.hpp>
+#include <modalkin/paper/prototype.hpp>
+#include <modalkin/paper/scenarios.hpp>
 
 namespace mk = modalkin;
 
@@ -50,13 +51,13 @@ void print_fields(const mk::SegmentedSectionParameters<double>& p) {
 // Configurations spread over the box of limits (projected into the feasible set): the same on every run.
 template <class Arm>
 typename Arm::Joints joints(const Arm& arm, int sample) {
-  const typename Arm::Joints lo = arm.lower_limits(), hi = arm.upper_limits();
+  const typename Arm::Joints lo = mk::lower_limits(arm), hi = mk::upper_limits(arm);
   typename Arm::Joints q = lo;
   for (int j = 0; j < arm.num_joints(); ++j) {
     const double u = 0.5 + 0.5 * std::sin(1.7 * (j + 1) + 2.3 * sample);
     q[j] = lo[j] + u * (hi[j] - lo[j]);
   }
-  arm.project_to_limits(q);
+  mk::project_to_limits(arm, q);
   return q;
 }
 
@@ -89,15 +90,15 @@ void print_case(const char* kind, const char* model, bool routed, const Arm& arm
       std::printf("%s\n  {\"q\": ", e++ ? "," : "");
       print_numbers(q.data(), arm.num_joints());
       std::printf(", \"xi\": %.17g, \"pose\": ", xi);
-      print_rows(arm.pose(q, xi).matrix());
+      print_rows(mk::pose(arm, q, xi).matrix());
       std::printf(", \"jacobian\": ");
-      print_rows(arm.jacobian(q, xi));
+      print_rows(mk::jacobian(arm, q, xi));
       std::printf("}");
     }
   }
   std::printf("],\n \"solves\": [");
   for (int sample = 0; sample < 3; ++sample) {
-    const Eigen::Vector3d target = arm.pose(joints(arm, sample + 10), N).translation();
+    const Eigen::Vector3d target = mk::pose(arm, joints(arm, sample + 10), N).translation();
     const auto r = mk::solve_position(arm, target, arm.zero_joints());
     std::printf("%s\n  {\"target\": ", sample ? "," : "");
     print_numbers(target.data(), 3);
@@ -178,11 +179,11 @@ int main(int argc, char** argv) {
   }
   std::printf("[");
   // The prototype at its compile-time size: Python's runtime-sized arm must give the same numbers.
-  print_case("extensors", "msf11", mk::prototype_arm<double, mk::Modal<11>>());
-  print_case("extensors", "exact", mk::prototype_arm<double, mk::Exact>());
-  print_case("extensors", "cp", mk::prototype_arm<double, mk::CurveParametric>());
-  print_case("extensors", "msf38", mk::prototype_arm<double, mk::ModalFull>());
-  print_case("extensors", "msf4", mk::prototype_arm<double, mk::Modal<4>>());
+  print_case("extensors", "msf11", mk::paper::prototype_arm<double, mk::Modal<11>>());
+  print_case("extensors", "exact", mk::paper::prototype_arm<double, mk::Exact>());
+  print_case("extensors", "cp", mk::paper::prototype_arm<double, mk::CurveParametric>());
+  print_case("extensors", "msf38", mk::paper::prototype_arm<double, mk::ModalFull>());
+  print_case("extensors", "msf4", mk::paper::prototype_arm<double, mk::Modal<4>>());
   const Eigen::Isometry3d base = rigid(0.2, -0.1, 0.5, {0.1, -0.2, 0.3});
   {
     using A = Dynamic<mk::Modal<11>, mk::ExtensibleBending>;
@@ -205,7 +206,7 @@ int main(int argc, char** argv) {
   {
     using A = Dynamic<mk::Exact, mk::TendonPairs>;
     const mk::RoutedArm<A> routed(A(A::SectionList(3, {0.2, 0.01, 0.012}), twisted<A>(3), base));
-    print_case("tendon_pairs", "exact", true, routed, routed.arm());
+    print_case("tendon_pairs", "exact", true, routed, routed.chain());
   }
   std::printf("\n]\n");
   return 0;

@@ -14,7 +14,7 @@
 
 #include <gtest/gtest.h>
 
-#include "modalkin/batch.hpp"
+#include "modalkin/batch/batch.hpp"
 #include "test_support.hpp"
 
 namespace mk = modalkin;
@@ -73,11 +73,11 @@ void expect_rows_match(const Arm& arm, std::size_t M, unsigned seed, std::size_t
     const std::string where = "row " + std::to_string(r) + " of " + std::to_string(M) + ", xi = " + std::to_string(xi[r]);
     ASSERT_EQ(pose_status[r], mk::Status::ok) << where;
     ASSERT_EQ(jacobian_status[r], mk::Status::ok) << where;
-    const Eigen::Matrix4d T = arm.pose(q, xi[r], frame).matrix();
+    const Eigen::Matrix4d T = mk::pose(arm, q, xi[r], frame).matrix();
     expect_same(Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(poses.data() + offset + 16 * r), T, "pose, " + where);
     expect_same(Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(jacobian_poses.data() + offset + 16 * r), T,
                 "pose with the Jacobian, " + where);
-    const Eigen::MatrixXd J = arm.jacobian(q, xi[r], frame);
+    const Eigen::MatrixXd J = mk::jacobian(arm, q, xi[r], frame);
     const Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> Jb(
         jacobians.data() + offset + 6 * n * r, 6, static_cast<Eigen::Index>(n));
     expect_same(Jb, J, "Jacobian, " + where);
@@ -107,13 +107,13 @@ TYPED_TEST_SUITE(BatchLanes, Widths, WidthName);
 TYPED_TEST(BatchLanes, EveryModelMatchesTheScalarArm) {
   constexpr int W = TypeParam::value;
   for (std::size_t M : {std::size_t(1), std::size_t(2), std::size_t(7), std::size_t(17), std::size_t(64), std::size_t(101)}) {
-    expect_rows_match<W>(mk::prototype_arm<double, mk::Modal<11>>(), M, 1);
-    expect_rows_match<W>(mk::prototype_arm<double, mk::ModalFull>(), M, 2);
-    expect_rows_match<W>(mk::prototype_arm<double, mk::Modal<4>>(), M, 3);
-    expect_rows_match<W>(mk::prototype_arm<double, mk::Exact>(), M, 4);
+    expect_rows_match<W>(mk::paper::prototype_arm<double, mk::Modal<11>>(), M, 1);
+    expect_rows_match<W>(mk::paper::prototype_arm<double, mk::ModalFull>(), M, 2);
+    expect_rows_match<W>(mk::paper::prototype_arm<double, mk::Modal<4>>(), M, 3);
+    expect_rows_match<W>(mk::paper::prototype_arm<double, mk::Exact>(), M, 4);
   }
   // CP: its NaN at the straight pose is the scalar path's too (Status::ok, as the paper has it).
-  expect_rows_match<W>(mk::prototype_arm<double, mk::CurveParametric>(), 33, 5);
+  expect_rows_match<W>(mk::paper::prototype_arm<double, mk::CurveParametric>(), 33, 5);
 }
 
 TYPED_TEST(BatchLanes, OffsetsBaseMountRuntimeSizeAndKinds) {
@@ -126,7 +126,7 @@ TYPED_TEST(BatchLanes, OffsetsBaseMountRuntimeSizeAndKinds) {
     offsets[static_cast<std::size_t>(k)].linear() = Eigen::AngleAxisd(0.3 * (k + 1), Eigen::Vector3d(0.2, 0.1, 1).normalized()).toRotationMatrix();
     offsets[static_cast<std::size_t>(k)].translation() = Eigen::Vector3d(0.001 * k, 0.0, 0.01);
   }
-  const auto s = mk::prototype_section<double>();
+  const auto s = mk::paper::prototype_section<double>();
   expect_rows_match<W>(Arm3({s, s, s}, offsets, tilted_base()), 37, 6);
   expect_rows_match<W>(Arm3({s, s, s}, offsets, tilted_base()), 37, 6, 0, mk::JointFrame::before_offset);
   // A section count chosen at run time.
@@ -157,7 +157,7 @@ TEST(Batch, RoutedArmsGoRowByRow) {
 
 TYPED_TEST(BatchLanes, EmptyBatchesMisalignedAndElementMajorStorage) {
   constexpr int W = TypeParam::value;
-  const auto arm = mk::prototype_arm<double, mk::Modal<11>>();
+  const auto arm = mk::paper::prototype_arm<double, mk::Modal<11>>();
   EXPECT_EQ(mk::batch_pose<W>(arm, static_cast<const double*>(nullptr), 0, 3.0, nullptr), 0u);
   EXPECT_EQ(mk::batch_jacobian<W>(arm, static_cast<const double*>(nullptr), 0, 3.0, nullptr), 0u);
   mk::Workers workers(2);
@@ -193,7 +193,7 @@ TYPED_TEST(BatchLanes, EmptyBatchesMisalignedAndElementMajorStorage) {
 
 TYPED_TEST(BatchLanes, BadRowsGetTheirOwnStatus) {
   constexpr int W = TypeParam::value;
-  const auto arm = mk::prototype_arm<double, mk::Modal<11>>();
+  const auto arm = mk::paper::prototype_arm<double, mk::Modal<11>>();
   std::mt19937_64 rng(13);
   const std::size_t M = 27;
   std::vector<double> Q = random_rows(arm, M, rng);
@@ -212,7 +212,7 @@ TYPED_TEST(BatchLanes, BadRowsGetTheirOwnStatus) {
   for (std::size_t r = 0; r < M; ++r) {
     const bool is_bad = std::find(bad.begin(), bad.end(), r) != bad.end();
     typename decltype(arm)::Transform T;
-    const mk::Status expected = arm.try_pose(row(arm, Q.data(), r), xi[r], T);
+    const mk::Status expected = mk::try_pose(arm, row(arm, Q.data(), r), xi[r], T);
     EXPECT_EQ(expected, is_bad ? mk::Status::invalid_input : mk::Status::ok) << r;
     EXPECT_EQ(status[r], expected) << r;
     EXPECT_EQ(jacobian_status[r], expected) << r;
@@ -228,7 +228,7 @@ TYPED_TEST(BatchLanes, BadRowsGetTheirOwnStatus) {
 
 TYPED_TEST(BatchLanes, ThreadsChangeNoBit) {
   constexpr int W = TypeParam::value;
-  const auto arm = mk::prototype_arm<double, mk::Modal<11>>();
+  const auto arm = mk::paper::prototype_arm<double, mk::Modal<11>>();
   std::mt19937_64 rng(14);
   const std::size_t M = 1003;
   const std::vector<double> Q = random_rows(arm, M, rng);
@@ -252,7 +252,7 @@ TYPED_TEST(BatchLanes, ThreadsChangeNoBit) {
 }
 
 TEST(Batch, PositionSolvesAreTheScalarSolves) {
-  const auto arm = mk::prototype_arm<double, mk::Modal<11>>();
+  const auto arm = mk::paper::prototype_arm<double, mk::Modal<11>>();
   std::mt19937_64 rng(15);
   const std::size_t M = 40;
   const std::vector<double> Qt = random_rows(arm, M, rng);
@@ -277,7 +277,7 @@ TEST(Batch, PositionSolvesAreTheScalarSolves) {
     EXPECT_EQ(solutions2[r].status, expected.status) << r;
     EXPECT_EQ(solutions[r].iterations, expected.iterations) << r;
     EXPECT_TRUE(row(arm, Q.data(), r) == expected.q) << r;
-    EXPECT_TRUE(arm.within_limits(row(arm, Q.data(), r))) << r;
+    EXPECT_TRUE(mk::within_limits(arm, row(arm, Q.data(), r))) << r;
   }
   EXPECT_EQ(solutions[7].status, mk::SolveStatus::invalid_input);
   EXPECT_EQ(solutions[9].status, mk::SolveStatus::unreachable);

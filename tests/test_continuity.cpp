@@ -13,7 +13,7 @@ namespace {
 
 template <class Model>
 void sweep_through_straight() {
-  const auto arm = mk::prototype_arm<double, Model>();
+  const auto arm = mk::paper::prototype_arm<double, Model>();
   using Arm = std::decay_t<decltype(arm)>;
   std::mt19937_64 rng(99);
   std::normal_distribution<double> n(0.0, 1.0);
@@ -26,12 +26,12 @@ void sweep_through_straight() {
       for (double span : {1e-3, 1e-6, 1e-9}) {
         const int steps = 200;
         const double h = 2 * span / steps;
-        typename Arm::Transform T_prev = arm.tip_pose(q0 - span * d);
-        typename Arm::Jacobian J_prev = arm.jacobian(q0 - span * d, 3.0);
+        typename Arm::Transform T_prev = mk::tip_pose(arm, q0 - span * d);
+        typename Arm::Jacobian J_prev = mk::jacobian(arm, q0 - span * d, 3.0);
         for (int k = 1; k <= steps; ++k) {
           const typename Arm::Joints q = q0 + (-span + k * h) * d;
-          const auto T = arm.tip_pose(q);
-          const auto J = arm.jacobian(q, 3.0);
+          const auto T = mk::tip_pose(arm, q);
+          const auto J = mk::jacobian(arm, q, 3.0);
           // |f(q + h d) - f(q)| <= h |J d| + O(h^2): slope from the Jacobian, a margin for curvature.
           const Eigen::Matrix<double, 6, 1> slope = J * d;
           const double dp = (T.translation() - T_prev.translation()).norm();

@@ -1,4 +1,4 @@
-// The README's contract, one test per clause.
+// docs/contract.md, one test per clause.
 #include <cmath>
 #include <limits>
 #include <string>
@@ -19,16 +19,16 @@ const double kInf = std::numeric_limits<double>::infinity();
 
 // Clause: the hot path is noexcept.
 TEST(Contract, HotPathFunctionsAreNoexcept) {
-  const Arm arm = mk::prototype_arm<double, mk::Modal<11>>();
+  const Arm arm = mk::paper::prototype_arm<double, mk::Modal<11>>();
   Arm::Joints q = Arm::Joints::Zero();
   Arm::Transform T;
   Arm::Jacobian J;
   Arm::Transform frames[4];
-  static_assert(noexcept(arm.try_pose(q, 3.0, T)));
-  static_assert(noexcept(arm.try_jacobian(q, 3.0, J, &T)));
-  static_assert(noexcept(arm.try_backbone(q, frames, 4)));
-  static_assert(noexcept(arm.within_limits(q)));
-  static_assert(noexcept(arm.clamp_to_limits(q)));
+  static_assert(noexcept(mk::try_pose(arm, q, 3.0, T)));
+  static_assert(noexcept(mk::try_jacobian(arm, q, 3.0, J, &T)));
+  static_assert(noexcept(mk::try_backbone(arm, q, frames, 4)));
+  static_assert(noexcept(mk::within_limits(arm, q)));
+  static_assert(noexcept(mk::project_to_limits(arm, q)));
   const Eigen::Vector3d p = Eigen::Vector3d::Zero();
   const Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
   static_assert(noexcept(mk::solve_position(arm, p, q)));
@@ -37,91 +37,91 @@ TEST(Contract, HotPathFunctionsAreNoexcept) {
   static_assert(noexcept(mk::solve_aim(arm, p, p, q)));
   mk::ElementVector<double> e;
   const auto& s = arm.sections()[0];
-  static_assert(noexcept(mk::Modal<11>::evaluate(s, p, 1.0, e)));
-  static_assert(noexcept(mk::Exact::evaluate(s, p, 1.0, e)));
+  static_assert(noexcept(mk::evaluate_extensor_section<mk::Modal<11>>(s, p, 1.0, e)));
+  static_assert(noexcept(mk::evaluate_extensor_section<mk::Exact>(s, p, 1.0, e)));
   SUCCEED();
 }
 
 // Clause: non-finite q or xi, xi outside [0, N], wrong sizes -> invalid_input, outputs untouched.
 TEST(Contract, KinematicsRejectInvalidInputAndLeaveOutputsUntouched) {
-  const Arm arm = mk::prototype_arm<double, mk::Modal<11>>();
+  const Arm arm = mk::paper::prototype_arm<double, mk::Modal<11>>();
   Arm::Transform T = Arm::Transform::Identity();
   Arm::Jacobian J = Arm::Jacobian::Constant(7.0);
   Arm::Transform frames[3] = {Arm::Transform::Identity(), Arm::Transform::Identity(), Arm::Transform::Identity()};
   for (double bad : {kNaN, kInf, -kInf}) {
     Arm::Joints q = Arm::Joints::Constant(0.01);
     q[5] = bad;
-    EXPECT_EQ(arm.try_pose(q, 3.0, T), mk::Status::invalid_input);
-    EXPECT_EQ(arm.try_jacobian(q, 3.0, J), mk::Status::invalid_input);
-    EXPECT_EQ(arm.try_backbone(q, frames, 3), mk::Status::invalid_input);
-    EXPECT_EQ(arm.try_pose(Arm::Joints::Zero(), bad, T), mk::Status::invalid_input);
+    EXPECT_EQ(mk::try_pose(arm, q, 3.0, T), mk::Status::invalid_input);
+    EXPECT_EQ(mk::try_jacobian(arm, q, 3.0, J), mk::Status::invalid_input);
+    EXPECT_EQ(mk::try_backbone(arm, q, frames, 3), mk::Status::invalid_input);
+    EXPECT_EQ(mk::try_pose(arm, Arm::Joints::Zero(), bad, T), mk::Status::invalid_input);
   }
-  for (double xi : {-0.1, 3.1}) EXPECT_EQ(arm.try_jacobian(Arm::Joints::Zero(), xi, J), mk::Status::invalid_input);
-  EXPECT_EQ(arm.try_backbone(Arm::Joints::Zero(), frames, 1), mk::Status::invalid_input);
-  EXPECT_EQ(arm.try_backbone(Arm::Joints::Zero(), nullptr, 3), mk::Status::invalid_input);
+  for (double xi : {-0.1, 3.1}) EXPECT_EQ(mk::try_jacobian(arm, Arm::Joints::Zero(), xi, J), mk::Status::invalid_input);
+  EXPECT_EQ(mk::try_backbone(arm, Arm::Joints::Zero(), frames, 1), mk::Status::invalid_input);
+  EXPECT_EQ(mk::try_backbone(arm, Arm::Joints::Zero(), nullptr, 3), mk::Status::invalid_input);
   EXPECT_TRUE(T.isApprox(Arm::Transform::Identity()));
   EXPECT_EQ(J, Arm::Jacobian::Constant(7.0));
   EXPECT_TRUE(frames[0].isApprox(Arm::Transform::Identity()));
-  const auto dynamic = mk::prototype_arm_dynamic<double, mk::Modal<11>>(3);
+  const auto dynamic = mk::paper::prototype_arm_dynamic<double, mk::Modal<11>>(3);
   Eigen::Matrix<double, 6, Eigen::Dynamic> Jd;
-  EXPECT_EQ(dynamic.try_jacobian(Eigen::VectorXd::Zero(10), 3.0, Jd), mk::Status::invalid_input);
+  EXPECT_EQ(mk::try_jacobian(dynamic, Eigen::VectorXd::Zero(10), 3.0, Jd), mk::Status::invalid_input);
 }
 
 // Clause: q outside the limits is evaluated (the model is defined there); the solvers never return it.
 TEST(Contract, KinematicsEvaluateOutsideLimits) {
-  const Arm arm = mk::prototype_arm<double, mk::Modal<11>>();
+  const Arm arm = mk::paper::prototype_arm<double, mk::Modal<11>>();
   Arm::Transform T;
-  EXPECT_EQ(arm.try_pose(Arm::Joints::Constant(-0.02), 3.0, T), mk::Status::ok);
+  EXPECT_EQ(mk::try_pose(arm, Arm::Joints::Constant(-0.02), 3.0, T), mk::Status::ok);
   EXPECT_NEAR(T.translation().z(), 3 * (0.15 - 0.02), 1e-12);
-  EXPECT_FALSE(arm.within_limits(Arm::Joints::Constant(-0.02)));
+  EXPECT_FALSE(mk::within_limits(arm, Arm::Joints::Constant(-0.02)));
 }
 
 // Clause: no NaN from finite input on the modal and exact models; overflow is reported, not returned.
 TEST(Contract, SingularityFreeModelsNeverReturnNaNForFiniteInput) {
-  const Arm arm = mk::prototype_arm<double, mk::Modal<11>>();
-  const auto exact = mk::prototype_arm<double, mk::Exact>();
+  const Arm arm = mk::paper::prototype_arm<double, mk::Modal<11>>();
+  const auto exact = mk::paper::prototype_arm<double, mk::Exact>();
   Arm::Transform T;
   Arm::Jacobian J;
   for (double l : {0.0, 0.03, 0.06, 1e-300, 5e-324, -0.1, 10.0}) {
     const Arm::Joints q = Arm::Joints::Constant(l);
-    ASSERT_EQ(arm.try_pose(q, 3.0, T), mk::Status::ok) << l;
+    ASSERT_EQ(mk::try_pose(arm, q, 3.0, T), mk::Status::ok) << l;
     EXPECT_TRUE(T.matrix().allFinite()) << l;
-    ASSERT_EQ(exact.try_jacobian(q, 3.0, J, &T), mk::Status::ok) << l;
+    ASSERT_EQ(mk::try_jacobian(exact, q, 3.0, J, &T), mk::Status::ok) << l;
     EXPECT_TRUE(J.allFinite() && T.matrix().allFinite()) << l;
   }
   Arm::Joints huge = Arm::Joints::Constant(1e200);
   huge[1] = -1e200;
   T.setIdentity();
-  EXPECT_EQ(arm.try_pose(huge, 3.0, T), mk::Status::invalid_input);  // overflowed: reported
+  EXPECT_EQ(mk::try_pose(arm, huge, 3.0, T), mk::Status::invalid_input);  // overflowed: reported
   EXPECT_TRUE(T.isApprox(Arm::Transform::Identity()));
-  EXPECT_EQ(exact.try_jacobian(huge, 3.0, J), mk::Status::invalid_input);
+  EXPECT_EQ(mk::try_jacobian(exact, huge, 3.0, J), mk::Status::invalid_input);
   EXPECT_EQ(J, Arm::Jacobian::Zero());
 }
 
 // Clause: invalid parameters are rejected where the arm is built (std::invalid_argument).
 TEST(Contract, InvalidParametersThrowAtConstruction) {
-  auto s = mk::prototype_section<double>();
+  auto s = mk::paper::prototype_section<double>();
   s.radius = kNaN;
   EXPECT_THROW(Arm(Arm::SectionList{s, s, s}), std::invalid_argument);
-  s = mk::prototype_section<double>();
+  s = mk::paper::prototype_section<double>();
   s.l_max = -1;
   EXPECT_THROW(Arm(Arm::SectionList{s, s, s}), std::invalid_argument);
 }
 
 // Clause: the throwing wrappers throw std::invalid_argument where try_* would report invalid_input.
 TEST(Contract, ConvenienceWrappersThrow) {
-  const Arm arm = mk::prototype_arm<double, mk::Modal<11>>();
-  EXPECT_THROW(arm.pose(Arm::Joints::Zero(), 4.0), std::invalid_argument);
-  EXPECT_THROW(arm.jacobian(Arm::Joints::Constant(kNaN), 1.0), std::invalid_argument);
-  EXPECT_THROW(arm.backbone(Arm::Joints::Constant(kInf), 10), std::invalid_argument);
+  const Arm arm = mk::paper::prototype_arm<double, mk::Modal<11>>();
+  EXPECT_THROW(mk::pose(arm, Arm::Joints::Zero(), 4.0), std::invalid_argument);
+  EXPECT_THROW(mk::jacobian(arm, Arm::Joints::Constant(kNaN), 1.0), std::invalid_argument);
+  EXPECT_THROW(mk::backbone(arm, Arm::Joints::Constant(kInf), 10), std::invalid_argument);
 }
 
 // Clause: every solver returns q within the limits, whatever the status, and invalid_input at once for
 // non-finite targets or start points, wrong sizes or invalid options.
 TEST(Contract, SolversAlwaysReturnRealizableQAndRejectInvalidInput) {
-  const Arm arm = mk::prototype_arm<double, mk::Modal<11>>();
+  const Arm arm = mk::paper::prototype_arm<double, mk::Modal<11>>();
   const Arm::Joints outside = Arm::Joints::Constant(0.5);
-  const auto within = [&](const auto& r) { return arm.within_limits(r.q); };
+  const auto within = [&](const auto& r) { return mk::within_limits(arm, r.q); };
   auto r1 = mk::solve_position(arm, Eigen::Vector3d(5, 5, 5), outside);
   EXPECT_TRUE(within(r1));
   EXPECT_EQ(r1.status, mk::SolveStatus::unreachable);
@@ -149,7 +149,7 @@ TEST(Contract, SolversAlwaysReturnRealizableQAndRejectInvalidInput) {
 // million restarts on an unreachable target only the clock can end it; how far past the budget it
 // ends is measured by the benchmarks (bench_ik), never asserted here.
 TEST(Contract, PoseSolverStopsAtItsTimeBudget) {
-  const Arm arm = mk::prototype_arm<double, mk::Modal<11>>();
+  const Arm arm = mk::paper::prototype_arm<double, mk::Modal<11>>();
   mk::PoseOptions options;
   options.max_time = 0.002;
   options.restarts = 1000000;
@@ -158,12 +158,12 @@ TEST(Contract, PoseSolverStopsAtItsTimeBudget) {
                                 options);
   EXPECT_EQ(r.status, mk::SolveStatus::time_limit);
   EXPECT_LT(r.restarts, 1000000);
-  EXPECT_TRUE(arm.within_limits(r.q));
+  EXPECT_TRUE(mk::within_limits(arm, r.q));
 }
 
 // Clause: every invalid option of either solver is invalid_input, naming the option.
 TEST(Contract, EveryInvalidSolverOptionIsRejectedByName) {
-  const Arm arm = mk::prototype_arm<double, mk::Modal<11>>();
+  const Arm arm = mk::paper::prototype_arm<double, mk::Modal<11>>();
   const Eigen::Vector3d p(0.1, 0.0, 0.4);
   const Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
   const Arm::Joints q0 = Arm::Joints::Constant(0.02);

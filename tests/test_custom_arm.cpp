@@ -89,27 +89,27 @@ TEST(CustomArm, ParameterMessagesNameSectionFieldAndValues) {
 TEST(CustomArm, KinematicsMessagesNameTheArgumentAndItsValue) {
   const auto arm = custom_arm<mk::Modal<11>>();
   const Arm2<mk::Modal<11>>::Joints q = Arm2<mk::Modal<11>>::Joints::Constant(0.02);
-  std::string m = message_of([&] { arm.backbone(q, 1); });
+  std::string m = message_of([&] { mk::backbone(arm, q, 1); });
   expect_contains(m, "count = 1");
   EXPECT_EQ(m.find("xi"), std::string::npos) << m;  // not blamed on xi or q
-  m = message_of([&] { arm.pose(q, 2.5); });
+  m = message_of([&] { mk::pose(arm, q, 2.5); });
   expect_contains(m, "xi = 2.5");
   expect_contains(m, "[0, 2]");
-  m = message_of([&] { arm.pose(q, kNaN); });
+  m = message_of([&] { mk::pose(arm, q, kNaN); });
   expect_contains(m, "xi = nan");
   auto bad = q;
   bad[4] = kNaN;
-  m = message_of([&] { arm.jacobian(bad, 1.0); });
+  m = message_of([&] { mk::jacobian(arm, bad, 1.0); });
   expect_contains(m, "q[4] (section 2, actuator 2) = nan");
-  const auto dynamic = mk::prototype_arm_dynamic<double, mk::Exact>(2);
-  m = message_of([&] { dynamic.pose(Eigen::VectorXd::Zero(5), 1.0); });
+  const auto dynamic = mk::paper::prototype_arm_dynamic<double, mk::Exact>(2);
+  m = message_of([&] { mk::pose(dynamic, Eigen::VectorXd::Zero(5), 1.0); });
   expect_contains(m, "q has 5 entries");
   expect_contains(m, "needs 6");
   Arm2<mk::Modal<11>>::Joints huge = Arm2<mk::Modal<11>>::Joints::Constant(1e200);
   huge[1] = -1e200;
-  m = message_of([&] { arm.pose(huge, 2.0); });
+  m = message_of([&] { mk::pose(arm, huge, 2.0); });
   expect_contains(m, "overflowed");
-  EXPECT_EQ(arm.diagnose(q, 1.0), "");
+  EXPECT_EQ(mk::diagnose(arm, q, 1.0), "");
 }
 
 // At an integer xi = k the section's tip (before_offset) and the mount of section k + 1 (after_offset,
@@ -119,25 +119,25 @@ TEST(CustomArm, IntegerXiHasTheFrameBeforeAndAfterTheJointOffset) {
   std::mt19937_64 rng(11);
   for (int n = 0; n < 50; ++n) {
     const auto q = mk::test::random_joints(arm, rng);
-    const Transform before = arm.pose(q, 1.0, mk::JointFrame::before_offset);
-    const Transform after = arm.pose(q, 1.0);
+    const Transform before = mk::pose(arm, q, 1.0, mk::JointFrame::before_offset);
+    const Transform after = mk::pose(arm, q, 1.0);
     // before: section 1 alone, from its own model
     mk::ElementVector<double> e;
-    mk::Exact::evaluate(arm.section(0), Eigen::Vector3d(q.head<3>()), 1.0, e);
+    mk::evaluate_extensor_section<mk::Exact>(arm.section(0), Eigen::Vector3d(q.head<3>()), 1.0, e);
     EXPECT_LT((before.linear() - mk::rotation_from_elements(e)).cwiseAbs().maxCoeff(), 1e-15);
     EXPECT_LT((before.translation() - mk::translation_from_elements(e)).norm(), 1e-15);
     EXPECT_LT((after.matrix() - (before * plate()).matrix()).cwiseAbs().maxCoeff(), 1e-15);
     EXPECT_NEAR((after.translation() - before.translation()).norm(), 0.01, 1e-15);
     // xi just past 1 continues from the frame after the offset
-    EXPECT_LT((arm.pose(q, 1.0 + 1e-12).translation() - after.translation()).norm(), 1e-12);
+    EXPECT_LT((mk::pose(arm, q, 1.0 + 1e-12).translation() - after.translation()).norm(), 1e-12);
     // both frames' Jacobians are the derivatives of their own poses
     for (mk::JointFrame frame : {mk::JointFrame::before_offset, mk::JointFrame::after_offset}) {
-      const auto J = arm.jacobian(q, 1.0, frame);
+      const auto J = mk::jacobian(arm, q, 1.0, frame);
       for (int j = 0; j < 6; ++j) {
         auto qp = q, qm = q;
         qp[j] += 1e-6;
         qm[j] -= 1e-6;
-        const Eigen::Vector3d dp = (arm.pose(qp, 1.0, frame).translation() - arm.pose(qm, 1.0, frame).translation()) / 2e-6;
+        const Eigen::Vector3d dp = (mk::pose(arm, qp, 1.0, frame).translation() - mk::pose(arm, qm, 1.0, frame).translation()) / 2e-6;
         EXPECT_LT((J.col(j).head<3>() - dp).norm(), 1e-7) << to_string(frame) << " column " << j;
       }
       EXPECT_TRUE(J.rightCols<3>().isZero(0.0));  // section 2 cannot move a point on section 1
@@ -145,7 +145,7 @@ TEST(CustomArm, IntegerXiHasTheFrameBeforeAndAfterTheJointOffset) {
   }
   // the tip: before_offset drops the last (tool) offset, identity here
   const auto q = Arm2<mk::Exact>::Joints::Constant(0.03);
-  EXPECT_TRUE(arm.tip_pose(q).isApprox(arm.tip_pose(q, mk::JointFrame::before_offset), 1e-15));
+  EXPECT_TRUE(mk::tip_pose(arm, q).isApprox(mk::tip_pose(arm, q, mk::JointFrame::before_offset), 1e-15));
 }
 
 TEST(CustomArm, BaseMountPlacesTheArmInTheWorld) {
@@ -156,16 +156,16 @@ TEST(CustomArm, BaseMountPlacesTheArmInTheWorld) {
   std::mt19937_64 rng(3);
   const auto q = mk::test::random_joints(world, rng);
   for (double xi : {0.0, 0.4, 1.0, 2.0}) {
-    EXPECT_LT((world.pose(q, xi).matrix() - (mount * base_frame.pose(q, xi)).matrix()).cwiseAbs().maxCoeff(), 1e-15);
-    const auto J = world.jacobian(q, xi), J0 = base_frame.jacobian(q, xi);
+    EXPECT_LT((mk::pose(world, q, xi).matrix() - (mount * mk::pose(base_frame, q, xi)).matrix()).cwiseAbs().maxCoeff(), 1e-15);
+    const auto J = mk::jacobian(world, q, xi), J0 = mk::jacobian(base_frame, q, xi);
     EXPECT_LT((J.topRows<3>() - mount.linear() * J0.topRows<3>()).cwiseAbs().maxCoeff(), 1e-14);
     EXPECT_LT((J.bottomRows<3>() - mount.linear() * J0.bottomRows<3>()).cwiseAbs().maxCoeff(), 1e-14);
   }
   Transform frames[5];
-  ASSERT_EQ(world.try_backbone(q, frames, 5), mk::Status::ok);
+  ASSERT_EQ(mk::try_backbone(world, q, frames, 5), mk::Status::ok);
   EXPECT_TRUE(frames[0].isApprox(mount, 1e-15));
   // IK takes world targets
-  const Eigen::Vector3d target = world.tip_pose(mk::test::random_joints(world, rng)).translation();
+  const Eigen::Vector3d target = mk::tip_pose(world, mk::test::random_joints(world, rng)).translation();
   const auto r = mk::solve_position(world, target, Arm2<mk::Modal<11>>::Joints::Zero());
   EXPECT_TRUE(r.ok()) << to_string(r.status) << " " << r.position_error;
   EXPECT_TRUE(world.cast<float>().base().isApprox(mount.cast<float>()));
@@ -180,19 +180,19 @@ TEST(CustomArm, PoseDerivativesAreExactForEveryModel) {
   for (int n = 0; n < 20; ++n) {
     const auto q = mk::test::random_joints(msf, rng);
     for (double xi : {0.6, 1.0, 2.0}) {
-      const auto D = msf.pose_derivatives(q, xi);
+      const auto D = mk::pose_derivatives(msf, q, xi);
       for (int j = 0; j < 6; ++j) {
         auto qp = q, qm = q;
         qp[j] += 1e-6;
         qm[j] -= 1e-6;
-        const Eigen::Matrix4d d = (msf.pose(qp, xi).matrix() - msf.pose(qm, xi).matrix()) / 2e-6;
+        const Eigen::Matrix4d d = (mk::pose(msf, qp, xi).matrix() - mk::pose(msf, qm, xi).matrix()) / 2e-6;
         const Eigen::Matrix3d dR = d.topLeftCorner<3, 3>();
         EXPECT_LT((D.col(j).head<9>() - Eigen::Map<const Eigen::Matrix<double, 9, 1>>(dR.data())).norm(), 1e-6);
         EXPECT_LT((D.col(j).tail<3>() - d.topRightCorner<3, 1>()).norm(), 1e-7);
       }
-      const auto De = exact.pose_derivatives(q, xi);
-      const auto J = exact.jacobian(q, xi);
-      const Eigen::Matrix3d R = exact.pose(q, xi).linear();
+      const auto De = mk::pose_derivatives(exact, q, xi);
+      const auto J = mk::jacobian(exact, q, xi);
+      const Eigen::Matrix3d R = mk::pose(exact, q, xi).linear();
       for (int j = 0; j < 6; ++j) {
         const Eigen::Vector3d w = J.col(j).tail<3>();
         Eigen::Matrix3d W;
@@ -210,7 +210,7 @@ TEST(CustomArm, PoseSolverAcceptsTheModelsOwnPosesAndConvergesOnThem) {
   const auto arm = custom_arm<mk::Modal<11>>();
   using Joints = Arm2<mk::Modal<11>>::Joints;
   const Joints bent = (Joints() << 0.0, 0.08, 0.08, 0.0, 0.05, 0.05).finished();
-  const Transform own = arm.tip_pose(bent);
+  const Transform own = mk::tip_pose(arm, bent);
   const Eigen::Matrix3d R = own.linear();
   EXPECT_GT((R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff(), 1e-2);  // far from SO(3)
   const auto r = mk::solve_pose(arm, own, Joints::Zero(), mk::test::untimed());
@@ -220,7 +220,7 @@ TEST(CustomArm, PoseSolverAcceptsTheModelsOwnPosesAndConvergesOnThem) {
   int converged = 0, reached = 0, unreachable = 0;
   const int trials = 2000;
   for (int n = 0; n < trials; ++n) {
-    const Transform target = arm.tip_pose(mk::test::random_joints(arm, rng));
+    const Transform target = mk::tip_pose(arm, mk::test::random_joints(arm, rng));
     const auto fit = mk::solve_pose(arm, target, Joints::Zero(), mk::test::untimed());
     mk::test::expect_converged_is_true(arm, fit, target.translation(), target.linear());
     converged += fit.status == mk::SolveStatus::converged ? 1 : 0;
@@ -264,7 +264,7 @@ TEST(CustomArm, UnreachableIsAStationaryPointAboveTolerance) {
   EXPECT_NEAR(mk::test::miss(arm, far.q, Eigen::Vector3d(0.0, 0.0, 0.6), Eigen::Matrix3d::Identity()).position,
               0.6 - (0.28 + 0.17 + 0.01), 1e-6);
   EXPECT_NEAR(far.position_error, 0.6 - (0.28 + 0.17 + 0.01), 1e-6);
-  EXPECT_TRUE(arm.within_limits(far.q));
+  EXPECT_TRUE(mk::within_limits(arm, far.q));
 }
 
 TEST(CustomArm, ModelAccuracyReportsTheTruncationErrorForTheArmsOwnLimits) {
@@ -281,7 +281,7 @@ TEST(CustomArm, ModelAccuracyReportsTheTruncationErrorForTheArmsOwnLimits) {
   EXPECT_LT(full[0].rotation_defect, 1e-13);
   const auto exact = mk::model_accuracy(custom_arm<mk::Exact>());
   EXPECT_EQ(exact[0].element_error_percent, 0.0);
-  const auto prototype = mk::model_accuracy(mk::prototype_arm<double, mk::Modal<11>>());
+  const auto prototype = mk::model_accuracy(mk::paper::prototype_arm<double, mk::Modal<11>>());
   EXPECT_LT(prototype[0].element_error_percent, 1.0);   // the paper's choice meets 1 % on its arm
   EXPECT_GT(prototype[0].element_error_percent, 0.01);
   EXPECT_TRUE(std::isinf(mk::section_accuracy<mk::CurveParametric>(section_one()).tip_position_error));  // NaN at straight

@@ -30,8 +30,8 @@ TEST(EulerZxz, StraightArmAndHalfTurnGiveFiniteAnglesOfTheSameRotation) {
     }
   }
   // The arm straight: identity rotations up to the offsets, still finite.
-  const auto arm = mk::prototype_arm<double, mk::Modal<11>>();
-  const auto a = mk::zxz_from_rotation(arm.tip_pose(decltype(arm)::Joints::Constant(0.03)).linear());
+  const auto arm = mk::paper::prototype_arm<double, mk::Modal<11>>();
+  const auto a = mk::zxz_from_rotation(mk::tip_pose(arm, decltype(arm)::Joints::Constant(0.03)).linear());
   EXPECT_TRUE(a.allFinite());
   EXPECT_NEAR(a[1], 0.0, 1e-12);
 }

@@ -7,7 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "modalkin/ik/pose.hpp"
-#include "modalkin/paper_scenarios.hpp"
+#include "modalkin/paper/scenarios.hpp"
 #include "test_support.hpp"
 #include "untimed.hpp"
 
@@ -18,14 +18,14 @@ namespace {
 using ArmM = mk::Arm<double, 3, mk::Modal<11>>;
 
 TEST(PoseIk, RandomReachablePosesColdStarted) {
-  const auto arm = mk::prototype_arm<double, mk::Modal<11>>();
+  const auto arm = mk::paper::prototype_arm<double, mk::Modal<11>>();
   std::mt19937_64 rng(2016);
   const mk::PoseOptions options = mk::test::untimed();  // 1e-7 m, 1e-6 rad, L-BFGS, 20 restarts
   int reached = 0, outside = 0, restarted = 0;
   double total_seconds = 0, worst_seconds = 0;
   const int n = 1000;
   for (int i = 0; i < n; ++i) {
-    const auto target = arm.tip_pose(mk::test::random_joints(arm, rng));
+    const auto target = mk::tip_pose(arm, mk::test::random_joints(arm, rng));
     const auto started = std::chrono::steady_clock::now();
     const auto r = mk::solve_pose(arm, target, arm.zero_joints(), options);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
@@ -34,7 +34,7 @@ TEST(PoseIk, RandomReachablePosesColdStarted) {
     const bool ok = mk::test::reached(arm, r, target.translation(), target.linear(), 1e-6, 1e-5);
     mk::test::expect_converged_is_true(arm, r, target.translation(), target.linear());
     reached += ok ? 1 : 0;
-    outside += arm.within_limits(r.q) ? 0 : 1;
+    outside += mk::within_limits(arm, r.q) ? 0 : 1;
     restarted += r.restarts > 0 ? 1 : 0;
   }
   std::printf("pose IK, %d random reachable poses from q = 0: %.1f %% within 1e-6 m and 1e-5 rad, "
@@ -47,7 +47,7 @@ TEST(PoseIk, RandomReachablePosesColdStarted) {
 // f of the solver's objective, for comparing a result with an independent search.
 double objective(const ArmM& arm, const ArmM::Joints& q, const Eigen::Vector3d& p, const Eigen::Matrix3d& R,
                  double weight) {
-  const auto T = arm.tip_pose(q);
+  const auto T = mk::tip_pose(arm, q);
   return (T.translation() - p).squaredNorm() + weight * weight * (T.linear() - R).squaredNorm() / 2;
 }
 
@@ -71,7 +71,7 @@ double multistart_best(const ArmM& arm, const Eigen::Vector3d& p, const Eigen::M
 // three Rz(pi/3) offsets, target orientation R = Rz(alpha) Rx(beta) Rz(gamma) (eq. 14). Each point is
 // either reached (1e-6 m, 1e-5 rad) or shown by an independent multistart to be no better reachable.
 TEST(PoseIk, Section54LineWithFixedOrientationsAndOrientationSweep) {
-  const auto arm = mk::prototype_arm<double, mk::Modal<11>>();
+  const auto arm = mk::paper::prototype_arm<double, mk::Modal<11>>();
   const mk::PoseOptions options = mk::test::untimed();
   const auto orientations = mk::paper::line_orientations();
   const int points = 20;
@@ -83,7 +83,7 @@ TEST(PoseIk, Section54LineWithFixedOrientationsAndOrientationSweep) {
       const Eigen::Matrix3d R = mk::rotation_from_zxz(c < 3 ? orientations[static_cast<std::size_t>(c)]
                                                             : mk::paper::sweep_orientation(t));
       const auto r = mk::solve_pose(arm, p, R, q, options);
-      EXPECT_TRUE(arm.within_limits(r.q));
+      EXPECT_TRUE(mk::within_limits(arm, r.q));
       if (mk::test::reached(arm, r, p, R, 1e-6, 1e-5)) {
         ++reached;
         q = r.q;  // warm start along the path
@@ -110,21 +110,21 @@ TEST(PoseIk, Section54LineWithFixedOrientationsAndOrientationSweep) {
 }
 
 TEST(PoseIk, OrientationAloneAndTargetForms) {
-  const auto arm = mk::prototype_arm<double, mk::Modal<11>>();
+  const auto arm = mk::paper::prototype_arm<double, mk::Modal<11>>();
   std::mt19937_64 rng(61);
   for (int n = 0; n < 50; ++n) {
-    const auto T = arm.tip_pose(mk::test::random_joints(arm, rng));
+    const auto T = mk::tip_pose(arm, mk::test::random_joints(arm, rng));
     const auto r = mk::solve_orientation(arm, Eigen::Matrix3d(T.linear()), arm.zero_joints(), mk::test::untimed());
     EXPECT_EQ(r.status, mk::SolveStatus::converged);
     const double angle = mk::test::miss(arm, r.q, Eigen::Vector3d::Zero(), T.linear()).angle;
     EXPECT_LE(angle, 1e-6);
-    EXPECT_TRUE(mk::test::orientations_agree(r.orientation_error, angle, T.linear(), arm.tip_pose(r.q).linear()));
+    EXPECT_TRUE(mk::test::orientations_agree(r.orientation_error, angle, T.linear(), mk::tip_pose(arm, r.q).linear()));
     EXPECT_EQ(r.position_error, 0.0);  // not asked for
-    EXPECT_TRUE(arm.within_limits(r.q));
+    EXPECT_TRUE(mk::within_limits(arm, r.q));
   }
   // One target, stated three ways; each judged against the rotation the test builds itself (the
   // nearest rotation to the model's matrix: a quaternion or ZXZ angles can only state a rotation).
-  const auto T = arm.tip_pose(mk::test::random_joints(arm, rng));
+  const auto T = mk::tip_pose(arm, mk::test::random_joints(arm, rng));
   const Eigen::Vector3d p = T.translation();
   const Eigen::Matrix3d R = mk::test::nearest_rotation(T.linear());
   const auto by_matrix = mk::solve_pose(arm, p, R, arm.zero_joints(), mk::test::untimed());
@@ -145,15 +145,15 @@ TEST(PoseIk, OrientationAloneAndTargetForms) {
 // Aim (section 5.5): the tip at a position with its z axis along a direction; judged by the angle
 // between the tip's z axis and the direction, computed here.
 TEST(PoseIk, AimReachesPositionAndDirection) {
-  const auto arm = mk::prototype_arm<double, mk::Modal<11>>();
+  const auto arm = mk::paper::prototype_arm<double, mk::Modal<11>>();
   std::mt19937_64 rng(62);
   int reached = 0;
   for (int n = 0; n < 100; ++n) {
-    const auto T = arm.tip_pose(mk::test::random_joints(arm, rng));
+    const auto T = mk::tip_pose(arm, mk::test::random_joints(arm, rng));
     const Eigen::Vector3d p = T.translation(), direction = 2.5 * T.linear().col(2);
     const auto r = mk::solve_aim(arm, p, direction, arm.zero_joints(), mk::test::untimed());
-    EXPECT_TRUE(arm.within_limits(r.q));
-    const auto at = arm.tip_pose(r.q);
+    EXPECT_TRUE(mk::within_limits(arm, r.q));
+    const auto at = mk::tip_pose(arm, r.q);
     const double position = (at.translation() - p).norm();
     const Eigen::Vector3d z = at.linear().col(2).normalized();  // a truncated model's z is not of unit length
     const double angle = 2 * std::asin(std::min(1.0, (z - direction.normalized()).norm() / 2));
@@ -171,14 +171,14 @@ TEST(PoseIk, AimReachesPositionAndDirection) {
 }
 
 TEST(PoseIk, UnreachableAndInvalidTargets) {
-  const auto arm = mk::prototype_arm<double, mk::Modal<11>>();
+  const auto arm = mk::paper::prototype_arm<double, mk::Modal<11>>();
   const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
   // Straight up is the only way to 0.63 m; tilted by 90 degrees it cannot be had.
   const Eigen::Matrix3d tilted = Eigen::AngleAxisd(EIGEN_PI / 2, Eigen::Vector3d::UnitX()).toRotationMatrix();
   const auto r = mk::solve_pose(arm, Eigen::Vector3d(0, 0, 0.63), tilted, arm.zero_joints(), mk::test::untimed());
   EXPECT_NE(r.status, mk::SolveStatus::converged);
   EXPECT_NE(r.status, mk::SolveStatus::invalid_input);
-  EXPECT_TRUE(arm.within_limits(r.q));
+  EXPECT_TRUE(mk::within_limits(arm, r.q));
   const auto m = mk::test::miss(arm, r.q, Eigen::Vector3d(0, 0, 0.63), tilted);
   EXPECT_GT(m.position + m.angle, 1e-3);
   EXPECT_NEAR(r.position_error, m.position, 1e-12);
@@ -195,7 +195,7 @@ TEST(PoseIk, UnreachableAndInvalidTargets) {
   bad[3] = nan;
   const auto rb = mk::solve_pose(arm, Eigen::Vector3d(0, 0, 0.3), I, bad);
   EXPECT_EQ(rb.status, mk::SolveStatus::invalid_input);
-  EXPECT_TRUE(arm.within_limits(rb.q));
+  EXPECT_TRUE(mk::within_limits(arm, rb.q));
 }
 
 }  // namespace

@@ -2,7 +2,7 @@
 // reachable targets for 2- and 3-section arms, extensible and inextensible, bending up to 90 degrees
 // per section; every returned q inside the kind's feasible set (a disk of bending, not a box), judged
 // here from the section parameters. Success is judged by the forward kinematics at the returned q.
-// The times printed are for the record (README, issue notes), never asserted; the solvers run with
+// The times printed are for the record (docs, issue notes), never asserted; the solvers run with
 // no wall-time limit, so the counts do not depend on the machine's load.
 #include <chrono>
 #include <cmath>
@@ -62,7 +62,7 @@ void expect_solves(const Arm& arm, const char* name, double max_bend, double min
   Tally position, pose;
   for (int n = 0; n < kTargets; ++n) {
     const typename Arm::Joints q_true = mk::test::random_feasible(arm, rng);
-    const auto target = arm.tip_pose(q_true);
+    const auto target = mk::tip_pose(arm, q_true);
     const auto started = std::chrono::steady_clock::now();
     const Eigen::Vector3d p_target = target.translation();
     const Eigen::Matrix3d R_target = target.linear();
@@ -108,7 +108,7 @@ TEST(KindIk, InextensibleBendingThreeSections) {
                 "inextensible_bending x3 / msf11", kPi / 2, 0.12, 0.12);
 }
 
-// Sections that differ in kind, described in configuration space (README): a fixed-length section is
+// Sections that differ in kind, described in configuration space (docs/kinds_and_models.md): a fixed-length section is
 // an extensible one with min_length == max_length, and the solvers hold its length.
 TEST(KindIk, AFixedLengthSectionAmongExtensibleOnesKeepsItsLength) {
   using Arm = mk::Arm<double, 2, mk::Modal<11>, mk::ExtensibleBending>;
@@ -118,7 +118,7 @@ TEST(KindIk, AFixedLengthSectionAmongExtensibleOnesKeepsItsLength) {
   for (int n = 0; n < 100; ++n) {
     const Arm::Joints q = mk::test::random_feasible(arm, rng);
     ASSERT_EQ(q[2], 0.12);
-    const auto target = arm.tip_pose(q);
+    const auto target = mk::tip_pose(arm, q);
     const auto p = mk::solve_position(arm, Eigen::Vector3d(target.translation()), arm.zero_joints());
     EXPECT_TRUE(mk::test::reached_position(arm, p, target.translation(), 1e-9 * (1 + 1e-9)));
     EXPECT_EQ(p.status, mk::SolveStatus::converged);
@@ -139,8 +139,8 @@ TEST(KindIk, TargetsBeyondTheBendingDiskGiveAFeasibleClosestPoint) {
   int beyond = 0;
   for (int n = 0; n < 200; ++n) {
     const auto q_wide = mk::test::random_feasible(wide, rng);
-    if (arm.within_limits(q_wide)) continue;
-    const auto target = wide.tip_pose(q_wide);
+    if (mk::within_limits(arm, q_wide)) continue;
+    const auto target = mk::tip_pose(wide, q_wide);
     const auto p = mk::solve_position(arm, Eigen::Vector3d(target.translation()), arm.zero_joints());
     EXPECT_TRUE(feasible(arm, p.q, kPi / 2, 0.12, 0.12));
     const auto r = mk::solve_pose(arm, target, arm.zero_joints(), mk::test::untimed());
@@ -170,9 +170,9 @@ TEST(KindIk, RoutedTendonArmPoseIkInMotorSpace) {
   double pull = 0;
   for (int n = 0; n < 200; ++n) {
     const Tendons::Joints mu = mk::test::random_feasible(routed, rng);
-    const auto target = routed.tip_pose(mu);
+    const auto target = mk::tip_pose(routed, mu);
     const auto r = mk::solve_pose(routed, target, routed.zero_joints(), mk::test::untimed());
-    EXPECT_TRUE(routed.within_limits(r.q));
+    EXPECT_TRUE(mk::within_limits(routed, r.q));
     mk::test::expect_converged_is_true(routed, r, target.translation(), target.linear());
     reached += mk::test::reached(routed, r, target.translation(), target.linear(), 1e-6, 1e-5);
     pull += mu.norm();

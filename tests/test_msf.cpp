@@ -38,7 +38,7 @@ void print_table(const char* title, const std::array<double, 9>& ours, const std
 // (docs/mathematics.md): under our uniform rule those are Modal<10> and Modal<9>.
 TEST(Msf, ReproducesTable1) {
   const std::array<double, 9> paper = {0.114, 0.050, 0.423, 0.088, 0.366, 0.114, 0.092, 0.081, 0.235};
-  const auto section = mk::prototype_section<double>();
+  const auto section = mk::paper::prototype_section<double>();
   const auto rotation = mk::element_errors<mk::Modal<10>>(section);
   const auto position = mk::element_errors<mk::Modal<9>>(section);
   std::array<double, 9> ours{};
@@ -55,15 +55,15 @@ TEST(Msf, ReproducesTable1) {
 
 // Largest tip position error of one section under the paper's convention (paper: 0.62 mm).
 TEST(Msf, SingleSectionTipErrorUnderThePapersConvention) {
-  const auto section = mk::prototype_section<double>();
+  const auto section = mk::paper::prototype_section<double>();
   double worst = 0;
   for (int i = 0; i <= 30; ++i)
     for (int j = 0; j <= 30; ++j)
       for (int k = 0; k <= 30; ++k) {
         const mk::Vector3<double> q(0.002 * i, 0.002 * j, 0.002 * k);
         mk::ElementVector<double> exact, modal;
-        mk::Exact::evaluate(section, q, 1.0, exact);
-        mk::Modal<9>::evaluate(section, q, 1.0, modal);
+        mk::evaluate_extensor_section<mk::Exact>(section, q, 1.0, exact);
+        mk::evaluate_extensor_section<mk::Modal<9>>(section, q, 1.0, modal);
         worst = std::max(worst, (mk::translation_from_elements(exact) - mk::translation_from_elements(modal)).norm());
       }
   std::printf("single-section tip error, paper's order 11 convention: %.3f mm (paper 0.62 mm)\n", worst * 1e3);
@@ -84,7 +84,7 @@ std::array<double, sizeof...(Orders)> errors_by_order(const mk::SectionParameter
 TEST(Msf, ErrorAgainstOrderFigures10And11) {
   std::printf("phi_max  order: worst %%Err_max over the nine elements\n");
   for (double phi_deg : {45.0, 90.0, 184.0, 270.0, 360.0}) {
-    auto s = mk::prototype_section<double>();
+    auto s = mk::paper::prototype_section<double>();
     s.radius = 2.0 * 0.06 / (3.0 * phi_deg * EIGEN_PI / 180.0);  // phi_max = 2 u_max / (3 r), u_max = 0.06
     const auto err = errors_by_order(s, 13, std::make_integer_sequence<int, 15>{});
     const double full = mk::max_element_error<mk::ModalFull>(s, 13);
@@ -107,13 +107,13 @@ TEST(Msf, ErrorAgainstOrderFigures10And11) {
 // Polynomials have no singular points: every order is finite at and next to the straight pose.
 template <class Model>
 bool finite_near_straight() {
-  const auto section = mk::prototype_section<double>();
+  const auto section = mk::paper::prototype_section<double>();
   for (double l : {0.0, 0.03, 0.06})
     for (double h : {0.0, 1e-12, 1e-9, 1e-6}) {
       const mk::Vector3<double> q(l + h, l, l - h / 2);
       mk::ElementVector<double> e;
       mk::ElementPartials<double> de;
-      Model::evaluate(section, q, 1.0, e, &de);
+      mk::evaluate_extensor_section<Model>(section, q, 1.0, e, &de);
       if (!e.allFinite() || !de.allFinite()) return false;
     }
   return true;
@@ -131,7 +131,7 @@ TEST(Msf, EveryOrderIsFiniteAtAndNearTheStraightPose) {
 }
 
 TEST(Msf, FullPrecisionOrderMatchesExactEverywhereInThePrototypeLimits) {
-  const auto section = mk::prototype_section<double>();
+  const auto section = mk::paper::prototype_section<double>();
   std::mt19937_64 rng(17);
   double worst = 0, worst_partial = 0;
   for (int n = 0; n < 200000; ++n) {
@@ -140,8 +140,8 @@ TEST(Msf, FullPrecisionOrderMatchesExactEverywhereInThePrototypeLimits) {
     const double xi = n % 4 == 0 ? 1.0 : uxi(rng);
     mk::ElementVector<double> exact, modal;
     mk::ElementPartials<double> dexact, dmodal;
-    mk::Exact::evaluate(section, q, xi, exact, &dexact);
-    mk::ModalFull::evaluate(section, q, xi, modal, &dmodal);
+    mk::evaluate_extensor_section<mk::Exact>(section, q, xi, exact, &dexact);
+    mk::evaluate_extensor_section<mk::ModalFull>(section, q, xi, modal, &dmodal);
     worst = std::max(worst, (exact - modal).cwiseAbs().maxCoeff());
     worst_partial = std::max(worst_partial, (dexact - dmodal).cwiseAbs().maxCoeff() / dexact.cwiseAbs().maxCoeff());
   }
@@ -164,10 +164,10 @@ double element_error_of_order(int order, const mk::SectionParametersd& s) {
 }
 
 // select_order's answer is the smallest that meets the target (order - 1 does not), pinned to the
-// README's figures ("Which model": 6 / 8, 10 / 13, 13 / 38, 38 / 38 for 1 % and 0.01 %), and eq. (8)
-// pinned to the README's 14 for the prototype.
+// docs/kinds_and_models.md's figures ("Which model": 6 / 8, 10 / 13, 13 / 38, 38 / 38 for 1 % and 0.01 %), and eq. (8)
+// pinned to docs/kinds_and_models.md's 14 for the prototype.
 TEST(Msf, OrderSelection) {
-  const auto section = mk::prototype_section<double>();
+  const auto section = mk::paper::prototype_section<double>();
   EXPECT_NEAR(mk::max_bending_angle(section) * 180 / EIGEN_PI, 183.35, 0.01);
   const int paper = mk::paper_order(mk::max_bending_angle(section), 1.0);
   std::printf("1 %% at phi_max = 184 deg: measured order %d, eq. (8) order %d (paper chose 11)\n",
@@ -195,7 +195,7 @@ TEST(Msf, OrderSelection) {
   EXPECT_EQ(mk::select_order(section, 1e-30), mk::generated::msf_full_precision_order);
 }
 
-// The README's accuracy table ("Which model"), each figure to the digits printed there: element error
+// docs/kinds_and_models.md's accuracy table ("Which model"), each figure to the digits printed there: element error
 // in percent and tip error of one section, worst over the actuator box (section_accuracy, grid 21).
 TEST(Msf, ReadmeAccuracyTable) {
   struct Figure {

@@ -7,7 +7,7 @@
 
 #include <gtest/gtest.h>
 
-#include "modalkin/batch.hpp"
+#include "modalkin/batch/batch.hpp"
 #include "test_support.hpp"
 
 namespace {
@@ -54,19 +54,19 @@ long count_allocations(F&& f) {
 
 template <class Model, int Sections>
 void expect_allocation_free() {
-  const auto arm = mk::prototype_arm<double, Model, Sections>();
+  const auto arm = mk::paper::prototype_arm<double, Model, Sections>();
   using Arm = std::decay_t<decltype(arm)>;
   std::mt19937_64 rng(5);
   const auto q = mk::test::random_joints(arm, rng);
-  const Eigen::Vector3d target = arm.tip_pose(mk::test::random_joints(arm, rng)).translation();
+  const Eigen::Vector3d target = mk::tip_pose(arm, mk::test::random_joints(arm, rng)).translation();
   typename Arm::Transform T;
   typename Arm::Jacobian J;
   typename Arm::Transform frames[50];
-  EXPECT_EQ(count_allocations([&] { arm.try_pose(q, Sections - 0.5, T); }), 0) << "pose";
-  EXPECT_EQ(count_allocations([&] { arm.try_backbone(q, frames, 50); }), 0) << "backbone";
-  EXPECT_EQ(count_allocations([&] { arm.try_jacobian(q, double(Sections), J, &T); }), 0) << "jacobian";
+  EXPECT_EQ(count_allocations([&] { mk::try_pose(arm, q, Sections - 0.5, T); }), 0) << "pose";
+  EXPECT_EQ(count_allocations([&] { mk::try_backbone(arm, q, frames, 50); }), 0) << "backbone";
+  EXPECT_EQ(count_allocations([&] { mk::try_jacobian(arm, q, double(Sections), J, &T); }), 0) << "jacobian";
   typename Arm::PoseDerivatives D;
-  EXPECT_EQ(count_allocations([&] { arm.try_pose_derivatives(q, 1.0, D, &T, mk::JointFrame::before_offset); }), 0)
+  EXPECT_EQ(count_allocations([&] { mk::try_pose_derivatives(arm, q, 1.0, D, &T, mk::JointFrame::before_offset); }), 0)
       << "pose derivatives";
   long ik = 0;
   int converged = 0;
@@ -109,15 +109,15 @@ template <class Arm>
 void expect_kind_allocation_free(const Arm& arm) {
   std::mt19937_64 rng(6);
   const auto q = mk::test::random_feasible(arm, rng);
-  const Eigen::Vector3d target = arm.tip_pose(mk::test::random_feasible(arm, rng)).translation();
+  const Eigen::Vector3d target = mk::tip_pose(arm, mk::test::random_feasible(arm, rng)).translation();
   typename Arm::Transform T;
   typename Arm::Jacobian J;
   typename Arm::Transform frames[20];
   typename Arm::PoseDerivatives D;
-  EXPECT_EQ(count_allocations([&] { arm.try_pose(q, 1.5, T); }), 0) << "pose";
-  EXPECT_EQ(count_allocations([&] { arm.try_backbone(q, frames, 20); }), 0) << "backbone";
-  EXPECT_EQ(count_allocations([&] { arm.try_jacobian(q, 2.0, J, &T); }), 0) << "jacobian";
-  EXPECT_EQ(count_allocations([&] { arm.try_pose_derivatives(q, 2.0, D, &T); }), 0) << "pose derivatives";
+  EXPECT_EQ(count_allocations([&] { mk::try_pose(arm, q, 1.5, T); }), 0) << "pose";
+  EXPECT_EQ(count_allocations([&] { mk::try_backbone(arm, q, frames, 20); }), 0) << "backbone";
+  EXPECT_EQ(count_allocations([&] { mk::try_jacobian(arm, q, 2.0, J, &T); }), 0) << "jacobian";
+  EXPECT_EQ(count_allocations([&] { mk::try_pose_derivatives(arm, q, 2.0, D, &T); }), 0) << "pose derivatives";
   int converged = 0;
   const long ik = count_allocations([&] {
     for (int n = 0; n < 10; ++n) converged += mk::solve_position(arm, target, arm.zero_joints()).ok() ? 1 : 0;

@@ -8,9 +8,10 @@
 #include <gtest/gtest.h>
 
 #include "modalkin/analysis/box_maximum.hpp"
-#include "modalkin/models/modal_mixed.hpp"
+#include "modalkin/paper/order11.hpp"
 #include "modalkin/modalkin.hpp"
-#include "modalkin/paper_frames.hpp"
+#include "modalkin/paper/prototype.hpp"
+#include "figure19_study.hpp"
 
 namespace mk = modalkin;
 namespace an = modalkin::analysis;
@@ -48,13 +49,13 @@ TEST(BoxMaximum, FindsAPlantedMaximumOffTheGrid) {
 }
 
 TEST(PaperResults, ModalMixedIsModal10RotationAndModal9Position) {
-  const auto s = mk::prototype_section<double>();
+  const auto s = mk::paper::prototype_section<double>();
   const mk::Vector3<double> q(0.01, 0.05, 0.03);
   mk::ElementVector<double> mixed, r10, p9;
   mk::ElementPartials<double> dmixed, d10, d9;
-  mk::PaperOrder11::evaluate(s, q, 0.7, mixed, &dmixed);
-  mk::Modal<10>::evaluate(s, q, 0.7, r10, &d10);
-  mk::Modal<9>::evaluate(s, q, 0.7, p9, &d9);
+  mk::evaluate_extensor_section<mk::paper::PaperOrder11>(s, q, 0.7, mixed, &dmixed);
+  mk::evaluate_extensor_section<mk::Modal<10>>(s, q, 0.7, r10, &d10);
+  mk::evaluate_extensor_section<mk::Modal<9>>(s, q, 0.7, p9, &d9);
   EXPECT_EQ(mixed.head<6>(), r10.head<6>());
   EXPECT_EQ(mixed.tail<3>(), p9.tail<3>());
   EXPECT_EQ(dmixed.topRows<6>(), d10.topRows<6>());
@@ -65,15 +66,15 @@ TEST(PaperResults, ModalMixedIsModal10RotationAndModal9Position) {
 // q = (0 0.06 0.06 | 0 0.06 0 | 0.0495 0.0495 0.06) or a twin under the arm's 120-degree symmetry,
 // and Table 3's T11, T22, T23 to the printed digits.
 TEST(PaperResults, Table3TipErrorOfThePapersOrder11) {
-  const auto arm = mk::prototype_arm<double, mk::PaperOrder11>();
-  const auto exact = mk::prototype_arm<double, mk::Exact>();
+  const auto arm = mk::paper::prototype_arm<double, mk::paper::PaperOrder11>();
+  const auto exact = mk::paper::prototype_arm<double, mk::Exact>();
   an::BoxSearchOptions options;
   options.points_per_axis = 3;
   options.refine = 4;
   const auto found = an::maximize_over_box(
       [&](const Eigen::VectorXd& x, Eigen::VectorXd& v) {
         const mk::Arm<double, 3, mk::Exact>::Joints q(x);
-        const auto Tm = arm.tip_pose(q), Te = exact.tip_pose(q);
+        const auto Tm = mk::tip_pose(arm, q), Te = mk::tip_pose(exact, q);
         v[0] = (Tm.translation() - Te.translation()).norm();
         const Eigen::Matrix3d D = Tm.linear() - Te.linear();  // signed, both ways: smooth objectives
         v[1] = D(0, 0), v[2] = -D(0, 0), v[3] = D(1, 1), v[4] = -D(1, 1), v[5] = D(1, 2), v[6] = -D(1, 2);

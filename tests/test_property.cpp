@@ -34,7 +34,7 @@ double draw(std::mt19937_64& rng, double base) {
 
 template <class Model>
 void check_kinematics(int n, std::mt19937_64& rng, int& overflowed) {
-  const auto arm = mk::prototype_arm<double, Model>();
+  const auto arm = mk::paper::prototype_arm<double, Model>();
   using Arm = std::decay_t<decltype(arm)>;
   typename Arm::Transform T;
   typename Arm::Jacobian J;
@@ -44,8 +44,8 @@ void check_kinematics(int n, std::mt19937_64& rng, int& overflowed) {
     const double base = 0.06 * mk::test::Uniform(0, 1)(rng);
     for (int j = 0; j < 9; ++j) q[j] = draw(rng, base);
     const double xi = i % 3 == 0 ? 3.0 : uxi(rng);
-    const mk::Status sp = arm.try_pose(q, xi, T);
-    const mk::Status sj = arm.try_jacobian(q, xi, J);
+    const mk::Status sp = mk::try_pose(arm, q, xi, T);
+    const mk::Status sj = mk::try_jacobian(arm, q, xi, J);
     ASSERT_TRUE(sp == mk::Status::ok || sp == mk::Status::invalid_input);
     // The Jacobian has the higher powers and may overflow first; never the other way round.
     ASSERT_TRUE(sj == mk::Status::invalid_input || sp == mk::Status::ok) << q.transpose();
@@ -74,7 +74,7 @@ TEST(Property, MillionRandomInputsKinematics) {
 }
 
 TEST(Property, RandomInputsSolvers) {
-  const auto arm = mk::prototype_arm<double, mk::Modal<11>>();
+  const auto arm = mk::paper::prototype_arm<double, mk::Modal<11>>();
   using Arm = std::decay_t<decltype(arm)>;
   std::mt19937_64 rng(77);
   const mk::test::Uniform u(-1.0, 1.0);
@@ -88,7 +88,7 @@ TEST(Property, RandomInputsSolvers) {
     if (i % 7 == 0) target *= std::pow(10.0, 300 * (u(rng) + 1) / 2);  // up to 1e300 away
     if (i % 11 == 0) target[i % 3] = std::numeric_limits<double>::quiet_NaN();
     const auto r = mk::solve_position(arm, target, q0, options);
-    ASSERT_TRUE(arm.within_limits(r.q)) << r.q.transpose();
+    ASSERT_TRUE(mk::within_limits(arm, r.q)) << r.q.transpose();
     ASSERT_LE(static_cast<int>(r.status), 4);
     ++counts[static_cast<int>(r.status)];
     if (r.status != mk::SolveStatus::invalid_input) {
@@ -108,7 +108,7 @@ TEST(Property, RandomInputsSolvers) {
     po.max_evaluations = 60;
     po.restarts = 2;
     const auto r = mk::solve_pose(arm, p, R, q0, po);
-    ASSERT_TRUE(arm.within_limits(r.q));
+    ASSERT_TRUE(mk::within_limits(arm, r.q));
     ASSERT_TRUE(std::isfinite(r.position_error) && std::isfinite(r.orientation_error));
   }
 }

@@ -99,7 +99,7 @@ void expect_matches_webster_jones(const typename Kind::template Parameters<doubl
     if (shape.head<2>().norm() < min_bend) continue;
     for (double xi : {1.0, 0.5, 0.13}) {
       const Eigen::Isometry3d expected = webster_jones_b(shape.head<2>(), shape[2], xi);
-      EXPECT_LT(pose_error(arm.pose(q, xi), expected, shape[2]), tolerance)
+      EXPECT_LT(pose_error(mk::pose(arm, q, xi), expected, shape[2]), tolerance)
           << Kind::name() << " / " << Model::name() << " q = " << q.transpose() << " xi = " << xi;
     }
     ++checked;
@@ -116,7 +116,7 @@ void expect_straight_and_near_straight(const typename Kind::template Parameters<
     const typename OneSection<Kind, Model>::Joints q = straight + scale * nudge;
     const Eigen::Vector3d shape = shape_of(p, q);
     for (double xi : {1.0, 0.4}) {
-      const auto T = arm.pose(q, xi);
+      const auto T = mk::pose(arm, q, xi);
       ASSERT_TRUE(T.matrix().allFinite()) << Kind::name() << " at scale " << scale;
       EXPECT_LT(pose_error(T, webster_jones_b(shape.head<2>(), shape[2], xi), shape[2]), 1e-14)
           << Kind::name() << " / " << Model::name() << " at scale " << scale;
@@ -136,8 +136,8 @@ TEST(SectionKinds, EveryKindMatchesWebsterJonesAwayFromStraight) {
   expect_matches_webster_jones<mk::InextensibleBending, mk::Modal<11>>(inextensible(), 1e-6);
   expect_matches_webster_jones<mk::TendonPairs, mk::Exact>(tendons(), 1e-12);
   expect_matches_webster_jones<mk::TendonPairs, mk::ModalFull>(tendons(), 1e-12);
-  expect_matches_webster_jones<mk::Extensors, mk::Exact>(mk::prototype_section<double>(), 1e-12);
-  expect_matches_webster_jones<mk::Extensors, mk::ModalFull>(mk::prototype_section<double>(), 1e-12);
+  expect_matches_webster_jones<mk::Extensors, mk::Exact>(mk::paper::prototype_section<double>(), 1e-12);
+  expect_matches_webster_jones<mk::Extensors, mk::ModalFull>(mk::paper::prototype_section<double>(), 1e-12);
   expect_matches_webster_jones<mk::SegmentedExtensors, mk::Exact>(segmented(), 1e-12);
   expect_matches_webster_jones<mk::SegmentedExtensors, mk::ModalFull>(segmented(), 1e-12);
 }
@@ -148,7 +148,7 @@ TEST(SectionKinds, EveryKindIsFiniteAndExactAtAndNearStraight) {
   expect_straight_and_near_straight<mk::InextensibleBending, mk::Exact>(inextensible(), {0, 0}, {0.3, 1});
   expect_straight_and_near_straight<mk::InextensibleBending, mk::Modal<11>>(inextensible(), {0, 0}, {0.3, 1});
   expect_straight_and_near_straight<mk::TendonPairs, mk::Modal<11>>(tendons(), {0, 0}, {-1, 0.2});
-  expect_straight_and_near_straight<mk::Extensors, mk::Modal<11>>(mk::prototype_section<double>(), {0.03, 0.03, 0.03},
+  expect_straight_and_near_straight<mk::Extensors, mk::Modal<11>>(mk::paper::prototype_section<double>(), {0.03, 0.03, 0.03},
                                                                   {1, -0.5, 0.2});
   expect_straight_and_near_straight<mk::SegmentedExtensors, mk::Modal<11>>(segmented(), {0.02, 0.02, 0.02},
                                                                            {1, -0.5, 0.2});
@@ -173,14 +173,14 @@ TEST(SectionKinds, MultisectionArmOfBendingSectionsIsTheProductOfWebsterJonesAnd
         expected = expected * webster_jones_b(q.segment<2>(3 * k), q[3 * k + 2], local);
         if (local == 1.0) expected = expected * offsets[k];
       }
-      EXPECT_LT(pose_error(arm.pose(q, xi), expected, 0.4), 1e-12) << "xi = " << xi;
+      EXPECT_LT(pose_error(mk::pose(arm, q, xi), expected, 0.4), 1e-12) << "xi = " << xi;
     }
   }
 }
 
 TEST(SectionKinds, PaperExtensorsEqualTheSameShapeAsAnExtensibleBendingSection) {
   // The extensors' map (appendix A) and the configuration-space section it describes give one transform.
-  const auto paper = mk::prototype_arm<double, mk::Exact, 3>();
+  const auto paper = mk::paper::prototype_arm<double, mk::Exact, 3>();
   using Config = mk::Arm<double, 3, mk::Exact, mk::ExtensibleBending>;
   const auto wide = mk::ExtensibleBendingParametersd{}.with_max_bend(2 * kPi).with_length_range(0.1, 0.3);
   const Config config({wide, wide, wide}, paper.joint_offsets());
@@ -188,8 +188,8 @@ TEST(SectionKinds, PaperExtensorsEqualTheSameShapeAsAnExtensibleBendingSection) 
   for (int n = 0; n < 100; ++n) {
     const auto l = mk::test::random_joints(paper, rng);
     Config::Joints q;
-    for (int k = 0; k < 3; ++k) q.segment<3>(3 * k) = shape_of(mk::prototype_section<double>(), l.segment<3>(3 * k));
-    for (double xi : {3.0, 1.5}) EXPECT_LT(pose_error(paper.pose(l, xi), config.pose(q, xi), 0.5), 2e-15);
+    for (int k = 0; k < 3; ++k) q.segment<3>(3 * k) = shape_of(mk::paper::prototype_section<double>(), l.segment<3>(3 * k));
+    for (double xi : {3.0, 1.5}) EXPECT_LT(pose_error(mk::pose(paper, l, xi), mk::pose(config, q, xi), 0.5), 2e-15);
   }
 }
 
@@ -238,7 +238,7 @@ TEST(SectionKinds, SectionConfigurationReadsBackAConstantCurvatureTransform) {
 }
 
 TEST(ActuatorLayouts, ThreeExtensorsAreThePapersMapBothWays) {
-  const auto p = mk::prototype_section<double>();
+  const auto p = mk::paper::prototype_section<double>();
   const auto layout = mk::ActuatorLayout<double>::evenly_spaced(3, p.radius);
   std::mt19937_64 rng(9);
   for (int n = 0; n < 100; ++n) {
@@ -343,8 +343,8 @@ TEST(SegmentedSections, DiscsAreTheProductOfRigidSegmentsAndTendonLengthsAreEqA1
     std::vector<Eigen::Isometry3d> discs{Eigen::Isometry3d::Identity()};
     for (int i = 0; i < n; ++i) discs.push_back(discs.back() * segment);
     for (int i = 0; i <= n; ++i) {
-      EXPECT_LT(pose_error(arm.pose(Eigen::Vector3d(l), double(i) / n), discs[i], 0.2), 3e-14) << "disc " << i;
-      EXPECT_LT(pose_error(modal.pose(Eigen::Vector3d(l), double(i) / n), discs[i], 0.2), 3e-14) << "disc " << i;
+      EXPECT_LT(pose_error(mk::pose(arm, Eigen::Vector3d(l), double(i) / n), discs[i], 0.2), 3e-14) << "disc " << i;
+      EXPECT_LT(pose_error(mk::pose(modal, Eigen::Vector3d(l), double(i) / n), discs[i], 0.2), 3e-14) << "disc " << i;
     }
     for (int m = 0; m < 3; ++m) {  // each tendon, straight from disc to disc
       const double a = 2 * kPi * m / 3;
@@ -378,7 +378,7 @@ void expect_jacobians(const typename Kind::template Parameters<double>& p,
   for (int n = 0; n < 5; ++n) points.push_back(mk::test::random_feasible(arm, rng));
   for (const auto& point : points) {
     for (double xi : {2.0, 1.5, 0.6}) {
-      const auto J = arm.jacobian(point, xi);
+      const auto J = mk::jacobian(arm, point, xi);
       const double scale = J.cwiseAbs().maxCoeff();
       EXPECT_LT((J - central_differences(arm, point, xi, 1e-7)).cwiseAbs().maxCoeff(), 1e-6 * scale)
           << Kind::name() << " / " << Model::name() << " xi = " << xi << " q = " << point.transpose();
@@ -430,10 +430,10 @@ double tendon_path(const TendonArm& arm, const TendonArm::Joints& q, int k, doub
     const double angle = a + twist;
     const Eigen::Vector3d hole(r * std::cos(angle), r * std::sin(angle), 0);
     const int steps = 4000;
-    Eigen::Vector3d previous = arm.pose(q, j, mk::JointFrame::after_offset) * hole;
+    Eigen::Vector3d previous = mk::pose(arm, q, j, mk::JointFrame::after_offset) * hole;
     if (j == 0) previous = hole;
     for (int i = 1; i <= steps; ++i) {
-      const Eigen::Vector3d next = arm.pose(q, j + double(i) / steps, mk::JointFrame::before_offset) * hole;
+      const Eigen::Vector3d next = mk::pose(arm, q, j + double(i) / steps, mk::JointFrame::before_offset) * hole;
       length += (next - previous).norm();
       previous = next;
     }
@@ -448,7 +448,7 @@ double tendon_path(const TendonArm& arm, const TendonArm::Joints& q, int k, doub
 TEST(TendonRouting, MotorPullsAreTheTendonsShorteningAlongTheWholeArm) {
   for (double twist : {0.0, kPi / 4}) {
     const mk::RoutedArm<TendonArm> routed(tendon_arm(twist));
-    const auto& arm = routed.arm();
+    const auto& arm = routed.chain();
     std::mt19937_64 rng(21);
     for (int n = 0; n < 8; ++n) {  // several shapes per twist: the map is linear, its slope is what is checked
       const TendonArm::Joints q = mk::test::random_feasible(arm, rng);
@@ -476,16 +476,16 @@ TEST(TendonRouting, JacobianInMotorSpaceMatchesCentralDifferencesAndPositionIkCo
   for (int n = 0; n < 5; ++n) {
     const TendonArm::Joints mu = mk::test::random_feasible(routed, rng);
     for (double xi : {3.0, 1.5}) {
-      const auto J = routed.jacobian(mu, xi);
+      const auto J = mk::jacobian(routed, mu, xi);
       EXPECT_LT((J - central_differences(routed, mu, xi, 1e-7)).cwiseAbs().maxCoeff(), 1e-6 * J.cwiseAbs().maxCoeff());
     }
     // Motors beyond xi do not move the frame at xi.
-    EXPECT_TRUE(routed.jacobian(mu, 1.5).rightCols<2>().isZero(0.0));
-    const Eigen::Vector3d target = routed.tip_pose(mu).translation();
+    EXPECT_TRUE(mk::jacobian(routed, mu, 1.5).rightCols<2>().isZero(0.0));
+    const Eigen::Vector3d target = mk::tip_pose(routed, mu).translation();
     const auto result = mk::solve_position(routed, target, routed.zero_joints());
     EXPECT_EQ(result.status, mk::SolveStatus::converged);
-    EXPECT_TRUE(routed.within_limits(result.q));
-    EXPECT_LT((routed.tip_pose(result.q).translation() - target).norm(), 1e-8);
+    EXPECT_TRUE(mk::within_limits(routed, result.q));
+    EXPECT_LT((mk::tip_pose(routed, result.q).translation() - target).norm(), 1e-8);
   }
 }
 
@@ -540,9 +540,9 @@ TEST(SectionKinds, InvalidParametersOfEveryKindAreRejectedNamingSectionFieldAndV
   const Ext ext({extensible(), extensible()});
   Ext::Joints q = Ext::Joints::Constant(0.12);
   q[4] = NAN;
-  contains(ext.diagnose(q, 1.0), "q[4] (section 2, by) = nan");
+  contains(mk::diagnose(ext, q, 1.0), "q[4] (section 2, by) = nan");
   Eigen::Isometry3d T;
-  EXPECT_EQ(ext.try_pose(q, 1.0, T), mk::Status::invalid_input);
+  EXPECT_EQ(mk::try_pose(ext, q, 1.0, T), mk::Status::invalid_input);
 }
 
 // The bending disk's projection: its Jacobian (d project / dq, outside the disk) against central
@@ -642,19 +642,19 @@ void expect_float_matches_double(const typename Kind::template Parameters<double
     const typename ArmF::Joints qf = mk::test::random_feasible(armf, rng);
     const typename ArmD::Joints qd = qf.template cast<double>();
     for (double xi : {0.7, 2.0}) {
-      const Eigen::Matrix4d Td = armd.pose(qd, xi).matrix();
-      const Eigen::Matrix4d Tf = armf.pose(qf, float(xi)).matrix().template cast<double>();
+      const Eigen::Matrix4d Td = mk::pose(armd, qd, xi).matrix();
+      const Eigen::Matrix4d Tf = mk::pose(armf, qf, float(xi)).matrix().template cast<double>();
       EXPECT_LT((Td - Tf).cwiseAbs().maxCoeff(), 2e-6) << Kind::name() << " xi " << xi;
-      const Eigen::MatrixXd Jd = armd.jacobian(qd, xi);
-      const Eigen::MatrixXd Jf = armf.jacobian(qf, float(xi)).template cast<double>();
+      const Eigen::MatrixXd Jd = mk::jacobian(armd, qd, xi);
+      const Eigen::MatrixXd Jf = mk::jacobian(armf, qf, float(xi)).template cast<double>();
       EXPECT_LT((Jd - Jf).cwiseAbs().maxCoeff(), 2e-5 * std::max(1.0, Jd.cwiseAbs().maxCoeff())) << Kind::name();
     }
-    const Eigen::Vector3f target = armf.tip_pose(qf).translation();
+    const Eigen::Vector3f target = mk::tip_pose(armf, qf).translation();
     mk::PositionOptions options;
     options.tolerance = 1e-5;  // float carries ~1e-7 m at these sizes; 1e-5 leaves the solver room
     const auto r = mk::solve_position(armf, target, armf.zero_joints(), options);
-    EXPECT_TRUE(armf.within_limits(r.q));
-    const double judged = (armd.tip_pose(r.q.template cast<double>()).translation() - target.template cast<double>()).norm();
+    EXPECT_TRUE(mk::within_limits(armf, r.q));
+    const double judged = (mk::tip_pose(armd, r.q.template cast<double>()).translation() - target.template cast<double>()).norm();
     if (r.ok()) {
       EXPECT_LE(judged, 1.1e-5) << Kind::name();
     }
@@ -664,8 +664,8 @@ void expect_float_matches_double(const typename Kind::template Parameters<double
 }
 
 TEST(SectionKinds, FloatArmsOfEveryKindMatchDoubleAndSolve) {
-  expect_float_matches_double<mk::Extensors, mk::Modal<11>>(mk::prototype_section<double>());
-  expect_float_matches_double<mk::Extensors, mk::Exact>(mk::prototype_section<double>());
+  expect_float_matches_double<mk::Extensors, mk::Modal<11>>(mk::paper::prototype_section<double>());
+  expect_float_matches_double<mk::Extensors, mk::Exact>(mk::paper::prototype_section<double>());
   expect_float_matches_double<mk::ExtensibleBending, mk::Exact>(
       mk::ExtensibleBendingParametersd{}.with_max_bend(kPi / 2).with_length_range(0.1, 0.14));
   expect_float_matches_double<mk::InextensibleBending, mk::Modal<11>>(

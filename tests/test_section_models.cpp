@@ -16,14 +16,14 @@ namespace {
 template <class Model, class Scalar>
 mk::ElementVector<Scalar> elements(const Scalar* q3, Scalar xi = Scalar(1)) {
   mk::ElementVector<Scalar> e;
-  Model::evaluate(mk::prototype_section<Scalar>(), mk::Vector3<Scalar>(q3[0], q3[1], q3[2]), xi, e);
+  mk::evaluate_extensor_section<Model>(mk::paper::prototype_section<Scalar>(), mk::Vector3<Scalar>(q3[0], q3[1], q3[2]), xi, e);
   return e;
 }
 
 template <class Model, class Scalar>
 mk::ElementVector<Scalar> elements(const mk::Vector3<Scalar>& q, Scalar xi = Scalar(1)) {
   mk::ElementVector<Scalar> e;
-  Model::evaluate(mk::prototype_section<Scalar>(), q, xi, e);
+  mk::evaluate_extensor_section<Model>(mk::paper::prototype_section<Scalar>(), q, xi, e);
   return e;
 }
 
@@ -61,7 +61,7 @@ TYPED_TEST(SectionModelsTyped, RotationsAreOrthonormalWithUnitDeterminant) {
   }
   // Modal<11>'s truncation: never more than the worst over the actuator box at the tip (the grid
   // includes the corner of largest bend), which is pinned to its measured figure.
-  const double box = mk::section_accuracy<mk::Modal<11>>(mk::prototype_section<double>(), 21).rotation_defect;
+  const double box = mk::section_accuracy<mk::Modal<11>>(mk::paper::prototype_section<double>(), 21).rotation_defect;
   std::printf("Modal<11> max |R^T R - I|: %.4g over 2000 random points, %.4g over the box\n", worst11, box);
   EXPECT_NEAR(box, kModal11RotationDefect, 0.01 * kModal11RotationDefect);
   EXPECT_LE(worst11, box * (1 + 1e-3) + 4 * double(tol));
@@ -106,7 +106,7 @@ TEST(SectionModels, ExactIsFiniteAndContinuousThroughTheStraightPose) {
     const auto e0 = elements<mk::Exact>(q0);
     mk::ElementPartials<double> de0;
     mk::ElementVector<double> unused;
-    mk::Exact::evaluate(mk::prototype_section<double>(), q0, 1.0, unused, &de0);
+    mk::evaluate_extensor_section<mk::Exact>(mk::paper::prototype_section<double>(), q0, 1.0, unused, &de0);
     for (const auto& d : directions) {
       for (double h : {0.0, 1e-12, 1e-9, 1e-6}) {
         const mk::Vector3<double> q = q0 + h * d.normalized();
@@ -123,7 +123,7 @@ TEST(SectionModels, ExactIsFiniteAndContinuousThroughTheStraightPose) {
 
 // Figure 15, section 2: q = [0, 0.036, 0] gives phi = 110 deg and lambda = 84.4 mm by eq. (2).
 TEST(SectionModels, CurveParametersOfFigure15Section2) {
-  const auto c = mk::CurveParametric::curve_parameters(mk::prototype_section<double>(),
+  const auto c = mk::CurveParametric::curve_parameters(mk::paper::prototype_section<double>(),
                                                        mk::Vector3<double>(0, 0.036, 0));
   EXPECT_NEAR(c[0], 0.084375, 1e-9);                 // lambda, m
   EXPECT_NEAR(c[1] * 180 / EIGEN_PI, 110.0, 0.05);   // phi, deg

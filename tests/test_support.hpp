@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include "modalkin/modalkin.hpp"
+#include "modalkin/paper/prototype.hpp"
 
 namespace modalkin::test {
 
@@ -60,11 +61,11 @@ typename Arm::Joints random_joints(const Arm& arm, std::mt19937_64& rng) {
 // of bending fills pi/4 of its square).
 template <class Arm>
 typename Arm::Joints random_feasible(const Arm& arm, std::mt19937_64& rng) {
-  const typename Arm::Joints lo = arm.lower_limits(), hi = arm.upper_limits();
+  const typename Arm::Joints lo = modalkin::lower_limits(arm), hi = modalkin::upper_limits(arm);
   typename Arm::Joints q(arm.num_joints());
   do {
     for (int j = 0; j < arm.num_joints(); ++j) q[j] = lo[j] + typename Arm::Scalar(uniform(rng)) * (hi[j] - lo[j]);
-  } while (!arm.within_limits(q));
+  } while (!modalkin::within_limits(arm, q));
   return q;
 }
 
@@ -100,7 +101,7 @@ struct Miss {
 template <class Arm>
 Miss miss(const Arm& arm, const typename Arm::Joints& q, const Eigen::Vector3d& p, const Eigen::Matrix3d& R,
           double xi = -1, JointFrame frame = JointFrame::after_offset) {
-  const auto T = arm.pose(q, xi < 0 ? double(arm.num_sections()) : xi, frame);
+  const auto T = modalkin::pose(arm, q, xi < 0 ? double(arm.num_sections()) : xi, frame);
   const Eigen::Vector3d t = T.translation().template cast<double>();
   const Eigen::Matrix3d L = T.linear().template cast<double>();
   return {(t - p).norm(), angle_between(L, R)};
@@ -134,7 +135,7 @@ bool reached(const Arm& arm, const Result& r, const Eigen::Vector3d& p, const Ei
   const bool ok = m.position <= position && m.angle <= angle;
   if (ok) {
     EXPECT_NEAR(double(r.position_error), m.position, 1e-12) << "the solver's position error is not the arm's";
-    const Eigen::Matrix3d at = arm.pose(r.q, xi < 0 ? double(arm.num_sections()) : xi, frame).linear();
+    const Eigen::Matrix3d at = modalkin::pose(arm, r.q, xi < 0 ? double(arm.num_sections()) : xi, frame).linear();
     EXPECT_TRUE(orientations_agree(double(r.orientation_error), m.angle, R, at)) << "the solver's orientation error is not the arm's";
   }
   return ok;
@@ -148,7 +149,7 @@ void expect_converged_is_true(const Arm& arm, const Result& r, const Eigen::Vect
   if (!r.ok()) return;
   const Miss m = miss(arm, r.q, p, R);
   EXPECT_LE(m.position, position * (1 + 1e-9)) << "converged, but the arm is not there";
-  const Eigen::Matrix3d at = arm.tip_pose(r.q).linear();
+  const Eigen::Matrix3d at = modalkin::tip_pose(arm, r.q).linear();
   EXPECT_LE(m.angle, angle + orientation_slack(m.angle, R, at)) << "converged, but the arm is not turned so";
 }
 

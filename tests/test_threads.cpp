@@ -13,14 +13,14 @@ namespace mk = modalkin;
 namespace {
 
 TEST(Threads, SharedArmGivesBitIdenticalResults) {
-  const auto arm = mk::prototype_arm<double, mk::Modal<11>>();
+  const auto arm = mk::paper::prototype_arm<double, mk::Modal<11>>();
   using Arm = std::decay_t<decltype(arm)>;
   std::mt19937_64 rng(123);
   const int n = 200;
   std::vector<Arm::Transform> targets(n);
   std::vector<Arm::Joints> starts(n);
   for (int i = 0; i < n; ++i) {
-    targets[i] = arm.tip_pose(mk::test::random_joints(arm, rng));
+    targets[i] = mk::tip_pose(arm, mk::test::random_joints(arm, rng));
     starts[i] = mk::test::random_joints(arm, rng);
   }
   mk::PoseOptions pose_options;

@@ -1,6 +1,6 @@
 """The paper's scenarios (sections 5.3-5.4), in its base frame {O}: metres, ZXZ angles in radians.
 
-The formulas of include/modalkin/paper_scenarios.hpp, which the C++ tests, benchmarks and examples
+The formulas of include/modalkin/paper/scenarios.hpp, which the C++ tests, benchmarks and examples
 use; python/tests/test_cpp_reference.py checks these against the C++ ones point by point.
 """
 

@@ -14,22 +14,19 @@
 
 #include <Eigen/Geometry>
 
-#include "modalkin/batch.hpp"
+#include "modalkin/batch/batch.hpp"
 #include "modalkin/ik/pose.hpp"
 #include "modalkin/ik/position.hpp"
 #include "modalkin/kinds/extensible_bending.hpp"
 #include "modalkin/kinds/inextensible_bending.hpp"
 #include "modalkin/kinds/segmented_extensors.hpp"
 #include "modalkin/kinds/tendon_pairs.hpp"
-#include "modalkin/workers.hpp"
+#include "modalkin/batch/workers.hpp"
 
 namespace modalkin::python {
 
 using Vector = Eigen::VectorXd;
 using Result = SolveResult<Vector, double>;
-
-// The pose solvers' four tasks (ik/pose.hpp), one virtual entry for all.
-enum class PoseTask { pose, orientation, aim };
 
 class AnyArm {
  public:

@@ -20,7 +20,7 @@
 
 #include <Eigen/Geometry>
 
-#include "modalkin/batch_array.hpp"
+#include "modalkin/batch/array.hpp"
 
 namespace modalkin::python {
 

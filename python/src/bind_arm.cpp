@@ -10,7 +10,7 @@
 
 #include "arrays.hpp"
 #include "bindings.hpp"
-#include "modalkin/prototype.hpp"
+#include "modalkin/paper/prototype.hpp"
 
 namespace modalkin::python {
 
@@ -410,12 +410,12 @@ void bind_arm(nb::module_& m) {
             throw nb::value_error(("prototype_arm: sections = " + std::to_string(sections) + ": expected 1 to 1000").c_str());
           }
           ArmSpec spec;
-          spec.joint_offsets.assign(static_cast<std::size_t>(sections), prototype_joint_offset<double>(joint_offset_angle));
-          const std::vector<SectionParameters<double>> s(static_cast<std::size_t>(sections), prototype_section<double>());
+          spec.joint_offsets.assign(static_cast<std::size_t>(sections), paper::prototype_joint_offset<double>(joint_offset_angle));
+          const std::vector<SectionParameters<double>> s(static_cast<std::size_t>(sections), paper::prototype_section<double>());
           PyArm arm{make_extensors_arm(model, s, spec), s, false};
           return arm;
         },
-        "model"_a = "msf11", "sections"_a = 3, "joint_offset_angle"_a = kPrototypeJointOffsetAngle,
+        "model"_a = "msf11", "sections"_a = 3, "joint_offset_angle"_a = paper::kPrototypeJointOffsetAngle,
         "The paper's prototype (section 5): identical extensor sections, L0 = 0.15 m, r = 0.0125 m,\n"
         "actuators l in [0, 0.06] m, each section followed by Rz(joint_offset_angle) (eq. 22: pi/3 rad).\n"
         "sections=4 is the whole-arm manipulation arm of section 5.5.");

@@ -11,9 +11,9 @@
 
 #include "arrays.hpp"
 #include "bindings.hpp"
-#include "modalkin/actuator_layout.hpp"
-#include "modalkin/conversions.hpp"
-#include "modalkin/euler_zxz.hpp"
+#include "modalkin/shape/actuator_layout.hpp"
+#include "modalkin/shape/conversions.hpp"
+#include "modalkin/shape/euler_zxz.hpp"
 
 namespace modalkin::python {
 

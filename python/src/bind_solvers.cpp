@@ -137,7 +137,7 @@ nb::object solve_position(const PyArm& self, nb::handle target, nb::handle q0, d
   options.restarts = restarts;
   options.xi = xi_option(xi);
   options.frame = frame;
-  check(detail::invalid_option(options));
+  check(option_error(options));
   if (options.xi > arm.num_sections()) throw nb::value_error("xi must be <= the section count");
   const InArray T = as_float64(target, "target");
   const bool batch = targets(T, "target", 3);
@@ -168,7 +168,7 @@ nb::object solve_position(const PyArm& self, nb::handle target, nb::handle q0, d
 // The pose solvers' shared body: one task, targets as position rows and rotation rows.
 nb::object solve_pose_task(const AnyArm& arm, PoseTask task, const InArray* position, const InArray* rotation,
                            std::size_t M, bool batch, nb::handle q0, const PoseOptions& options, int threads) {
-  check(detail::invalid_option(options));
+  check(option_error(options));
   if (options.xi > arm.num_sections()) throw nb::value_error("xi must be <= the section count");
   const Starts start = starts(arm, q0, M, batch);
   const auto target_position = [&](std::size_t r) {

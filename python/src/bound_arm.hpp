@@ -12,8 +12,10 @@
 
 #include "any_arm.hpp"
 #include "model_list.hpp"
-#include "modalkin/arm.hpp"
-#include "modalkin/tendon_routing.hpp"
+#include "modalkin/arm/arm.hpp"
+#include "modalkin/arm/feasible_set.hpp"
+#include "modalkin/arm/routed_arm.hpp"
+#include "modalkin/kinematics/kinematics.hpp"
 
 namespace modalkin::python {
 
@@ -29,7 +31,8 @@ class BoundArm final : public AnyArm {
   using Kind = typename ArmType::Kind;
   static_assert(std::is_same_v<typename ArmType::Joints, Vector>, "BoundArm: an arm with a runtime section count");
 
-  BoundArm(ArmType arm, const char* kind) : arm_(std::move(arm)), kind_(kind) {}
+  BoundArm(ArmType arm, const char* kind)
+      : arm_(std::move(arm)), workspace_(arm_), jacobian_(6, arm_.num_joints()), kind_(kind) {}
 
   const char* kind() const noexcept override { return kind_; }
   std::string model() const override { return model_name<Model>(); }
@@ -45,27 +48,26 @@ class BoundArm final : public AnyArm {
       return section + " " + Kind::joint_name(j % ArmType::kDof);
     }
   }
-  Vector lower_limits() const override { return arm_.lower_limits(); }
-  Vector upper_limits() const override { return arm_.upper_limits(); }
-  bool within_limits(const Vector& q) const noexcept override { return arm_.within_limits(q); }
-  void project_to_limits(Vector& q) const noexcept override { arm_.project_to_limits(q); }
-  std::string diagnose(const Vector& q, double xi) const override { return plain().diagnose(q, xi); }
-  Eigen::Isometry3d joint_offset(int k) const override { return plain().joint_offset(k); }
-  Eigen::Isometry3d base() const override { return plain().base(); }
+  Vector lower_limits() const override { return modalkin::lower_limits(arm_); }
+  Vector upper_limits() const override { return modalkin::upper_limits(arm_); }
+  bool within_limits(const Vector& q) const noexcept override { return modalkin::within_limits(arm_, q); }
+  void project_to_limits(Vector& q) const noexcept override { modalkin::project_to_limits(arm_, q); }
+  std::string diagnose(const Vector& q, double xi) const override { return modalkin::diagnose(arm_, q, xi); }
+  Eigen::Isometry3d joint_offset(int k) const override { return chain_of(arm_).joint_offset(k); }
+  Eigen::Isometry3d base() const override { return chain_of(arm_).base(); }
 
   Status pose(const Vector& q, double xi, JointFrame frame, double* out) const noexcept override {
     typename ArmType::Transform T;
-    const Status s = arm_.try_pose(q, xi, T, frame);
+    const Status s = modalkin::try_pose(arm_, workspace_, q, xi, T, frame);
     if (s == Status::ok) write_rows(T.matrix(), out);
     return s;
   }
 
   Status jacobian(const Vector& q, double xi, JointFrame frame, double* out, double* pose) const noexcept override {
-    typename ArmType::Jacobian J(6, arm_.num_joints());
     typename ArmType::Transform T;
-    const Status s = arm_.try_jacobian(q, xi, J, &T, frame);
+    const Status s = modalkin::try_jacobian(arm_, workspace_, q, xi, jacobian_, &T, frame);
     if (s != Status::ok) return s;
-    write_rows(J, out);
+    write_rows(jacobian_, out);
     if (pose != nullptr) write_rows(T.matrix(), pose);
     return s;
   }
@@ -77,7 +79,7 @@ class BoundArm final : public AnyArm {
     } catch (...) {  // std::bad_alloc: a count the caller checked, so this is out of memory
       return Status::invalid_input;
     }
-    const Status s = arm_.try_backbone(q, frames.data(), count);
+    const Status s = modalkin::try_backbone(arm_, workspace_, q, frames.data(), count);
     if (s != Status::ok) return s;
     for (int i = 0; i < count; ++i) write_rows(frames[static_cast<std::size_t>(i)].matrix(), out + 16 * i);
     return s;
@@ -126,15 +128,6 @@ class BoundArm final : public AnyArm {
   }
 
  private:
-  // The arm of sections (a RoutedArm's own, for what motors do not change).
-  const auto& plain() const noexcept {
-    if constexpr (IsRouted<ArmType>::value) {
-      return arm_.arm();
-    } else {
-      return arm_;
-    }
-  }
-
   template <class Matrix>
   static void write_rows(const Matrix& A, double* out) noexcept {
     for (Eigen::Index i = 0; i < A.rows(); ++i)
@@ -142,6 +135,10 @@ class BoundArm final : public AnyArm {
   }
 
   ArmType arm_;
+  // Scratch of the single-configuration calls, which hold the GIL (the batch calls, which release it,
+  // use none of it): sized once, so pose and jacobian allocate nothing.
+  mutable Workspace<ArmType> workspace_;
+  mutable typename ArmType::Jacobian jacobian_;
   const char* kind_;
 };
 

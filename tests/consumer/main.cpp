@@ -2,14 +2,15 @@
 #include <cstdio>
 
 #include <modalkin/modalkin.hpp>
+#include <modalkin/paper/prototype.hpp>
 #ifdef CONSUMER_POSE_SOLVER
 #include <modalkin/ik/pose.hpp>
 #endif
 
 int main() {
-  const auto arm = modalkin::prototype_arm<double, modalkin::Modal<11>>();
+  const auto arm = modalkin::paper::prototype_arm<double, modalkin::Modal<11>>();
   const auto q = decltype(arm)::Joints::Constant(0.03);
-  const auto T = arm.tip_pose(q);
+  const auto T = modalkin::tip_pose(arm, q);
   std::printf("tip z = %.6f m\n", T.translation().z());
 #ifdef CONSUMER_POSE_SOLVER
   const auto fit = modalkin::solve_pose(arm, T, decltype(arm)::Joints::Zero());

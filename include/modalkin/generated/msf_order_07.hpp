@@ -6,7 +6,7 @@
 // dc = d(bx, by, s_rest, s_ext)/dq. Weighted degree <= 7: b and s_ext of degree 1, s_rest of 0.
 #pragma once
 
-#include "modalkin/detail/no_columns.hpp"
+#include "modalkin/core/detail/no_columns.hpp"
 
 namespace modalkin::generated {
 

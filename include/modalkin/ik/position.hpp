@@ -19,9 +19,13 @@
 #include <Eigen/LU>
 
 #include "modalkin/ik/result.hpp"
+#include "modalkin/ik/detail/active_set.hpp"
 #include "modalkin/ik/start_points.hpp"
-#include "modalkin/status.hpp"
-#include "modalkin/xi.hpp"
+#include "modalkin/arm/feasible_set.hpp"
+#include "modalkin/kinematics/jacobian.hpp"
+#include "modalkin/kinematics/pose.hpp"
+#include "modalkin/core/status.hpp"
+#include "modalkin/core/xi.hpp"
 
 namespace modalkin {
 
@@ -62,8 +66,8 @@ struct PositionProblem {
   // Residual e = target - p(q), and dp/dq when asked.
   bool residual(const Joints& q, Eigen::Matrix<Scalar, 3, 1>& e, typename Arm::PositionJacobian* J) const noexcept {
     typename Arm::Transform T;
-    const Status s = J != nullptr ? arm.try_position_jacobian(q, xi, *J, &T, options.frame)
-                                  : arm.try_pose(q, xi, T, options.frame);
+    const Status s = J != nullptr ? try_position_jacobian(arm, q, xi, *J, &T, options.frame)
+                                  : try_pose(arm, q, xi, T, options.frame);
     if (s != Status::ok) return false;
     e = target - T.translation();
     return e.allFinite();
@@ -96,7 +100,7 @@ struct PositionProblem {
       Eigen::Matrix<Scalar, 3, Arm::kJoints> Jf = Jv;
       if (damped) {
         const Joints gradient = Jv.transpose() * e;
-        arm.hold_at_limits(q, gradient, Jf);
+        detail::hold_at_limits(arm, q, gradient, Jf);
       }
       // Stationary on the realizable set (projected gradient ~ 0) above tolerance: a local minimum.
       if (damped && (Jf.transpose() * e).norm() <= Scalar(1e-12) * e.norm() * (Scalar(1) + Jf.norm())) {
@@ -108,12 +112,12 @@ struct PositionProblem {
       dq.noalias() = Jf.transpose() * y;
       dq *= Scalar(options.gain);
       if (damped) {
-        const Scalar size = arm.step_size(dq);
+        const Scalar size = detail::step_size(arm, dq);
         if (size > Scalar(options.max_step)) dq *= Scalar(options.max_step) / size;
       }
       if (!dq.allFinite()) break;  // the CP model at its singularity: keep the best point
       q_try = q + dq;
-      arm.project_to_limits(q_try);
+      project_to_limits(arm, q_try);
       if (!damped) {  // the paper's iteration: take every step, keep the best point seen
         Eigen::Matrix<Scalar, 3, 1> e_new;
         if (!residual(q_try, e_new, &J)) break;
@@ -151,8 +155,10 @@ struct PositionProblem {
   }
 };
 
+}  // namespace detail
+
 // nullptr when the options are valid, else what is wrong with them.
-inline const char* invalid_option(const PositionOptions& o) noexcept {
+inline const char* option_error(const PositionOptions& o) noexcept {
   if (!(o.tolerance > 0 && std::isfinite(o.tolerance))) return "options.tolerance must be finite and > 0";
   if (o.max_iterations < 1) return "options.max_iterations must be >= 1";
   if (!(o.gain > 0 && std::isfinite(o.gain))) return "options.gain must be finite and > 0";
@@ -162,7 +168,6 @@ inline const char* invalid_option(const PositionOptions& o) noexcept {
   return nullptr;
 }
 
-}  // namespace detail
 
 template <class Arm>
 SolveResult<typename Arm::Joints, typename Arm::Scalar> solve_position(
@@ -173,11 +178,11 @@ SolveResult<typename Arm::Joints, typename Arm::Scalar> solve_position(
   SolveResult<Joints, Scalar> result;
   const bool start_ok = q0.size() == arm.num_joints() && q0.allFinite();
   result.q = start_ok ? Joints(q0) : Joints(Joints::Zero(arm.num_joints()));
-  arm.project_to_limits(result.q);
+  project_to_limits(arm, result.q);
   const Scalar xi = options.xi < 0 ? Scalar(arm.num_sections()) : Scalar(options.xi);
   const char* invalid = !start_ok ? "q0 must be finite with the arm's joint count"
                         : !target.allFinite() ? "target must be finite"
-                        : detail::invalid_option(options);
+                        : option_error(options);
   if (invalid == nullptr && xi > Scalar(arm.num_sections())) invalid = "options.xi must be <= the section count";
   if (invalid != nullptr) {
     result.status = SolveStatus::invalid_input;

@@ -2,6 +2,8 @@
 // Deterministic, well-spread start points for restarts: a Halton sequence in the box of joint limits,
 // projected onto the feasible set (a disk of bending is not a box).
 
+#include "modalkin/arm/feasible_set.hpp"
+
 namespace modalkin::detail {
 
 inline double radical_inverse(int index, int base) noexcept {
@@ -17,11 +19,11 @@ void halton_start(const Arm& arm, int index, typename Arm::Joints& q, int active
   constexpr int primes[] = {2, 3, 5, 7, 11, 13, 17, 19, 23, 29, 31, 37, 41, 43, 47, 53, 59, 61, 67, 71, 73, 79, 83, 89};
   for (int j = 0; j < active && j < arm.num_joints(); ++j) {
     typename Arm::SectionJoints lower, upper;
-    arm.section_bounds(j / Arm::kDof, lower, upper);
+    section_limits(arm, j / Arm::kDof, lower, upper);
     const double u = radical_inverse(index, primes[j % 24]);
     q[j] = lower[j % Arm::kDof] + typename Arm::Scalar(u) * (upper[j % Arm::kDof] - lower[j % Arm::kDof]);
   }
-  arm.project_to_limits(q);
+  project_to_limits(arm, q);
 }
 
 // Joints that can move the frame at xi: those of the sections up to the one xi lies on.

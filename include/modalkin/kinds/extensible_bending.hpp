@@ -15,10 +15,10 @@
 
 #include <Eigen/Core>
 
-#include "modalkin/configuration.hpp"
-#include "modalkin/kinds/bending_disk.hpp"
-#include "modalkin/kinds/box_limits.hpp"
-#include "modalkin/section_parameters.hpp"
+#include "modalkin/core/configuration.hpp"
+#include "modalkin/kinds/detail/bending_disk.hpp"
+#include "modalkin/kinds/detail/box_limits.hpp"
+#include "modalkin/kinds/section_parameters.hpp"
 
 namespace modalkin {
 
@@ -113,8 +113,8 @@ struct ExtensibleBending {
                       Eigen::Matrix<Scalar, kDof, kDof>* jacobian = nullptr) noexcept {
     if (jacobian != nullptr) jacobian->setIdentity();
     detail::project_to_disk(p.max_bend, q, jacobian);
-    // The length by hand: with detail::project_to_box(..., 2, 1) here, GCC 12.2 at -O3 lost the store
-    // to q[2] inside Arm::project_to_limits (right at -O2 and under the sanitizers; not reduced further).
+    // The length by hand: through detail::project_to_box, GCC 12.2 at -O3 lost this store
+    // (docs/implementation_notes.md).
     if (!(q[2] >= p.min_length) || !(q[2] <= p.max_length)) {
       q[2] = q[2] < p.min_length ? p.min_length : p.max_length;
       if (jacobian != nullptr) (*jacobian)(2, 2) = Scalar(0);

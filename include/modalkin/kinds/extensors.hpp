@@ -12,9 +12,10 @@
 
 #include <Eigen/Core>
 
-#include "modalkin/configuration.hpp"
-#include "modalkin/kinds/box_limits.hpp"
-#include "modalkin/section_parameters.hpp"
+#include "modalkin/core/configuration.hpp"
+#include "modalkin/core/section_elements.hpp"
+#include "modalkin/kinds/detail/box_limits.hpp"
+#include "modalkin/kinds/section_parameters.hpp"
 
 namespace modalkin {
 
@@ -115,5 +116,18 @@ struct Extensors {
     return P;
   }
 };
+
+// The paper's call (section 3): a model evaluated on an extensor section's actuator lengths q at xi,
+// with the partials along q when `de` is given.
+template <class Model, class Scalar>
+void evaluate_extensor_section(const SectionParameters<Scalar>& s, const Vector3<Scalar>& q, const Scalar& xi,
+                               ElementVector<Scalar>& e, ElementPartials<Scalar>* de = nullptr) noexcept {
+  const Configuration<Scalar> c = Extensors::configuration(s, q);
+  if (de == nullptr) {
+    Model::evaluate(c, xi, e);
+  } else {
+    Model::evaluate(c, xi, e, Extensors::configuration_jacobian(s, q), *de);
+  }
+}
 
 }  // namespace modalkin

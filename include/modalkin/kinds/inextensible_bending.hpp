@@ -10,9 +10,9 @@
 
 #include <Eigen/Core>
 
-#include "modalkin/configuration.hpp"
-#include "modalkin/kinds/bending_disk.hpp"
-#include "modalkin/section_parameters.hpp"
+#include "modalkin/core/configuration.hpp"
+#include "modalkin/kinds/detail/bending_disk.hpp"
+#include "modalkin/kinds/section_parameters.hpp"
 
 namespace modalkin {
 

@@ -25,9 +25,9 @@
 
 #include <Eigen/Core>
 
-#include "modalkin/configuration.hpp"
+#include "modalkin/core/configuration.hpp"
 #include "modalkin/kinds/extensors.hpp"
-#include "modalkin/section_parameters.hpp"
+#include "modalkin/kinds/section_parameters.hpp"
 
 namespace modalkin {
 

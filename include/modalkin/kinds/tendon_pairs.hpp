@@ -14,9 +14,9 @@
 
 #include <Eigen/Core>
 
-#include "modalkin/configuration.hpp"
-#include "modalkin/kinds/box_limits.hpp"
-#include "modalkin/section_parameters.hpp"
+#include "modalkin/core/configuration.hpp"
+#include "modalkin/kinds/detail/box_limits.hpp"
+#include "modalkin/kinds/section_parameters.hpp"
 
 namespace modalkin {
 

@@ -5,18 +5,19 @@
 
 #include <cmath>
 
-#include "modalkin/models/section_model.hpp"
+#include "modalkin/models/model.hpp"
 
 namespace modalkin {
 
-struct CurveParametric : ExtensorShorthand<CurveParametric> {
+struct CurveParametric {
   static constexpr const char* name() { return "cp"; }
   static constexpr bool singularity_free = false;  // NaN at l1 = l2 = l3, by design
-  using ExtensorShorthand<CurveParametric>::evaluate;
+  static constexpr bool evaluates_on_lanes = false;
 
-  // Curve parameters {lambda, phi, theta} of eq. (2); theta by quadrant (atan2).
-  template <class Scalar>
-  static Vector3<Scalar> curve_parameters(const SectionParameters<Scalar>& s, const Vector3<Scalar>& q) {
+  // Curve parameters {lambda, phi, theta} of eq. (2) from an extensor section's rest_length and radius
+  // (its parameters, kinds/section_parameters.hpp) and actuator lengths; theta by quadrant (atan2).
+  template <class Parameters, class Scalar>
+  static Vector3<Scalar> curve_parameters(const Parameters& s, const Vector3<Scalar>& q) {
     using std::atan2;
     using std::sqrt;
     const Scalar u = sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] - q[0] * q[1] - q[0] * q[2] - q[1] * q[2]);

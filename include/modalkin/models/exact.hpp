@@ -6,7 +6,7 @@
 
 #include <cmath>
 
-#include "modalkin/models/section_model.hpp"
+#include "modalkin/models/model.hpp"
 
 namespace modalkin {
 namespace detail {
@@ -55,10 +55,10 @@ SincFamily<Scalar> sinc_family(const Scalar& w) noexcept {
 
 }  // namespace detail
 
-struct Exact : ExtensorShorthand<Exact> {
+struct Exact {
   static constexpr const char* name() { return "exact"; }
   static constexpr bool singularity_free = true;  // finite for every finite q (short of overflow)
-  using ExtensorShorthand<Exact>::evaluate;
+  static constexpr bool evaluates_on_lanes = false;  // sines and square roots: the batch functions go row by row
 
   template <class Scalar>
   static void evaluate(const Configuration<Scalar>& c, const Scalar& xi, ElementVector<Scalar>& e) noexcept {

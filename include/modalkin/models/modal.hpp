@@ -6,19 +6,19 @@
 // exact (codegen/generate.py proves both). Polynomials only: singularity-free at every order.
 
 #include "modalkin/generated/msf.hpp"
-#include "modalkin/models/section_model.hpp"
+#include "modalkin/models/model.hpp"
 
 namespace modalkin {
 
 template <int Order>
-struct Modal : ExtensorShorthand<Modal<Order>> {
+struct Modal {
   static_assert(Order == generated::msf_full_precision_order ||
                     (Order >= generated::msf_lowest_order && Order <= generated::msf_highest_paper_order),
                 "Modal<Order>: that order is not generated (see codegen/generate.py)");
   static constexpr int order = Order;
   static constexpr const char* name() { return "msf"; }
   static constexpr bool singularity_free = true;  // polynomials: finite for every finite q (short of overflow)
-  using ExtensorShorthand<Modal<Order>>::evaluate;
+  static constexpr bool evaluates_on_lanes = true;  // polynomials: the batch functions run them on SIMD lanes
 
   template <class Scalar>
   static void evaluate(const Configuration<Scalar>& c, const Scalar& xi, ElementVector<Scalar>& e) noexcept {

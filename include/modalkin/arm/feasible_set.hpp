@@ -1,0 +1,63 @@
+#pragma once
+// The feasible set of any arm: the product of its sections' sets, each by its kind (a box of actuator
+// limits, a disk of bending, ...); for a joint-mapped arm its chain kind's set on its own joints (a
+// box of motor travel). lower_limits and upper_limits bound it by a box (the set itself when
+// Arm::kBoxLimits).
+
+#include "modalkin/arm/arm_traits.hpp"
+
+namespace modalkin {
+
+// Section k's box, without allocating.
+template <class A>
+void section_limits(const A& arm, int k, typename A::SectionJoints& lower, typename A::SectionJoints& upper) noexcept {
+  A::Kind::bounds(chain_of(arm).sections()[static_cast<std::size_t>(k)], lower, upper);
+}
+
+template <class A>
+typename A::Joints lower_limits(const A& arm) {
+  typename A::Joints q(arm.num_joints());
+  typename A::SectionJoints lo, hi;
+  for (int k = 0; k < arm.num_sections(); ++k) {
+    section_limits(arm, k, lo, hi);
+    q.template segment<A::kDof>(A::kDof * k) = lo;
+  }
+  return q;
+}
+
+template <class A>
+typename A::Joints upper_limits(const A& arm) {
+  typename A::Joints q(arm.num_joints());
+  typename A::SectionJoints lo, hi;
+  for (int k = 0; k < arm.num_sections(); ++k) {
+    section_limits(arm, k, lo, hi);
+    q.template segment<A::kDof>(A::kDof * k) = hi;
+  }
+  return q;
+}
+
+// True when q has the arm's size, is finite and within every section's feasible set.
+template <class A>
+bool within_limits(const A& arm, const typename A::Joints& q) noexcept {
+  if (q.size() != arm.num_joints() || !q.allFinite()) return false;
+  const auto& sections = chain_of(arm).sections();
+  for (int k = 0; k < arm.num_sections(); ++k) {
+    const typename A::SectionJoints qk = q.template segment<A::kDof>(A::kDof * k);
+    if (!A::Kind::feasible(sections[static_cast<std::size_t>(k)], qk)) return false;
+  }
+  return true;
+}
+
+// q moved to the nearest feasible point of each section, in place (q must have the arm's size); for a
+// box of limits, projecting is clamping.
+template <class A>
+void project_to_limits(const A& arm, typename A::Joints& q) noexcept {
+  const auto& sections = chain_of(arm).sections();
+  for (int k = 0; k < arm.num_sections(); ++k) {
+    typename A::SectionJoints qk = q.template segment<A::kDof>(A::kDof * k);
+    A::Kind::project(sections[static_cast<std::size_t>(k)], qk);
+    q.template segment<A::kDof>(A::kDof * k) = qk;
+  }
+}
+
+}  // namespace modalkin

@@ -1,0 +1,283 @@
+#pragma once
+// The batch functions' inner loops (batch.hpp): one block of W configurations at a time, lanes =
+// configurations (simd/lanes.hpp). A linear kind's map (kLinearMap) runs on the lanes with its own
+// scalar code; any other map lane by lane (it may take square roots and arcsines); the generated MSFs
+// and every product after them run on whole lanes.
+//
+// Each lane follows its own xi: section k is evaluated at clamp(xi - k, 0, 1), which is exactly the
+// scalar path's xi_k on the sections it evaluates, and the identity (exactly) beyond them, so one pass
+// over every section serves any mix of xi. A section's joint offset applies per lane (a blend).
+
+#include <algorithm>
+#include <array>
+#include <cstddef>
+#include <type_traits>
+#include <vector>
+
+#include "modalkin/batch/array.hpp"
+#include "modalkin/generated/msf.hpp"
+#include "modalkin/batch/lanes.hpp"
+#include "modalkin/core/status.hpp"
+#include "modalkin/core/xi.hpp"
+
+namespace modalkin::detail {
+
+template <class Kind, class = void>
+struct HasLinearMap : std::false_type {};
+template <class Kind>
+struct HasLinearMap<Kind, std::void_t<decltype(Kind::kLinearMap)>> : std::bool_constant<Kind::kLinearMap> {};
+
+template <class Arm, int W>
+class BatchKernel {
+ public:
+  using L = simd::Lanes<double, W>;
+  static constexpr int kDof = Arm::kDof;
+  using Model = typename Arm::Model;
+  using Kind = typename Arm::Kind;
+  static constexpr bool kLinearMap = HasLinearMap<Kind>::value;
+
+  struct Local {  // a section's transform (or a derivative) per lane, as detail::LocalTransform
+    L r[9];
+    L p[3];
+  };
+  struct Frame {  // rows 0-2 of a homogeneous transform per lane: c[column][row]
+    L c[4][3];
+  };
+
+  // One block of W rows: first .. first + lanes - 1 of the batch, the last one repeated in the spare
+  // lanes of a partial block (computed and dropped).
+  struct Block {
+    std::size_t first = 0;
+    int lanes = 0;
+    std::size_t row(int l) const noexcept { return first + static_cast<std::size_t>(std::min(l, lanes - 1)); }
+  };
+
+  BatchKernel(const Arm& arm, const BatchArray<const double>& Q, const BatchXi& xi, JointFrame frame)
+      : arm_(arm), Q_(Q), xi_(xi), frame_(frame) {
+    const int n = arm.num_joints();
+    if constexpr (Arm::kJoints == Eigen::Dynamic) q_.resize(static_cast<std::size_t>(n));  // once per call
+    if constexpr (kLinearMap) {  // a constant dconfiguration/dq
+      if constexpr (Arm::kSections == Eigen::Dynamic) slopes_.resize(static_cast<std::size_t>(arm.num_sections()));
+      const typename Kind::template Joints<double> zero = Kind::template Joints<double>::Zero();
+      for (int k = 0; k < arm.num_sections(); ++k) slopes_[k] = Kind::configuration_jacobian(arm.configuration_map(k), zero);
+    }
+  }
+
+  // Loads a block: every joint of every lane, xi per lane, and which lanes the scalar path would
+  // accept (finite joints, xi in [0, N]).
+  void load(const Block& b) noexcept {
+    const std::size_t n = static_cast<std::size_t>(arm_.num_joints());
+    const bool contiguous = b.lanes == W && Q_.row_stride == 1;
+    L finite(0.0);  // x * 0 is 0 for a finite x, NaN for an infinite or NaN one
+    for (std::size_t j = 0; j < n; ++j) {
+      L& v = q_[j];
+      if (contiguous) {
+        v = L::load(&Q_(b.first, j));  // one (unaligned) vector load
+      } else {
+        double lanes[W];
+        for (int l = 0; l < W; ++l) lanes[l] = Q_(b.row(l), j);
+        v = L::load(lanes);
+      }
+      finite += v * 0.0;
+    }
+    for (int l = 0; l < W; ++l) {
+      const double x = xi_(b.row(l));
+      valid_[l] = finite[l] == 0.0 && x >= 0 && x <= double(arm_.num_sections());
+      xi_lanes_[l] = valid_[l] ? x : 0.0;  // any value for a bad row: its lane is dropped
+    }
+  }
+
+  bool valid(int l) const noexcept { return valid_[l]; }
+
+  // The pose of every lane.
+  void pose(Frame& T) const noexcept {
+    set_identity(T);
+    Configuration<L> c;
+    L xi_k, e[9];
+    for (int k = 0; k < arm_.num_sections(); ++k) {
+      section_input<false>(k, c, xi_k, nullptr);
+      generated::Msf<Model::order>::evaluate(xi_k, c.bx, c.by, c.s_rest, c.s_extension, e);
+      Local S = from_elements(e);
+      apply_offset(k, S);
+      right_multiply(T, S);
+    }
+    if (arm_.has_base()) base_times<true>(arm_.base().matrix(), T);
+  }
+
+  // The pose and dT/dq_j of every lane: the arm's differentiate() on lanes; dT holds num_joints().
+  void derivatives(Frame& T, Frame* dT) const noexcept {
+    set_identity(T);
+    Configuration<L> c;
+    Columns dc;
+    Partials de;
+    L xi_k, e[9];
+    for (int k = 0; k < arm_.num_sections(); ++k) {
+      section_input<true>(k, c, xi_k, &dc);
+      generated::Msf<Model::order>::evaluate(xi_k, c.bx, c.by, c.s_rest, c.s_extension, e, dc, de);
+      Local S = from_elements(e);
+      apply_offset(k, S);
+      for (int j = 0; j < kDof * k; ++j) right_multiply(dT[j], S);
+      for (int m = 0; m < kDof; ++m) {
+        Local dS = from_partials(de, m);
+        apply_offset(k, dS);
+        times_derivative(T, dS, dT[kDof * k + m]);
+      }
+      right_multiply(T, S);
+    }
+    if (arm_.has_base()) {
+      for (int j = 0; j < arm_.num_joints(); ++j) base_times<false>(arm_.base().matrix(), dT[j]);
+      base_times<true>(arm_.base().matrix(), T);
+    }
+  }
+
+  // Per lane: is every entry of T finite?
+  static void frame_finite(const Frame& T, bool (&finite)[W]) noexcept {
+    L sum(0.0);
+    for (int c = 0; c < 4; ++c)
+      for (int i = 0; i < 3; ++i) sum += T.c[c][i] * 0.0;
+    for (int l = 0; l < W; ++l) finite[l] = sum[l] == 0.0;
+  }
+
+  // Lanes [0, b.lanes) of v to element k of their rows of `out` (one vector store when it can).
+  static void scatter(const Block& b, const L& v, const BatchArray<double>& out, std::size_t k) noexcept {
+    if (b.lanes == W && out.row_stride == 1) {
+      v.store(&out(b.first, k));
+    } else {
+      for (int l = 0; l < b.lanes; ++l) out(b.first + static_cast<std::size_t>(l), k) = v[l];
+    }
+  }
+
+ private:
+  struct Columns {  // dc = dconfiguration/dq per lane, for the generated MSFs
+    L d[4][kDof];
+    static constexpr int cols() noexcept { return kDof; }
+    const L& operator()(int c, int m) const noexcept { return d[c][m]; }
+  };
+  struct Partials {
+    L d[9][kDof];
+    L& operator()(int i, int m) noexcept { return d[i][m]; }
+  };
+
+  static void set_identity(Frame& T) noexcept {
+    for (int c = 0; c < 4; ++c)
+      for (int i = 0; i < 3; ++i) T.c[c][i] = L(c == i ? 1.0 : 0.0);
+  }
+
+  // Section k's configuration (and dconfiguration/dq) per lane and its xi per lane: the part of a
+  // section before the MSF. A linear map runs on the lanes, any other lane by lane.
+  template <bool WithColumns>
+  void section_input(int k, Configuration<L>& c, L& xi_k, Columns* dc) const noexcept {
+    if constexpr (kLinearMap) {
+      std::array<L, kDof> joints;
+      for (int m = 0; m < kDof; ++m) joints[m] = q_[kDof * k + m];
+      c = Kind::configuration(arm_.configuration_map(k), joints);  // the scalar map's own arithmetic
+      if constexpr (WithColumns) {
+        for (int r = 0; r < 4; ++r)
+          for (int m = 0; m < kDof; ++m) dc->d[r][m] = L(slopes_[k](r, m));
+      }
+    } else {
+      double lanes[4][W], slopes[4][kDof][W];
+      for (int l = 0; l < W; ++l) {
+        typename Kind::template Joints<double> joints;
+        for (int m = 0; m < kDof; ++m) joints[m] = q_[kDof * k + m][l];
+        const Configuration<double> cl = Kind::configuration(arm_.configuration_map(k), joints);
+        lanes[0][l] = cl.bx;
+        lanes[1][l] = cl.by;
+        lanes[2][l] = cl.s_rest;
+        lanes[3][l] = cl.s_extension;
+        if constexpr (WithColumns) {
+          const ConfigurationJacobian<double, kDof> d = Kind::configuration_jacobian(arm_.configuration_map(k), joints);
+          for (int r = 0; r < 4; ++r)
+            for (int m = 0; m < kDof; ++m) slopes[r][m][l] = d(r, m);
+        }
+      }
+      c = {L::load(lanes[0]), L::load(lanes[1]), L::load(lanes[2]), L::load(lanes[3])};
+      if constexpr (WithColumns) {
+        for (int r = 0; r < 4; ++r)
+          for (int m = 0; m < kDof; ++m) dc->d[r][m] = L::load(slopes[r][m]);
+      }
+    }
+    double local[W];
+    for (int l = 0; l < W; ++l) local[l] = std::min(1.0, std::max(0.0, xi_lanes_[l] - double(k)));
+    xi_k = L::load(local);
+  }
+
+  // Section k's joint offset, on the lanes whose xi passes its tip (or stops there, after_offset).
+  void apply_offset(int k, Local& S) const noexcept {
+    const JointOffset<double>& offset = arm_.prepared_offset(k);
+    if (offset.is_identity()) return;
+    const double tip = double(k + 1);
+    bool applies[W], any = false, all = true;
+    for (int l = 0; l < W; ++l) {
+      applies[l] = xi_lanes_[l] > tip || (xi_lanes_[l] == tip && frame_ == JointFrame::after_offset);
+      any = any || applies[l];
+      all = all && applies[l];
+    }
+    if (all) {
+      offset.right_multiply(S);
+      return;
+    }
+    if (!any) return;
+    Local folded = S;
+    offset.right_multiply(folded);
+    for (int i = 0; i < 9; ++i) S.r[i] = simd::select(applies, folded.r[i], S.r[i]);
+    for (int i = 0; i < 3; ++i) S.p[i] = simd::select(applies, folded.p[i], S.p[i]);
+  }
+
+  // T <- T S, as detail::right_multiply (the same operations in the same order).
+  static void right_multiply(Frame& T, const Local& S) noexcept {
+    for (int i = 0; i < 3; ++i) {
+      const L a0 = T.c[0][i], a1 = T.c[1][i], a2 = T.c[2][i];
+      T.c[3][i] += a0 * S.p[0] + a1 * S.p[1] + a2 * S.p[2];
+      T.c[0][i] = a0 * S.r[0] + a1 * S.r[1] + a2 * S.r[2];
+      T.c[1][i] = a0 * S.r[3] + a1 * S.r[4] + a2 * S.r[5];
+      T.c[2][i] = a0 * S.r[6] + a1 * S.r[7] + a2 * S.r[8];
+    }
+  }
+
+  // out = T [dR dp; 0 0], as detail::times_derivative.
+  static void times_derivative(const Frame& T, const Local& dS, Frame& out) noexcept {
+    for (int i = 0; i < 3; ++i) {
+      const L a0 = T.c[0][i], a1 = T.c[1][i], a2 = T.c[2][i];
+      out.c[0][i] = a0 * dS.r[0] + a1 * dS.r[1] + a2 * dS.r[2];
+      out.c[1][i] = a0 * dS.r[3] + a1 * dS.r[4] + a2 * dS.r[5];
+      out.c[2][i] = a0 * dS.r[6] + a1 * dS.r[7] + a2 * dS.r[8];
+      out.c[3][i] = a0 * dS.p[0] + a1 * dS.p[1] + a2 * dS.p[2];
+    }
+  }
+
+  // T <- B T for the base mount B (a derivative, Homogeneous false, takes no translation).
+  template <bool Homogeneous>
+  static void base_times(const Eigen::Matrix<double, 4, 4>& B, Frame& T) noexcept {
+    for (int c = 0; c < 4; ++c) {
+      const L t0 = T.c[c][0], t1 = T.c[c][1], t2 = T.c[c][2];
+      for (int i = 0; i < 3; ++i) {
+        T.c[c][i] = B(i, 0) * t0 + B(i, 1) * t1 + B(i, 2) * t2;
+        if (Homogeneous && c == 3) T.c[c][i] += L(B(i, 3));
+      }
+    }
+  }
+
+  static Local from_elements(const L (&e)[9]) noexcept {
+    return {{e[kR11], e[kR12], -e[kR13], e[kR12], e[kR22], -e[kR23], e[kR13], e[kR23], e[kR33]}, {e[kPx], e[kPy], e[kPz]}};
+  }
+  static Local from_partials(const Partials& de, int m) noexcept {
+    L e[9];
+    for (int i = 0; i < 9; ++i) e[i] = de.d[i][m];
+    return from_elements(e);
+  }
+
+  template <class T, int Count>
+  using PerArm = std::conditional_t<Count == Eigen::Dynamic, std::vector<T>, std::array<T, (Count > 0 ? Count : 1)>>;
+
+  const Arm& arm_;
+  const BatchArray<const double>& Q_;
+  const BatchXi& xi_;
+  JointFrame frame_;
+  PerArm<L, Arm::kJoints> q_{};           // the block's joints, lane per row
+  PerArm<ConfigurationJacobian<double, kDof>, Arm::kSections> slopes_{};  // linear maps: dconfiguration/dq
+  double xi_lanes_[W] = {};
+  bool valid_[W] = {};
+};
+
+}  // namespace modalkin::detail

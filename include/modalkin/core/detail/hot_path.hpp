@@ -1,0 +1,26 @@
+#pragma once
+// run_hot: calls f with everything it calls inlined (MODALKIN_FLATTEN) for a floating-point scalar,
+// as is for any other (an autodiff scalar gains nothing from it but compile time). The one place the
+// kinematics' flattening is applied.
+
+#include <type_traits>
+
+#include "modalkin/core/detail/inline.hpp"
+
+namespace modalkin::detail {
+
+template <class F>
+MODALKIN_FLATTEN decltype(auto) run_flattened(F&& f) noexcept {
+  return f();
+}
+
+template <class Scalar, class F>
+decltype(auto) run_hot(F&& f) noexcept {
+  if constexpr (std::is_floating_point_v<Scalar>) {
+    return run_flattened(f);
+  } else {
+    return f();
+  }
+}
+
+}  // namespace modalkin::detail

@@ -1,0 +1,87 @@
+#pragma once
+// The Jacobian of any arm at xi, in the base frame: J (6 x joints) with the linear velocity dPsi/dq on
+// top and the angular velocity vee(skew(dTheta/dq Theta^T)) below (eq. 15-16); columns of sections
+// beyond xi are zero. The position Jacobian is its top rows alone, what position IK needs, computed
+// in one pass out and one back with no rotation derivative carried (equal to J's top rows up to
+// rounding, tested). Both give the pose at xi too when asked (it comes for free).
+//
+// The try_ forms are the hot path (noexcept, Status as kinematics/pose.hpp); given a Workspace they
+// allocate nothing for any section count. jacobian and position_jacobian throw instead.
+
+#include "modalkin/arm/arm_traits.hpp"
+#include "modalkin/core/detail/hot_path.hpp"
+#include "modalkin/kinematics/detail/chain.hpp"
+#include "modalkin/kinematics/diagnose.hpp"
+#include "modalkin/kinematics/workspace.hpp"
+
+namespace modalkin {
+
+template <class A>
+Status try_jacobian(const A& arm, Workspace<A>& ws, const typename A::Joints& q, const typename A::Scalar& xi,
+                    typename A::Jacobian& J, typename A::Transform* pose = nullptr,
+                    JointFrame frame = JointFrame::after_offset) noexcept {
+  if constexpr (kMapsJoints<A>) {
+    if (q.size() != arm.num_joints()) return Status::invalid_input;
+    arm.chain_joints(q, ws.q);
+    const Status s = try_jacobian(arm.chain(), ws.chain, ws.q, xi, ws.J, pose, frame);
+    if (s == Status::ok) J.noalias() = ws.J.lazyProduct(arm.chain_joint_map());  // dT/dq_chain dq_chain/dq
+    return s;
+  } else {
+    using Scalar = typename A::Scalar;
+    return detail::run_hot<Scalar>([&] {
+      return detail::chain_derivatives<0>(arm, ws, q, xi, frame, J, pose, [&J](int j, const auto& D, const auto& Theta) {
+        detail::angular_column<Scalar>(J, j, D, Theta);
+      });
+    });
+  }
+}
+
+template <class A>
+Status try_jacobian(const A& arm, const typename A::Joints& q, const typename A::Scalar& xi, typename A::Jacobian& J,
+                    typename A::Transform* pose = nullptr, JointFrame frame = JointFrame::after_offset) noexcept {
+  Workspace<A> ws(arm);
+  return try_jacobian(arm, ws, q, xi, J, pose, frame);
+}
+
+template <class A>
+typename A::Jacobian jacobian(const A& arm, const typename A::Joints& q, const typename A::Scalar& xi,
+                              JointFrame frame = JointFrame::after_offset) {
+  typename A::Jacobian J(6, arm.num_joints());
+  detail::require_ok(try_jacobian(arm, q, xi, J, nullptr, frame), arm, "jacobian", q, xi);
+  return J;
+}
+
+template <class A>
+Status try_position_jacobian(const A& arm, Workspace<A>& ws, const typename A::Joints& q,
+                             const typename A::Scalar& xi, typename A::PositionJacobian& Jp,
+                             typename A::Transform* pose = nullptr,
+                             JointFrame frame = JointFrame::after_offset) noexcept {
+  if constexpr (kMapsJoints<A>) {
+    if (q.size() != arm.num_joints()) return Status::invalid_input;
+    arm.chain_joints(q, ws.q);
+    const Status s = try_position_jacobian(arm.chain(), ws.chain, ws.q, xi, ws.Jp, pose, frame);
+    if (s == Status::ok) Jp.noalias() = ws.Jp.lazyProduct(arm.chain_joint_map());
+    return s;
+  } else {
+    return detail::run_hot<typename A::Scalar>(
+        [&] { return detail::chain_position_jacobian(arm, ws, q, xi, frame, Jp, pose); });
+  }
+}
+
+template <class A>
+Status try_position_jacobian(const A& arm, const typename A::Joints& q, const typename A::Scalar& xi,
+                             typename A::PositionJacobian& Jp, typename A::Transform* pose = nullptr,
+                             JointFrame frame = JointFrame::after_offset) noexcept {
+  Workspace<A> ws(arm);
+  return try_position_jacobian(arm, ws, q, xi, Jp, pose, frame);
+}
+
+template <class A>
+typename A::PositionJacobian position_jacobian(const A& arm, const typename A::Joints& q, const typename A::Scalar& xi,
+                                               JointFrame frame = JointFrame::after_offset) {
+  typename A::PositionJacobian Jp(3, arm.num_joints());
+  detail::require_ok(try_position_jacobian(arm, q, xi, Jp, nullptr, frame), arm, "position_jacobian", q, xi);
+  return Jp;
+}
+
+}  // namespace modalkin

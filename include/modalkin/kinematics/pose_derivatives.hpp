@@ -1,0 +1,51 @@
+#pragma once
+// The exact derivatives of the pose at xi, dR/dq_j and dp/dq_j (Arm::PoseDerivatives: vec(dR/dq_j) in
+// rows 0-8, dp/dq_j in rows 9-11), and optionally the pose. For an orthonormal model (exact,
+// ModalFull) dR/dq_j = [w_j]x R with w_j the Jacobian's angular column; a truncated MSF's R is
+// orthonormal only to its truncation error, and gradients that must be exact (the pose solver's
+// objective) use these instead. Hot path and throwing form as kinematics/jacobian.hpp.
+
+#include "modalkin/arm/arm_traits.hpp"
+#include "modalkin/core/detail/hot_path.hpp"
+#include "modalkin/kinematics/detail/chain.hpp"
+#include "modalkin/kinematics/diagnose.hpp"
+#include "modalkin/kinematics/workspace.hpp"
+
+namespace modalkin {
+
+template <class A>
+Status try_pose_derivatives(const A& arm, Workspace<A>& ws, const typename A::Joints& q, const typename A::Scalar& xi,
+                            typename A::PoseDerivatives& D, typename A::Transform* pose = nullptr,
+                            JointFrame frame = JointFrame::after_offset) noexcept {
+  if constexpr (kMapsJoints<A>) {
+    if (q.size() != arm.num_joints()) return Status::invalid_input;
+    arm.chain_joints(q, ws.q);
+    const Status s = try_pose_derivatives(arm.chain(), ws.chain, ws.q, xi, ws.D, pose, frame);
+    if (s == Status::ok) D.noalias() = ws.D.lazyProduct(arm.chain_joint_map());
+    return s;
+  } else {
+    return detail::run_hot<typename A::Scalar>([&] {
+      return detail::chain_derivatives<9>(arm, ws, q, xi, frame, D, pose, [&D](int j, const auto& dT, const auto&) {
+        for (int c = 0; c < 3; ++c) D.template block<3, 1>(3 * c, j) = dT.template block<3, 1>(0, c);
+      });
+    });
+  }
+}
+
+template <class A>
+Status try_pose_derivatives(const A& arm, const typename A::Joints& q, const typename A::Scalar& xi,
+                            typename A::PoseDerivatives& D, typename A::Transform* pose = nullptr,
+                            JointFrame frame = JointFrame::after_offset) noexcept {
+  Workspace<A> ws(arm);
+  return try_pose_derivatives(arm, ws, q, xi, D, pose, frame);
+}
+
+template <class A>
+typename A::PoseDerivatives pose_derivatives(const A& arm, const typename A::Joints& q, const typename A::Scalar& xi,
+                                             JointFrame frame = JointFrame::after_offset) {
+  typename A::PoseDerivatives D(12, arm.num_joints());
+  detail::require_ok(try_pose_derivatives(arm, q, xi, D, nullptr, frame), arm, "pose_derivatives", q, xi);
+  return D;
+}
+
+}  // namespace modalkin
