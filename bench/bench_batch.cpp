@@ -1,4 +1,4 @@
-// Batch evaluation (batch.hpp): one benchmark iteration is a whole batch; the "configurations"
+// Batch evaluation (batch/batch.hpp): one benchmark iteration is a whole batch; the "configurations"
 // counter is its size, and report.py divides by it for the time per configuration. The threaded
 // variants share the rows among 2 threads (Workers) and are timed in wall time.
 #include <cstddef>
@@ -125,7 +125,8 @@ void batch_ik_position(benchmark::State& state) {
   std::size_t converged = 0;
   for (auto _ : state) {
     if constexpr (How == Run::one_thread || How == Run::two_threads) {
-      converged = mk::batch_solve_position(workers_of<How>(), arm, targets.data(), kTargets, q0.data(), 0, Q.data(), solutions.data());
+      converged = mk::batch_solve_position(workers_of<How>(), arm, targets.data(), kTargets, q0.data(), 0, Q.data(),
+                                           solutions.data());
     } else {
       converged = mk::batch_solve_position(arm, targets.data(), kTargets, q0.data(), 0, Q.data(), solutions.data());
     }
@@ -145,11 +146,14 @@ const bool registered = [] {
   benchmark::RegisterBenchmark("batch_arm_jacobian/msf11", batch_arm_jacobian<mk::Modal<11>, Run::rows>);
   benchmark::RegisterBenchmark("batch_arm_jacobian/msf11/elements", batch_arm_jacobian<mk::Modal<11>, Run::elements>);
   benchmark::RegisterBenchmark("batch_ik_position/msf11", batch_ik_position<mk::Modal<11>, Run::rows>);
-  benchmark::RegisterBenchmark("batch_arm_fk/msf11/threads:1", batch_arm_fk<mk::Modal<11>, Run::one_thread>)->UseRealTime();
-  benchmark::RegisterBenchmark("batch_arm_fk/msf11/threads:2", batch_arm_fk<mk::Modal<11>, Run::two_threads>)->UseRealTime();
+  benchmark::RegisterBenchmark("batch_arm_fk/msf11/threads:1", batch_arm_fk<mk::Modal<11>, Run::one_thread>)
+      ->UseRealTime();
+  benchmark::RegisterBenchmark("batch_arm_fk/msf11/threads:2", batch_arm_fk<mk::Modal<11>, Run::two_threads>)
+      ->UseRealTime();
   benchmark::RegisterBenchmark("batch_arm_jacobian/msf11/threads:1", batch_arm_jacobian<mk::Modal<11>, Run::one_thread>)
       ->UseRealTime();
-  benchmark::RegisterBenchmark("batch_arm_jacobian/msf11/threads:2", batch_arm_jacobian<mk::Modal<11>, Run::two_threads>)
+  benchmark::RegisterBenchmark("batch_arm_jacobian/msf11/threads:2",
+                               batch_arm_jacobian<mk::Modal<11>, Run::two_threads>)
       ->UseRealTime();
   benchmark::RegisterBenchmark("batch_ik_position/msf11/threads:1", batch_ik_position<mk::Modal<11>, Run::one_thread>)
       ->UseRealTime();

@@ -185,7 +185,8 @@ void register_model(const std::string& name) {
   benchmark::RegisterBenchmark(("ik1_spiral/" + name).c_str(), ik1_tracking<Model>, &mk::paper::spiral_point);
   benchmark::RegisterBenchmark(("ik1_arc/" + name).c_str(), ik1_tracking<Model>, &mk::paper::arc_point);
   benchmark::RegisterBenchmark(("ik2_orientation/" + name).c_str(), ik2_orientation<Model>);
-  benchmark::RegisterBenchmark(("ik2_line_a/" + name).c_str(), ik2_line_a<Model>, mk::paper::kPrototypeJointOffsetAngle);
+  benchmark::RegisterBenchmark(("ik2_line_a/" + name).c_str(), ik2_line_a<Model>,
+                               mk::paper::kPrototypeJointOffsetAngle);
   benchmark::RegisterBenchmark(("ik2_line_a_no_offset/" + name).c_str(), ik2_line_a<Model>, 0.0);
   benchmark::RegisterBenchmark(("ik_position_cold/" + name).c_str(), ik_position_cold<Model>);
 }

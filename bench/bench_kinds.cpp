@@ -47,7 +47,11 @@ struct Setup<mk::TendonPairs> {
 template <>
 struct Setup<mk::SegmentedExtensors> {
   static mk::SegmentedSectionParametersd section() {
-    return mk::SegmentedSectionParametersd{}.with_rest_length(0.15).with_radius(0.0125).with_limits(0.0, 0.06).with_segments(4);
+    return mk::SegmentedSectionParametersd{}
+        .with_rest_length(0.15)
+        .with_radius(0.0125)
+        .with_limits(0.0, 0.06)
+        .with_segments(4);
   }
 };
 
@@ -135,8 +139,9 @@ template <class Kind>
 void register_kind() {
   const std::string name = Kind::name();
   benchmark::RegisterBenchmark(("section_htm/" + name + "/msf/11").c_str(), section_htm<Kind, mk::Modal<11>>);
-  benchmark::RegisterBenchmark(("section_htm/" + name + "/msf/" + std::to_string(mk::generated::msf_full_precision_order)).c_str(),
-                               section_htm<Kind, mk::ModalFull>);
+  benchmark::RegisterBenchmark(
+      ("section_htm/" + name + "/msf/" + std::to_string(mk::generated::msf_full_precision_order)).c_str(),
+      section_htm<Kind, mk::ModalFull>);
   benchmark::RegisterBenchmark(("section_htm/" + name + "/exact").c_str(), section_htm<Kind, mk::Exact>);
   benchmark::RegisterBenchmark(("arm_fk/" + name + "/msf11").c_str(), arm_fk<Kind, mk::Modal<11>>);
   benchmark::RegisterBenchmark(("arm_jacobian/" + name + "/msf11").c_str(), arm_jacobian<Kind, mk::Modal<11>>);
@@ -150,9 +155,10 @@ const bool registered = [] {
   register_kind<mk::SegmentedExtensors>();
   static const auto extensible = kind_arm<mk::ExtensibleBending, mk::Modal<11>>();
   static const auto inextensible = kind_arm<mk::InextensibleBending, mk::Modal<11>>();
-  static const auto routed = mk::RoutedArm<mk::Arm<double, 3, mk::Modal<11>, mk::TendonPairs>>(
-      kind_arm<mk::TendonPairs, mk::Modal<11>>());
-  benchmark::RegisterBenchmark("ik_pose_cold/extensible_bending", pose_cold<std::decay_t<decltype(extensible)>>, extensible);
+  static const auto routed =
+      mk::RoutedArm<mk::Arm<double, 3, mk::Modal<11>, mk::TendonPairs>>(kind_arm<mk::TendonPairs, mk::Modal<11>>());
+  benchmark::RegisterBenchmark("ik_pose_cold/extensible_bending", pose_cold<std::decay_t<decltype(extensible)>>,
+                               extensible);
   benchmark::RegisterBenchmark("ik_pose_cold/inextensible_bending", pose_cold<std::decay_t<decltype(inextensible)>>,
                                inextensible);
   benchmark::RegisterBenchmark("ik_pose_cold/tendon_pairs_routed", pose_cold<std::decay_t<decltype(routed)>>, routed);

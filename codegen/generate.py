@@ -320,7 +320,6 @@ def emit_order(order: int, sympy_version: str) -> str:
     needed_by_columns = _closure(column_intermediates, used_symbols(partials))
     needed_by_partials = _closure(intermediates, used_symbols(partials) |
                                   used_symbols([e for s, e in column_intermediates if s in needed_by_columns]))
-    name = f"msf_order_{order:02d}"
     inputs = "const Scalar& xi, const Scalar& bx, const Scalar& by, const Scalar& s_rest, const Scalar& s_ext"
 
     def unused(referenced: set) -> list:
@@ -332,39 +331,61 @@ def emit_order(order: int, sympy_version: str) -> str:
     all_inputs = used_symbols([e for s, e in intermediates if s in needed_by_values | needed_by_partials])
     lines = [
         _banner(sympy_version),
-        f"// Mode shape functions of order {order} in configuration coordinates: the nine distinct elements of",
-        "// the section transform (eq. 6 of the paper) at xi, for a section bent by b = (bx, by) (radians, over",
-        "// the whole section) with arc length s_rest + s_ext (m), and their derivatives along columns of",
-        f"// dc = d(bx, by, s_rest, s_ext)/dq. Weighted degree <= {order}: b and s_ext of degree 1, s_rest of 0.",
+        "//",
+        f"// Msf<{order}>::evaluate: the mode shape functions of order {order}, in configuration coordinates.",
+        "//",
+        "// The nine distinct elements of the section transform (eq. 6 of the paper) at xi, for a section bent",
+        f"// by b = (bx, by) with arc length s_rest + s_ext, as polynomials of weighted degree <= {order} (b and",
+        "// s_ext of degree 1, s_rest of 0), and their derivatives along the columns of dc.",
+        "//",
+        "// Args:",
+        "//   xi      point along the section, in [0, 1]",
+        "//   bx, by  the bending vector b, rad (the bend of the whole section)",
+        "//   s_rest  the arc length's unactuated part, m",
+        "//   s_ext   its actuated part, m",
+        "//   dc      (optional) 4 x M: d(bx, by, s_rest, s_ext)/dq along M directions",
+        "// Outputs:",
+        "//   e       [R11 R12 R13 R22 R23 R33 px py pz] at xi",
+        "//   de      (with dc) 9 x M: de(i, m) = sum over c of (d e_i / d c) dc(c, m)",
+        "// Scalar: anything with + - * (a double, an autodiff scalar, a lane of one value per configuration);",
+        "// e, dc and de: anything indexed like Eigen's matrices. Without dc the compiler drops the partials.",
+        "// Proven by the generator: equal to the Taylor polynomial of the exact transform in b, and through",
+        "// the paper's map to the paper's truncation by total degree in (l1, l2, l3).",
         "#pragma once",
         "",
-        '#include "modalkin/detail/no_columns.hpp"',
+        '#include "modalkin/core/detail/no_columns.hpp"',
         "",
         "namespace modalkin::generated {",
         "",
-        "// e = [R11 R12 R13 R22 R23 R33 px py pz], and de(i, m) = sum_c (d e_i / d c) dc(c, m) for",
-        "// c = bx, by, s_rest, s_ext. Any scalar with + - * (a double, an autodiff scalar, a lane type of",
-        "// one value per configuration); e[i], dc(c, m), dc.cols() and de(i, m) as Eigen's matrices have",
-        "// them. Without columns (the overload below) only e: the compiler drops the rest.",
-        "template <class Scalar, class Elements, class Columns, class Partials>",
-        f"inline void {name}({inputs},",
-        "    Elements& e, const Columns& dc, Partials& de) noexcept {",
+        "template <int Order>",
+        "struct Msf;  // one specialisation per generated order (generated/msf.hpp lists them)",
+        "",
+        "template <>",
+        f"struct Msf<{order}> {{",
+        "  template <class Scalar, class Elements, class Columns, class Partials>",
+        f"  static void evaluate({inputs},",
+        "                       Elements& e, const Columns& dc, Partials& de) noexcept {",
     ]
-    lines += unused(all_inputs) + values
-    lines += [f"  const Scalar {s.name} = {cxx(e)};" for s, e in intermediates
-              if s in needed_by_partials and s not in needed_by_values]
-    lines.append("  for (int m = 0; m < dc.cols(); ++m) {")
-    lines += [f"    const Scalar {s.name} = {cxx(e)};" for s, e in column_intermediates if s in needed_by_columns]
-    lines += [f"    de({i}, m) = {cxx(expr)};  // d{ELEMENT_NAMES[i]}" for i, expr in enumerate(partials)]
-    lines += ["  }", "}", ""]
+    body = unused(all_inputs) + values
+    body += [f"  const Scalar {s.name} = {cxx(e)};" for s, e in intermediates
+             if s in needed_by_partials and s not in needed_by_values]
+    body.append("  for (int m = 0; m < dc.cols(); ++m) {")
+    body += [f"    const Scalar {s.name} = {cxx(e)};" for s, e in column_intermediates if s in needed_by_columns]
+    body += [f"    de({i}, m) = {cxx(expr)};  // d{ELEMENT_NAMES[i]}" for i, expr in enumerate(partials)]
+    body += ["  }"]
+    lines += ["  " + line for line in body]
+    lines += ["  }", ""]
     lines += [
-        "template <class Scalar, class Elements>",
-        f"inline void {name}({inputs}, Elements& e) noexcept {{",
-        "  const detail::NoColumns<Scalar> no_columns;",
-        "  detail::NoPartials none;",
-        f"  {name}(xi, bx, by, s_rest, s_ext, e, no_columns, none);",
+        "  template <class Scalar, class Elements>",
+        f"  static void evaluate({inputs},",
+        "                       Elements& e) noexcept {",
+        "    const detail::NoColumns<Scalar> no_columns;",
+        "    detail::NoPartials none;",
+        "    evaluate(xi, bx, by, s_rest, s_ext, e, no_columns, none);",
+        "  }",
+        "};",
     ]
-    lines += ["}", "", "}  // namespace modalkin::generated", ""]
+    lines += ["", "}  // namespace modalkin::generated", ""]
     return "\n".join(lines)
 
 
@@ -385,45 +406,27 @@ def _banner(sympy_version: str) -> str:
 def emit_index(orders: list, full_order: int, sympy_version: str) -> str:
     lines = [
         _banner(sympy_version),
-        "// Index of the generated MSF orders: Msf<Order>::evaluate dispatches to msf_order_NN.",
+        "//",
+        "// The generated MSF orders: Msf<Order>::evaluate for each, one header per order.",
         "#pragma once",
-        "",
-        "#include <Eigen/Core>",
         "",
     ]
     lines += [f'#include "msf_order_{o:02d}.hpp"' for o in orders]
+    listed = ", ".join(str(o) for o in orders)
     lines += [
         "",
         "namespace modalkin::generated {",
         "",
+        f"inline constexpr int msf_orders[] = {{{listed}}};",
         f"inline constexpr int msf_lowest_order = {orders[0]};",
         f"inline constexpr int msf_highest_paper_order = {max(o for o in orders if o != full_order)};",
         "// Smallest order whose truncation error, bounded rigorously, is below 1e-15 of each element's",
         "// scale for bending angles up to 360 degrees (xi*|b| <= 2*pi).",
         f"inline constexpr int msf_full_precision_order = {full_order};",
         "",
-        "template <int Order>",
-        "struct Msf;  // defined for the generated orders only",
+        "}  // namespace modalkin::generated",
         "",
     ]
-    for o in orders:
-        lines += [
-            "template <>",
-            f"struct Msf<{o}> {{",
-            "  template <class Scalar, class Elements>",
-            "  static void evaluate(const Scalar& xi, const Scalar& bx, const Scalar& by, const Scalar& s_rest,",
-            "      const Scalar& s_ext, Elements& e) noexcept {",
-            f"    msf_order_{o:02d}(xi, bx, by, s_rest, s_ext, e);",
-            "  }",
-            "  template <class Scalar, class Elements, class Columns, class Partials>",
-            "  static void evaluate(const Scalar& xi, const Scalar& bx, const Scalar& by, const Scalar& s_rest,",
-            "      const Scalar& s_ext, Elements& e, const Columns& dc, Partials& de) noexcept {",
-            f"    msf_order_{o:02d}(xi, bx, by, s_rest, s_ext, e, dc, de);",
-            "  }",
-            "};",
-            "",
-        ]
-    lines += ["}  // namespace modalkin::generated", ""]
     return "\n".join(lines)
 
 

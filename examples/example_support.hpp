@@ -14,7 +14,7 @@ namespace example {
 struct Args {
   std::filesystem::path out = "out";
   bool short_run = false;  // fewer points, for the test suite
-  int reading = -1;        // --reading N: a reading of Figure 19's frames (examples/paper/figure19_study.hpp); -1: eq. 22
+  int reading = -1;  // --reading N: a reading of Figure 19's frames (examples/paper/figure19_study.hpp); -1: eq. 22
 };
 
 inline Args parse(int argc, char** argv) {

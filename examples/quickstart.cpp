@@ -28,8 +28,8 @@ int main(int argc, char** argv) {
     const double t = 0.001 * k;
     const Eigen::Vector3d target(0.15 + 0.05 * std::cos(2 * EIGEN_PI * t), 0.05 * std::sin(2 * EIGEN_PI * t), 0.45);
     const auto started = std::chrono::steady_clock::now();
-    const auto ik = mk::solve_position(arm, target, q);                 // noexcept, no allocation
-    const mk::Status s = mk::try_jacobian(arm, ik.q, 3.0, J, &tip);          // J and the tip pose together
+    const auto ik = mk::solve_position(arm, target, q);              // noexcept, no allocation
+    const mk::Status s = mk::try_jacobian(arm, ik.q, 3.0, J, &tip);  // J and the tip pose together
     const double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - started).count();
     if (s != mk::Status::ok) return example::verdict("quickstart", false, "jacobian rejected its input");
     q = ik.q;

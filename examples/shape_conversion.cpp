@@ -39,7 +39,8 @@ int main(int argc, char** argv) {
     for (int k = 0; k < 3; ++k) {
       const double bend = 0.4 + 0.9 * std::sin(EIGEN_PI * (t + 0.2 * k)) * std::sin(EIGEN_PI * (t + 0.2 * k));
       const double plane = 2 * EIGEN_PI * t + 2.0 * k;
-      q.segment<3>(3 * k) << bend * std::cos(plane), bend * std::sin(plane), 0.11 + 0.02 * std::sin(2 * EIGEN_PI * t + k);
+      q.segment<3>(3 * k) << bend * std::cos(plane), bend * std::sin(plane),
+          0.11 + 0.02 * std::sin(2 * EIGEN_PI * t + k);
     }
     for (int noisy = 0; noisy < 2; ++noisy) {
       Eigen::Isometry3d previous = Eigen::Isometry3d::Identity();  // the base tracker
@@ -66,14 +67,17 @@ int main(int argc, char** argv) {
           noisy_worst_b = std::max(noisy_worst_b, db);
           noisy_worst_s = std::max(noisy_worst_s, ds);
         }
-        std::fprintf(csv.get(), "%d,%d,%s,%.7f,%.7f,%.7f,%.6f,%.6f,%.7f,%.7f,%.7f,%.7f,%.7f,%.3e,%.3e,%.7f,%.7f,%.7f,"
-                     "%.7f,%.7f,%.7f,%.7f\n", n, k + 1, noisy ? "noisy" : "exact", fit.b[0], fit.b[1], fit.s,
-                     curvature.kappa, curvature.phi, curvature.ell, bend.theta, truth[0], truth[1], truth[2],
-                     fit.position_residual, fit.rotation_residual, d[0], d[1], d[2], d[3], l[0], l[1], l[2]);
+        std::fprintf(csv.get(),
+                     "%d,%d,%s,%.7f,%.7f,%.7f,%.6f,%.6f,%.7f,%.7f,%.7f,%.7f,%.7f,%.3e,%.3e,%.7f,%.7f,%.7f,"
+                     "%.7f,%.7f,%.7f,%.7f\n",
+                     n, k + 1, noisy ? "noisy" : "exact", fit.b[0], fit.b[1], fit.s, curvature.kappa, curvature.phi,
+                     curvature.ell, bend.theta, truth[0], truth[1], truth[2], fit.position_residual,
+                     fit.rotation_residual, d[0], d[1], d[2], d[3], l[0], l[1], l[2]);
       }
       if (n == samples / 3) {  // the shape read back, drawn over the recorded one
         const auto backbone = mk::backbone(arm, fitted, 61);
-        for (int i = 0; i < 61; ++i) example::write_frame(shapes.get(), noisy ? "noisy_fit" : "exact_fit", i, backbone[i]);
+        for (int i = 0; i < 61; ++i)
+          example::write_frame(shapes.get(), noisy ? "noisy_fit" : "exact_fit", i, backbone[i]);
         if (noisy == 0) {
           const auto recorded = mk::backbone(arm, q, 61);
           for (int i = 0; i < 61; ++i) example::write_frame(shapes.get(), "recorded", i, recorded[i]);

@@ -59,11 +59,12 @@ int main(int argc, char** argv) {
     worst_position = std::max(worst_position, dp);
     worst_orientation = std::max(worst_orientation, dtheta);
     const Routed::Joints truth = motors_at(t), q = arm.section_joints(command);
-    std::fprintf(csv.get(), "%.4f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.3e,%.3e,%.7f,%.7f,%.7f,%.7f,%.7f,%.7f,%.7f,%.7f,"
-                 "%.7f,%.7f,%.7f,%.7f,%d,%.1f\n", t, target.translation().x(), target.translation().y(),
-                 target.translation().z(), tip.translation().x(), tip.translation().y(), tip.translation().z(), dp,
-                 dtheta, command[0], command[1], command[2], command[3], truth[0], truth[1], truth[2], truth[3], q[0],
-                 q[1], q[2], q[3], int(result.status), us);
+    std::fprintf(csv.get(),
+                 "%.4f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.3e,%.3e,%.7f,%.7f,%.7f,%.7f,%.7f,%.7f,%.7f,%.7f,"
+                 "%.7f,%.7f,%.7f,%.7f,%d,%.1f\n",
+                 t, target.translation().x(), target.translation().y(), target.translation().z(), tip.translation().x(),
+                 tip.translation().y(), tip.translation().z(), dp, dtheta, command[0], command[1], command[2],
+                 command[3], truth[0], truth[1], truth[2], truth[3], q[0], q[1], q[2], q[3], int(result.status), us);
     if (k % (points / 5) == 0) {
       const auto backbone = mk::backbone(arm, command, 41);
       for (int i = 0; i < 41; ++i) example::write_frame(arms.get(), "t" + std::to_string(k), i, backbone[i]);
@@ -71,8 +72,10 @@ int main(int argc, char** argv) {
   }
   const bool ok = converged == points && within && worst_position <= 1e-6 && worst_orientation <= 1e-5;
   return example::verdict("tendon_arm", ok,
-                          std::to_string(converged) + "/" + std::to_string(points) + " poses from tendon commands, "
-                          "worst " + example::sci(worst_position) + " m and " + example::sci(worst_orientation) +
-                          " rad, mean " + std::to_string(total_us / points) + " us per pose; motors within travel: " +
-                          (within ? "yes" : "no"));
+                          std::to_string(converged) + "/" + std::to_string(points) +
+                              " poses from tendon commands, "
+                              "worst " +
+                              example::sci(worst_position) + " m and " + example::sci(worst_orientation) +
+                              " rad, mean " + std::to_string(total_us / points) +
+                              " us per pose; motors within travel: " + (within ? "yes" : "no"));
 }

@@ -28,12 +28,12 @@ void check(const double* v) {
   if (!valid_in && (sp == mk::Status::ok || sj == mk::Status::ok)) std::abort();  // accepted bad input
   if (sp == mk::Status::ok && !T.matrix().allFinite()) std::abort();              // NaN out of finite in
   if (sj == mk::Status::ok && !J.allFinite()) std::abort();
-  if (sp != mk::Status::ok && sj == mk::Status::ok) std::abort();                 // J without a pose
+  if (sp != mk::Status::ok && sj == mk::Status::ok) std::abort();  // J without a pose
   mk::PositionOptions options;
   options.max_iterations = 30;
   options.restarts = 1;
   const auto r = mk::solve_position(arm, Eigen::Vector3d(v[10], v[11], v[12]), q, options);
-  if (!mk::within_limits(arm, r.q)) std::abort();                                     // unrealizable answer
+  if (!mk::within_limits(arm, r.q)) std::abort();  // unrealizable answer
   if (static_cast<int>(r.status) > 4) std::abort();
 }
 

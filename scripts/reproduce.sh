@@ -11,7 +11,7 @@ mkdir -p "$out"
 cmake --preset release -DMODALKIN_BUILD_TESTS=OFF >/dev/null
 cmake --build --preset release -j "$(nproc)"
 
-for example in quickstart resolved_rate tendon_arm shape_conversion; do
+for example in quickstart resolved_rate tendon_arm shape_conversion batch; do
   "build/release/examples/$example" "$out"
 done
 for example in msf_accuracy forward_motions tracking orientation_tracking inspection \

@@ -63,6 +63,7 @@ if(MODALKIN_WITH_NLOPT)
   modalkin_test(test_kind_ik modalkin::nlopt)
   find_package(Threads REQUIRED)
   modalkin_test(test_threads modalkin::nlopt Threads::Threads)
+  modalkin_test(test_python_arm_allocation modalkin::nlopt Threads::Threads)  # the Python arm's C++ side
 endif()
 
 # The Python-based tests run through with_venv.py: the set-up's .venv when it has what they import,
@@ -74,6 +75,12 @@ set(MODALKIN_WITH_VENV ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/with_ve
 add_test(NAME codegen_in_sync COMMAND ${MODALKIN_WITH_VENV} --needs sympy,mpmath --
                                       ${PROJECT_SOURCE_DIR}/codegen/generate.py --check)
 set_tests_properties(codegen_in_sync PROPERTIES SKIP_RETURN_CODE 77)
+
+# The layers of include/modalkin: no include arrow from a lower layer to a higher one, no header over
+# 250 lines outside generated/, docs/architecture.md current (scripts/include_graph.py).
+add_test(NAME include_layers COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/include_graph.py --check)
+# The sources follow .clang-format.
+add_test(NAME clang_format COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check_format.sh)
 
 # The Python package (pip install ., which the set-up runs) against its own tests and against the C++
 # results of python_reference.

@@ -31,8 +31,9 @@ TEST(Arm, AllActuatorsAtLmaxGiveAStraightArmOfThreeTimes021m) {
   const Transform tip = mk::tip_pose(arm, q);
   EXPECT_LT((tip.translation() - Eigen::Vector3d(0, 0, 3 * 0.21)).norm(), 1e-14);
   // three Rz(pi/3) offsets: a half turn about z
-  EXPECT_LT((tip.linear() - Eigen::AngleAxisd(EIGEN_PI, Eigen::Vector3d::UnitZ()).toRotationMatrix())
-                .cwiseAbs().maxCoeff(), 1e-14);
+  EXPECT_LT(
+      (tip.linear() - Eigen::AngleAxisd(EIGEN_PI, Eigen::Vector3d::UnitZ()).toRotationMatrix()).cwiseAbs().maxCoeff(),
+      1e-14);
   for (const auto& frame : mk::backbone(arm, q, 31)) {
     EXPECT_LT(frame.translation().head<2>().norm(), 1e-15);
   }
@@ -160,8 +161,9 @@ TEST(Arm, FloatArmAgreesWithDouble) {
   std::mt19937_64 rng(13);
   for (int n = 0; n < 100; ++n) {
     const auto q = mk::test::random_joints(arm, rng);
-    EXPECT_LT((mk::tip_pose(armf, q.cast<float>()).translation().cast<double>() - mk::tip_pose(arm, q).translation()).norm(),
-              2e-6);
+    EXPECT_LT(
+        (mk::tip_pose(armf, q.cast<float>()).translation().cast<double>() - mk::tip_pose(arm, q).translation()).norm(),
+        2e-6);
   }
 }
 

@@ -1,4 +1,4 @@
-// Batch evaluation (batch.hpp): each row equals the scalar function (1e-15 of the result's scale), for
+// Batch evaluation (batch/batch.hpp): each row equals the scalar function (1e-15 of the result's scale), for
 // every model, kinds with a linear and a nonlinear map, a base mount, a runtime-sized arm, batch sizes
 // that are not a multiple of the lane count (and 0 and 1), misaligned and element-major storage, per
 // row xi; bad rows get their own status and spoil no other row; threads change no bit. Every lane
@@ -39,7 +39,8 @@ std::vector<double> random_rows(const Arm& arm, std::size_t M, std::mt19937_64& 
 template <class Arm>
 typename Arm::Joints row(const Arm& arm, const double* Q, std::size_t r) {
   typename Arm::Joints q = arm.zero_joints();
-  for (int j = 0; j < arm.num_joints(); ++j) q[j] = Q[static_cast<std::size_t>(arm.num_joints()) * r + static_cast<std::size_t>(j)];
+  for (int j = 0; j < arm.num_joints(); ++j)
+    q[j] = Q[static_cast<std::size_t>(arm.num_joints()) * r + static_cast<std::size_t>(j)];
   return q;
 }
 
@@ -48,7 +49,9 @@ typename Arm::Joints row(const Arm& arm, const double* Q, std::size_t r) {
 template <class A, class B>
 void expect_same(const A& batch, const B& scalar, const std::string& what) {
   const double scale = std::max(1.0, scalar.cwiseAbs().maxCoeff());
-  EXPECT_LE((batch - scalar).cwiseAbs().maxCoeff(), 2e-15 * scale) << what << "\nbatch\n" << batch << "\nscalar\n" << scalar;
+  EXPECT_LE((batch - scalar).cwiseAbs().maxCoeff(), 2e-15 * scale) << what << "\nbatch\n"
+                                                                   << batch << "\nscalar\n"
+                                                                   << scalar;
 }
 
 // Every row of batch_pose and batch_jacobian (with its poses), on W lanes, against try_pose and try_jacobian.
@@ -61,22 +64,25 @@ void expect_rows_match(const Arm& arm, std::size_t M, unsigned seed, std::size_t
   const double* Q = buffer.data() + offset;
   std::vector<double> xi(M);
   const mk::test::Uniform along(0.0, double(arm.num_sections()));
-  for (std::size_t r = 0; r < M; ++r) xi[r] = r % 3 == 0 ? double(arm.num_sections()) : (r % 3 == 1 ? along(rng) : std::floor(along(rng)));
+  for (std::size_t r = 0; r < M; ++r)
+    xi[r] = r % 3 == 0 ? double(arm.num_sections()) : (r % 3 == 1 ? along(rng) : std::floor(along(rng)));
   std::vector<double> poses(offset + 16 * M), jacobians(offset + 6 * n * M), jacobian_poses(offset + 16 * M);
   std::vector<mk::Status> pose_status(M, mk::Status::invalid_input), jacobian_status(M, mk::Status::invalid_input);
   EXPECT_EQ(mk::batch_pose<W>(arm, Q, M, xi.data(), poses.data() + offset, pose_status.data(), frame), M);
   EXPECT_EQ(mk::batch_jacobian<W>(arm, Q, M, xi.data(), jacobians.data() + offset, jacobian_status.data(),
-                               jacobian_poses.data() + offset, frame),
+                                  jacobian_poses.data() + offset, frame),
             M);
   for (std::size_t r = 0; r < M; ++r) {
     const auto q = row(arm, Q, r);
-    const std::string where = "row " + std::to_string(r) + " of " + std::to_string(M) + ", xi = " + std::to_string(xi[r]);
+    const std::string where =
+        "row " + std::to_string(r) + " of " + std::to_string(M) + ", xi = " + std::to_string(xi[r]);
     ASSERT_EQ(pose_status[r], mk::Status::ok) << where;
     ASSERT_EQ(jacobian_status[r], mk::Status::ok) << where;
     const Eigen::Matrix4d T = mk::pose(arm, q, xi[r], frame).matrix();
-    expect_same(Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(poses.data() + offset + 16 * r), T, "pose, " + where);
-    expect_same(Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(jacobian_poses.data() + offset + 16 * r), T,
-                "pose with the Jacobian, " + where);
+    expect_same(Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(poses.data() + offset + 16 * r), T,
+                "pose, " + where);
+    expect_same(Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(jacobian_poses.data() + offset + 16 * r),
+                T, "pose with the Jacobian, " + where);
     const Eigen::MatrixXd J = mk::jacobian(arm, q, xi[r], frame);
     const Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> Jb(
         jacobians.data() + offset + 6 * n * r, 6, static_cast<Eigen::Index>(n));
@@ -100,13 +106,16 @@ using Widths = ::testing::Types<std::integral_constant<int, 1>, std::integral_co
                                 std::integral_constant<int, 4>, std::integral_constant<int, 8>>;
 struct WidthName {
   template <class Width>
-  static std::string GetName(int) { return std::to_string(Width::value) + "_lanes"; }
+  static std::string GetName(int) {
+    return std::to_string(Width::value) + "_lanes";
+  }
 };
 TYPED_TEST_SUITE(BatchLanes, Widths, WidthName);
 
 TYPED_TEST(BatchLanes, EveryModelMatchesTheScalarArm) {
   constexpr int W = TypeParam::value;
-  for (std::size_t M : {std::size_t(1), std::size_t(2), std::size_t(7), std::size_t(17), std::size_t(64), std::size_t(101)}) {
+  for (std::size_t M :
+       {std::size_t(1), std::size_t(2), std::size_t(7), std::size_t(17), std::size_t(64), std::size_t(101)}) {
     expect_rows_match<W>(mk::paper::prototype_arm<double, mk::Modal<11>>(), M, 1);
     expect_rows_match<W>(mk::paper::prototype_arm<double, mk::ModalFull>(), M, 2);
     expect_rows_match<W>(mk::paper::prototype_arm<double, mk::Modal<4>>(), M, 3);
@@ -123,7 +132,8 @@ TYPED_TEST(BatchLanes, OffsetsBaseMountRuntimeSizeAndKinds) {
   Arm3::OffsetList offsets{};
   for (int k = 0; k < 3; ++k) {
     offsets[static_cast<std::size_t>(k)] = Arm3::Transform::Identity();
-    offsets[static_cast<std::size_t>(k)].linear() = Eigen::AngleAxisd(0.3 * (k + 1), Eigen::Vector3d(0.2, 0.1, 1).normalized()).toRotationMatrix();
+    offsets[static_cast<std::size_t>(k)].linear() =
+        Eigen::AngleAxisd(0.3 * (k + 1), Eigen::Vector3d(0.2, 0.1, 1).normalized()).toRotationMatrix();
     offsets[static_cast<std::size_t>(k)].translation() = Eigen::Vector3d(0.001 * k, 0.0, 0.01);
   }
   const auto s = mk::paper::prototype_section<double>();
@@ -135,7 +145,9 @@ TYPED_TEST(BatchLanes, OffsetsBaseMountRuntimeSizeAndKinds) {
   // Kinds with a linear map (on the lanes) and a nonlinear one (lane by lane).
   const auto e = mk::ExtensibleBendingParametersd{}.with_max_bend(kPi / 2).with_length_range(0.1, 0.14);
   const auto t = mk::TendonPairsParametersd{}.with_length(0.12).with_radius(0.008).with_max_pull(0.012);
-  const auto g = mk::SegmentedSectionParametersd{}.with_rest_length(0.15).with_radius(0.0125).with_limits(0, 0.06).with_segments(3);
+  const auto g =
+      mk::SegmentedSectionParametersd{}.with_rest_length(0.15).with_radius(0.0125).with_limits(0, 0.06).with_segments(
+          3);
   expect_rows_match<W>(mk::Arm<double, 2, mk::Modal<11>, mk::ExtensibleBending>({e, e}), 23, 8);
   expect_rows_match<W>(mk::Arm<double, 2, mk::ModalFull, mk::TendonPairs>({t, t}), 23, 9);
   expect_rows_match<W>(mk::Arm<double, 2, mk::Modal<11>, mk::TendonPairs>({t, t}), 23, 9);
@@ -174,10 +186,10 @@ TYPED_TEST(BatchLanes, EmptyBatchesMisalignedAndElementMajorStorage) {
   std::vector<double> rows(16 * M), elements(16 * M), J_rows(54 * M), J_elements(54 * M);
   mk::batch_pose<W>(arm, Q.data(), M, 2.5, rows.data());
   mk::batch_pose<W>(arm, mk::BatchArray<const double>::elements(Qt.data(), M), M, 2.5,
-                 mk::BatchArray<double>::elements(elements.data(), M));
+                    mk::BatchArray<double>::elements(elements.data(), M));
   mk::batch_jacobian<W>(arm, Q.data(), M, 2.5, J_rows.data());
   mk::batch_jacobian<W>(arm, mk::BatchArray<const double>::elements(Qt.data(), M), M, 2.5,
-                     mk::BatchArray<double>::elements(J_elements.data(), M));
+                        mk::BatchArray<double>::elements(J_elements.data(), M));
   // A plain integer reads as one xi for every row (0 too: not a null pointer).
   std::vector<double> at_three(16 * M), at_zero(16 * M), at_zero_double(16 * M);
   mk::batch_pose<W>(arm, Q.data(), M, 3, at_three.data());
@@ -265,9 +277,11 @@ TEST(Batch, PositionSolvesAreTheScalarSolves) {
   const std::vector<double> q0(9, 0.0);
   std::vector<double> Q(9 * M), Q2(9 * M);
   std::vector<mk::BatchSolution> solutions(M), solutions2(M);
-  const std::size_t converged = mk::batch_solve_position(arm, targets.data(), M, q0.data(), 0, Q.data(), solutions.data());
+  const std::size_t converged =
+      mk::batch_solve_position(arm, targets.data(), M, q0.data(), 0, Q.data(), solutions.data());
   mk::Workers workers(2);
-  EXPECT_EQ(mk::batch_solve_position(workers, arm, targets.data(), M, q0.data(), 0, Q2.data(), solutions2.data()), converged);
+  EXPECT_EQ(mk::batch_solve_position(workers, arm, targets.data(), M, q0.data(), 0, Q2.data(), solutions2.data()),
+            converged);
   EXPECT_EQ(converged, M - 2);
   EXPECT_EQ(std::memcmp(Q.data(), Q2.data(), Q.size() * sizeof(double)), 0);
   for (std::size_t r = 0; r < M; ++r) {

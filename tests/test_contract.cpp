@@ -153,9 +153,9 @@ TEST(Contract, PoseSolverStopsAtItsTimeBudget) {
   mk::PoseOptions options;
   options.max_time = 0.002;
   options.restarts = 1000000;
-  const auto r = mk::solve_pose(arm, Eigen::Vector3d(0, 0, 0.63),
-                                Eigen::AngleAxisd(1.5, Eigen::Vector3d::UnitX()).toRotationMatrix(), Arm::Joints::Zero(),
-                                options);
+  const auto r =
+      mk::solve_pose(arm, Eigen::Vector3d(0, 0, 0.63),
+                     Eigen::AngleAxisd(1.5, Eigen::Vector3d::UnitX()).toRotationMatrix(), Arm::Joints::Zero(), options);
   EXPECT_EQ(r.status, mk::SolveStatus::time_limit);
   EXPECT_LT(r.restarts, 1000000);
   EXPECT_TRUE(mk::within_limits(arm, r.q));
@@ -182,7 +182,9 @@ TEST(Contract, EveryInvalidSolverOptionIsRejectedByName) {
   expect_position("options.tolerance", [](mk::PositionOptions& o, double v) { return o.tolerance = v, true; });
   expect_position("options.gain", [](mk::PositionOptions& o, double v) { return o.gain = v, true; });
   expect_position("options.max_step", [](mk::PositionOptions& o, double v) { return o.max_step = v, !(v > 0); });
-  expect_position("options.max_iterations", [](mk::PositionOptions& o, double v) { return o.max_iterations = int(v == v && std::abs(v) < 2 ? v : 0), true; });
+  expect_position("options.max_iterations", [](mk::PositionOptions& o, double v) {
+    return o.max_iterations = int(v == v && std::abs(v) < 2 ? v : 0), true;
+  });
   expect_position("options.restarts", [](mk::PositionOptions& o, double v) { return o.restarts = -1, v == 0.0; });
   expect_position("options.xi", [](mk::PositionOptions& o, double v) { return o.xi = v, !std::isfinite(v); });
 
@@ -199,10 +201,15 @@ TEST(Contract, EveryInvalidSolverOptionIsRejectedByName) {
       }
     }
   };
-  expect_pose("options.position_tolerance", [](mk::PoseOptions& o, double v) { return o.position_tolerance = v, !(v > 0); });
-  expect_pose("options.orientation_tolerance", [](mk::PoseOptions& o, double v) { return o.orientation_tolerance = v, !(v > 0); });
-  expect_pose("options.orientation_weight", [](mk::PoseOptions& o, double v) { return o.orientation_weight = v, true; });
-  expect_pose("options.max_evaluations", [](mk::PoseOptions& o, double v) { return o.max_evaluations = v == 0.0 ? 0 : -1, v == 0.0 || v == -1.0; });
+  expect_pose("options.position_tolerance",
+              [](mk::PoseOptions& o, double v) { return o.position_tolerance = v, !(v > 0); });
+  expect_pose("options.orientation_tolerance",
+              [](mk::PoseOptions& o, double v) { return o.orientation_tolerance = v, !(v > 0); });
+  expect_pose("options.orientation_weight",
+              [](mk::PoseOptions& o, double v) { return o.orientation_weight = v, true; });
+  expect_pose("options.max_evaluations", [](mk::PoseOptions& o, double v) {
+    return o.max_evaluations = v == 0.0 ? 0 : -1, v == 0.0 || v == -1.0;
+  });
   expect_pose("options.max_time", [](mk::PoseOptions& o, double v) { return o.max_time = v, !(v > 0); });
   expect_pose("options.restarts", [](mk::PoseOptions& o, double v) { return o.restarts = -1, v == 0.0; });
   expect_pose("options.xi", [](mk::PoseOptions& o, double v) { return o.xi = v, !std::isfinite(v); });
@@ -210,9 +217,10 @@ TEST(Contract, EveryInvalidSolverOptionIsRejectedByName) {
 
 // Clause: ZXZ angles of any rotation are finite, including the straight arm.
 TEST(Contract, EulerAnglesNeverNaN) {
-  for (const Eigen::Matrix3d& R : {Eigen::Matrix3d(Eigen::Matrix3d::Identity()),
-                                   Eigen::Matrix3d(Eigen::AngleAxisd(EIGEN_PI, Eigen::Vector3d::UnitX()).toRotationMatrix()),
-                                   Eigen::Matrix3d(Eigen::AngleAxisd(1e-300, Eigen::Vector3d::UnitY()).toRotationMatrix())}) {
+  for (const Eigen::Matrix3d& R :
+       {Eigen::Matrix3d(Eigen::Matrix3d::Identity()),
+        Eigen::Matrix3d(Eigen::AngleAxisd(EIGEN_PI, Eigen::Vector3d::UnitX()).toRotationMatrix()),
+        Eigen::Matrix3d(Eigen::AngleAxisd(1e-300, Eigen::Vector3d::UnitY()).toRotationMatrix())}) {
     EXPECT_TRUE(mk::zxz_from_rotation(R).allFinite());
   }
 }

@@ -137,7 +137,8 @@ TEST(CustomArm, IntegerXiHasTheFrameBeforeAndAfterTheJointOffset) {
         auto qp = q, qm = q;
         qp[j] += 1e-6;
         qm[j] -= 1e-6;
-        const Eigen::Vector3d dp = (mk::pose(arm, qp, 1.0, frame).translation() - mk::pose(arm, qm, 1.0, frame).translation()) / 2e-6;
+        const Eigen::Vector3d dp =
+            (mk::pose(arm, qp, 1.0, frame).translation() - mk::pose(arm, qm, 1.0, frame).translation()) / 2e-6;
         EXPECT_LT((J.col(j).head<3>() - dp).norm(), 1e-7) << to_string(frame) << " column " << j;
       }
       EXPECT_TRUE(J.rightCols<3>().isZero(0.0));  // section 2 cannot move a point on section 1
@@ -156,7 +157,8 @@ TEST(CustomArm, BaseMountPlacesTheArmInTheWorld) {
   std::mt19937_64 rng(3);
   const auto q = mk::test::random_joints(world, rng);
   for (double xi : {0.0, 0.4, 1.0, 2.0}) {
-    EXPECT_LT((mk::pose(world, q, xi).matrix() - (mount * mk::pose(base_frame, q, xi)).matrix()).cwiseAbs().maxCoeff(), 1e-15);
+    EXPECT_LT((mk::pose(world, q, xi).matrix() - (mount * mk::pose(base_frame, q, xi)).matrix()).cwiseAbs().maxCoeff(),
+              1e-15);
     const auto J = mk::jacobian(world, q, xi), J0 = mk::jacobian(base_frame, q, xi);
     EXPECT_LT((J.topRows<3>() - mount.linear() * J0.topRows<3>()).cwiseAbs().maxCoeff(), 1e-14);
     EXPECT_LT((J.bottomRows<3>() - mount.linear() * J0.bottomRows<3>()).cwiseAbs().maxCoeff(), 1e-14);
@@ -282,9 +284,10 @@ TEST(CustomArm, ModelAccuracyReportsTheTruncationErrorForTheArmsOwnLimits) {
   const auto exact = mk::model_accuracy(custom_arm<mk::Exact>());
   EXPECT_EQ(exact[0].element_error_percent, 0.0);
   const auto prototype = mk::model_accuracy(mk::paper::prototype_arm<double, mk::Modal<11>>());
-  EXPECT_LT(prototype[0].element_error_percent, 1.0);   // the paper's choice meets 1 % on its arm
+  EXPECT_LT(prototype[0].element_error_percent, 1.0);  // the paper's choice meets 1 % on its arm
   EXPECT_GT(prototype[0].element_error_percent, 0.01);
-  EXPECT_TRUE(std::isinf(mk::section_accuracy<mk::CurveParametric>(section_one()).tip_position_error));  // NaN at straight
+  EXPECT_TRUE(
+      std::isinf(mk::section_accuracy<mk::CurveParametric>(section_one()).tip_position_error));  // NaN at straight
 }
 
 }  // namespace

@@ -40,13 +40,12 @@ TEST(EulerZxz, StraightArmAndHalfTurnGiveFiniteAnglesOfTheSameRotation) {
 // from it by zxz_from_rotation, in every quadrant of alpha and gamma.
 TEST(EulerZxz, MatchesEquation14AsPrinted) {
   for (const Eigen::Vector3d& a : {Eigen::Vector3d(0.3, 1.1, -0.7), Eigen::Vector3d(-2.9, 0.2, 2.5),
-                                  Eigen::Vector3d(1.9, 2.8, -1.6), Eigen::Vector3d(-0.4, 1.6, 3.0)}) {
+                                   Eigen::Vector3d(1.9, 2.8, -1.6), Eigen::Vector3d(-0.4, 1.6, 3.0)}) {
     const double ca = std::cos(a[0]), sa = std::sin(a[0]), cb = std::cos(a[1]), sb = std::sin(a[1]);
     const double cg = std::cos(a[2]), sg = std::sin(a[2]);
     Eigen::Matrix3d printed;
-    printed << ca * cg - sa * cb * sg, -ca * sg - sa * cb * cg, sa * sb,
-               sa * cg + ca * cb * sg, -sa * sg + ca * cb * cg, -ca * sb,
-               sb * sg, sb * cg, cb;
+    printed << ca * cg - sa * cb * sg, -ca * sg - sa * cb * cg, sa * sb, sa * cg + ca * cb * sg,
+        -sa * sg + ca * cb * cg, -ca * sb, sb * sg, sb * cg, cb;
     EXPECT_LT((mk::rotation_from_zxz(a) - printed).cwiseAbs().maxCoeff(), 1e-15) << a.transpose();
     EXPECT_LT((mk::zxz_from_rotation(printed) - a).cwiseAbs().maxCoeff(), 1e-14) << a.transpose();
   }

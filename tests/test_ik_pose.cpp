@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include "modalkin/batch/pose_solves.hpp"
 #include "modalkin/ik/pose.hpp"
 #include "modalkin/paper/scenarios.hpp"
 #include "test_support.hpp"
@@ -37,9 +38,10 @@ TEST(PoseIk, RandomReachablePosesColdStarted) {
     outside += mk::within_limits(arm, r.q) ? 0 : 1;
     restarted += r.restarts > 0 ? 1 : 0;
   }
-  std::printf("pose IK, %d random reachable poses from q = 0: %.1f %% within 1e-6 m and 1e-5 rad, "
-              "%d needed restarts, mean %.0f us per solve, worst %.1f ms (no time limit)\n",
-              n, 100.0 * reached / n, restarted, 1e6 * total_seconds / n, 1e3 * worst_seconds);
+  std::printf(
+      "pose IK, %d random reachable poses from q = 0: %.1f %% within 1e-6 m and 1e-5 rad, "
+      "%d needed restarts, mean %.0f us per solve, worst %.1f ms (no time limit)\n",
+      n, 100.0 * reached / n, restarted, 1e6 * total_seconds / n, 1e3 * worst_seconds);
   EXPECT_GE(reached, 990);
   EXPECT_EQ(outside, 0);
 }
@@ -80,8 +82,8 @@ TEST(PoseIk, Section54LineWithFixedOrientationsAndOrientationSweep) {
     ArmM::Joints q = ArmM::Joints::Constant(0.03);
     for (double t : mk::paper::samples(points)) {
       const Eigen::Vector3d p = c < 3 ? mk::paper::line_point(t) : mk::paper::sweep_position();
-      const Eigen::Matrix3d R = mk::rotation_from_zxz(c < 3 ? orientations[static_cast<std::size_t>(c)]
-                                                            : mk::paper::sweep_orientation(t));
+      const Eigen::Matrix3d R =
+          mk::rotation_from_zxz(c < 3 ? orientations[static_cast<std::size_t>(c)] : mk::paper::sweep_orientation(t));
       const auto r = mk::solve_pose(arm, p, R, q, options);
       EXPECT_TRUE(mk::within_limits(arm, r.q));
       if (mk::test::reached(arm, r, p, R, 1e-6, 1e-5)) {
@@ -97,11 +99,12 @@ TEST(PoseIk, Section54LineWithFixedOrientationsAndOrientationSweep) {
     }
     if (c < 3) {
       const auto& a = orientations[static_cast<std::size_t>(c)];
-      std::printf("line, zxz = (%.3f, %.3f, %.3f): %d/%d points reached, %d/%d others confirmed closest by multistart\n",
-                  a[0], a[1], a[2], reached, points, proven, points - reached);
+      std::printf(
+          "line, zxz = (%.3f, %.3f, %.3f): %d/%d points reached, %d/%d others confirmed closest by multistart\n", a[0],
+          a[1], a[2], reached, points, proven, points - reached);
     } else {
-      std::printf("orientation sweep at (0, -0.2, 0.3): %d/%d reached, %d/%d others confirmed by multistart\n",
-                  reached, points, proven, points - reached);
+      std::printf("orientation sweep at (0, -0.2, 0.3): %d/%d reached, %d/%d others confirmed by multistart\n", reached,
+                  points, proven, points - reached);
     }
     if (c == 3) {
       EXPECT_EQ(reached, points);
@@ -133,8 +136,12 @@ TEST(PoseIk, OrientationAloneAndTargetForms) {
   EXPECT_TRUE(mk::test::reached(arm, by_quaternion, p, R, 1e-6, 1e-5));
   EXPECT_LT((by_matrix.q - by_quaternion.q).norm(), 1e-6);
   // ZXZ angles (eq. 14) chosen here, the rotation Rz(alpha) Rx(beta) Rz(gamma) multiplied out here.
-  const auto Rz = [](double a) { return (Eigen::Matrix3d() << std::cos(a), -std::sin(a), 0, std::sin(a), std::cos(a), 0, 0, 0, 1).finished(); };
-  const auto Rx = [](double a) { return (Eigen::Matrix3d() << 1, 0, 0, 0, std::cos(a), -std::sin(a), 0, std::sin(a), std::cos(a)).finished(); };
+  const auto Rz = [](double a) {
+    return (Eigen::Matrix3d() << std::cos(a), -std::sin(a), 0, std::sin(a), std::cos(a), 0, 0, 0, 1).finished();
+  };
+  const auto Rx = [](double a) {
+    return (Eigen::Matrix3d() << 1, 0, 0, 0, std::cos(a), -std::sin(a), 0, std::sin(a), std::cos(a)).finished();
+  };
   const Eigen::Vector3d zxz = mk::zxz_from_rotation(R);
   const Eigen::Matrix3d by_hand = Rz(zxz[0]) * Rx(zxz[1]) * Rz(zxz[2]);
   ASSERT_LT((by_hand - R).cwiseAbs().maxCoeff(), 1e-14);
@@ -199,3 +206,62 @@ TEST(PoseIk, UnreachableAndInvalidTargets) {
 }
 
 }  // namespace
+
+// batch_solve_pose (batch/pose_solves.hpp): each row is the scalar solver's result, bit for bit, for
+// the three tasks, one start for all rows or one per row, single-threaded and on two threads.
+TEST(PoseIk, BatchRowsAreTheScalarSolves) {
+  const auto arm = mk::paper::prototype_arm<double, mk::Modal<11>>();
+  const mk::PoseOptions options = mk::test::untimed();
+  constexpr std::size_t M = 12, n = 9;
+  std::mt19937_64 rng(31);
+  std::vector<double> positions(3 * M), rotations(9 * M), starts(n * M);
+  for (std::size_t r = 0; r < M; ++r) {
+    const Eigen::Isometry3d T = mk::tip_pose(arm, mk::test::random_joints(arm, rng));
+    const Eigen::VectorXd q0 = mk::test::random_joints(arm, rng);
+    for (std::size_t i = 0; i < 3; ++i) {
+      positions[3 * r + i] = T.translation()[static_cast<Eigen::Index>(i)];
+      for (std::size_t c = 0; c < 3; ++c)
+        rotations[9 * r + 3 * i + c] = T.linear()(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(c));
+    }
+    for (std::size_t j = 0; j < n; ++j) starts[n * r + j] = q0[static_cast<Eigen::Index>(j)];
+  }
+  mk::Workers workers(2);
+  for (const mk::PoseTask task : {mk::PoseTask::pose, mk::PoseTask::orientation, mk::PoseTask::aim}) {
+    for (const std::size_t stride : {n, std::size_t(0)}) {
+      const mk::BatchArray<const double> P = mk::BatchArray<const double>::rows(positions.data(), 3);
+      const mk::BatchArray<const double> R = mk::BatchArray<const double>::rows(rotations.data(), 9);
+      const mk::BatchArray<const double> Q0{starts.data(), static_cast<std::ptrdiff_t>(stride), 1};
+      std::vector<double> single(n * M), threaded(n * M);
+      std::vector<mk::BatchSolution> s1(M), s2(M);
+      const std::size_t ok1 = mk::batch_solve_pose(arm, task, P, R, M, Q0,
+                                                   mk::BatchArray<double>::rows(single.data(), n), s1.data(), options);
+      const std::size_t ok2 = mk::batch_solve_pose(
+          workers, arm, task, P, R, M, Q0, mk::BatchArray<double>::rows(threaded.data(), n), s2.data(), options);
+      EXPECT_EQ(ok1, ok2);
+      EXPECT_EQ(single, threaded) << "threads change no bit";
+      std::size_t converged = 0;
+      for (std::size_t r = 0; r < M; ++r) {
+        Eigen::Map<const Eigen::Matrix<double, 9, 1>> q0(starts.data() + stride * r);
+        const Eigen::Vector3d p(positions.data() + 3 * r);
+        Eigen::Matrix3d Rr;
+        for (int i = 0; i < 3; ++i)
+          for (int c = 0; c < 3; ++c)
+            Rr(i, c) = rotations[9 * r + 3 * static_cast<std::size_t>(i) + static_cast<std::size_t>(c)];
+        const auto scalar = task == mk::PoseTask::pose ? mk::solve_pose(arm, p, Rr, q0, options)
+            : task == mk::PoseTask::orientation        ? mk::solve_orientation(arm, Rr, q0, options)
+                                                       : mk::solve_aim(arm, p, Eigen::Vector3d(Rr.col(2)), q0, options);
+        for (std::size_t j = 0; j < n; ++j)
+          EXPECT_EQ(single[n * r + j], scalar.q[static_cast<Eigen::Index>(j)]) << "row " << r;
+        EXPECT_EQ(s1[r].status, scalar.status);
+        EXPECT_EQ(s1[r].position_error, scalar.position_error);
+        EXPECT_EQ(s1[r].orientation_error, scalar.orientation_error);
+        EXPECT_EQ(s1[r].iterations, scalar.iterations);
+        EXPECT_EQ(s1[r].restarts, scalar.restarts);
+        EXPECT_EQ(s2[r].status, scalar.status);
+        converged += scalar.ok() ? 1 : 0;
+      }
+      EXPECT_EQ(ok1, converged);
+      EXPECT_GT(converged, M / 2) << "reachable targets: most converge";
+    }
+  }
+}

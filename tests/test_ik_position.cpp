@@ -104,10 +104,11 @@ TEST(PositionIk, TracksTheSpiralAndTheArcOfSection53) {
       EXPECT_TRUE(mk::within_limits(modal11, r.q));
       q = r.q;
     }
-    std::printf("%s, 100 points, warm-started: msf11 %d %%, msf%d %.0f %%, exact %.0f %%, cp %.0f %% "
-                "(cp, paper's pseudo-inverse %.0f %%; paper: msf 98 %%, cp 55 %%)\n",
-                name, modal11_ok, mk::generated::msf_full_precision_order, modal_full.percent(), exact.percent(),
-                cp.percent(), cp_paper.percent());
+    std::printf(
+        "%s, 100 points, warm-started: msf11 %d %%, msf%d %.0f %%, exact %.0f %%, cp %.0f %% "
+        "(cp, paper's pseudo-inverse %.0f %%; paper: msf 98 %%, cp 55 %%)\n",
+        name, modal11_ok, mk::generated::msf_full_precision_order, modal_full.percent(), exact.percent(), cp.percent(),
+        cp_paper.percent());
     EXPECT_EQ(modal11_ok, 100);
     EXPECT_EQ(modal_full.converged, 100);
     EXPECT_EQ(exact.converged, 100);
@@ -127,7 +128,8 @@ TEST(PositionIk, UnreachableTargetsGiveTheClosestRealizablePose) {
   const auto far = mk::solve_position(arm, Eigen::Vector3d(1.0, 0.2, 0.1), arm.zero_joints());
   EXPECT_EQ(far.status, mk::SolveStatus::unreachable);
   EXPECT_TRUE(mk::within_limits(arm, far.q));
-  EXPECT_NEAR(far.position_error, (mk::tip_pose(arm, far.q).translation() - Eigen::Vector3d(1.0, 0.2, 0.1)).norm(), 1e-12);
+  EXPECT_NEAR(far.position_error, (mk::tip_pose(arm, far.q).translation() - Eigen::Vector3d(1.0, 0.2, 0.1)).norm(),
+              1e-12);
   // No realizable q among many random ones comes closer than the returned one.
   std::mt19937_64 rng(41);
   for (int n = 0; n < 20000; ++n) {

@@ -22,8 +22,8 @@ std::vector<typename Arm::Joints> check_points(const Arm& arm, std::mt19937_64& 
   for (double l : {0.0, 0.03, 0.06}) points.push_back(Joints::Constant(arm.num_joints(), l));  // straight
   Joints near = Joints::Constant(arm.num_joints(), 0.03);
   for (int j = 0; j < arm.num_joints(); ++j) near[j] += (j % 3 == 0 ? 1e-9 : (j % 3 == 1 ? -0.5e-9 : 0.2e-9));
-  points.push_back(near);                                               // within 1e-9 of straight
-  points.push_back(mk::upper_limits(arm));                                 // l = l_max everywhere
+  points.push_back(near);                   // within 1e-9 of straight
+  points.push_back(mk::upper_limits(arm));  // l = l_max everywhere
   for (int n = 0; n < 6; ++n) points.push_back(mk::test::random_joints(arm, rng));
   return points;
 }
@@ -40,12 +40,12 @@ void check_model_and_size() {
       const auto J = mk::jacobian(arm, q, xi);
       const auto J_fd = central_differences(arm, q, xi, 1e-6);
       const double scale = J.cwiseAbs().maxCoeff();
-      EXPECT_LT((J - J_fd).cwiseAbs().maxCoeff(), 1e-6 * scale) << Model::name() << " N=" << Sections << " xi=" << xi
-                                                                << " q=" << q.transpose();
+      EXPECT_LT((J - J_fd).cwiseAbs().maxCoeff(), 1e-6 * scale)
+          << Model::name() << " N=" << Sections << " xi=" << xi << " q=" << q.transpose();
 #ifndef MODALKIN_SANITIZED  // AutoDiff through the generated MSFs takes the sanitizers' compiler ~10 min
       const auto J_ad = autodiff_jacobian<12>(arm, q, xi);
-      EXPECT_LT((J - J_ad).cwiseAbs().maxCoeff(), 1e-12 * scale) << Model::name() << " N=" << Sections << " xi=" << xi
-                                                                 << " q=" << q.transpose();
+      EXPECT_LT((J - J_ad).cwiseAbs().maxCoeff(), 1e-12 * scale)
+          << Model::name() << " N=" << Sections << " xi=" << xi << " q=" << q.transpose();
 #endif
     }
   }
@@ -90,7 +90,7 @@ TEST(Jacobian, CurveParametricMatchesAwayFromStraightAndFailsNearIt) {
     const auto J_exact = mk::jacobian(exact, q, 3.0);
     decltype(cp)::Jacobian J_cp;
     const bool cp_ok = mk::try_jacobian(cp, q, 3.0, J_cp) == mk::Status::ok && J_cp.allFinite() &&
-                       (J_cp - J_exact).cwiseAbs().maxCoeff() < 1e-6 * J_exact.cwiseAbs().maxCoeff();
+        (J_cp - J_exact).cwiseAbs().maxCoeff() < 1e-6 * J_exact.cwiseAbs().maxCoeff();
     cp_failures += cp_ok || h > 1e-10 ? 0 : 1;
     std::printf("h = %g: CP Jacobian %s (max |J_cp - J_exact| = %.3g)\n", h, cp_ok ? "ok" : "WRONG",
                 (J_cp - J_exact).cwiseAbs().maxCoeff());

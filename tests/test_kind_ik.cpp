@@ -178,8 +178,9 @@ TEST(KindIk, RoutedTendonArmPoseIkInMotorSpace) {
     pull += mu.norm();
     evaluations += r.iterations;
   }
-  std::printf("routed tendon arm, pose IK in motor space: %d/200 reached, mean |mu| %.4f m, %.1f evaluations per solve\n",
-              reached, pull / 200, evaluations / 200.0);
+  std::printf(
+      "routed tendon arm, pose IK in motor space: %d/200 reached, mean |mu| %.4f m, %.1f evaluations per solve\n",
+      reached, pull / 200, evaluations / 200.0);
   EXPECT_EQ(reached, 200);
 }
 

@@ -72,7 +72,7 @@ TEST(Msf, SingleSectionTipErrorUnderThePapersConvention) {
 
 template <int... Orders>
 std::array<double, sizeof...(Orders)> errors_by_order(const mk::SectionParameters<double>& s, int grid,
-                                                       std::integer_sequence<int, Orders...>) {
+                                                      std::integer_sequence<int, Orders...>) {
   return {mk::max_element_error<mk::Modal<Orders + 1>>(s, grid)...};
 }
 
@@ -153,14 +153,16 @@ TEST(Msf, FullPrecisionOrderMatchesExactEverywhereInThePrototypeLimits) {
 
 // max_element_error<Modal<order>>(s, grid) for an order chosen at run time (1..15 or the full order).
 template <int... Orders>
-double element_error_of_order(int order, const mk::SectionParametersd& s, int grid, std::integer_sequence<int, Orders...>) {
+double element_error_of_order(int order, const mk::SectionParametersd& s, int grid,
+                              std::integer_sequence<int, Orders...>) {
   double e = NAN;
   ((order == Orders + 1 ? (e = mk::max_element_error<mk::Modal<Orders + 1>>(s, grid), 0) : 0), ...);
   if (order == mk::generated::msf_full_precision_order) e = mk::max_element_error<mk::ModalFull>(s, grid);
   return e;
 }
 double element_error_of_order(int order, const mk::SectionParametersd& s) {
-  return element_error_of_order(order, s, 21, std::make_integer_sequence<int, mk::generated::msf_highest_paper_order>{});
+  return element_error_of_order(order, s, 21,
+                                std::make_integer_sequence<int, mk::generated::msf_highest_paper_order>{});
 }
 
 // select_order's answer is the smallest that meets the target (order - 1 does not), pinned to the
@@ -204,10 +206,10 @@ TEST(Msf, ReadmeAccuracyTable) {
     double percent, tip;  // tip < 0: not printed
   };
   const Figure figures[] = {
-      {0.03, 5, 2.2, 0.58e-3}, {0.03, 8, 0.009, 3.7e-6}, {0.03, 11, 6e-5, 10e-9},   {0.03, 15, 8.5e-9, -1},
-      {0.06, 5, 62, 35e-3},    {0.06, 8, 4.4, 1.8e-3},   {0.06, 11, 0.11, 40e-6},   {0.06, 15, 3e-4, 87.5e-9},
-      {0.08, 5, 307, -1},      {0.08, 8, 55, 24e-3},     {0.08, 11, 3.4, 1.25e-3},  {0.08, 15, 0.027, 8.6e-6},
-      {0.12, 5, 2600, 1.9},    {0.12, 8, 1760, 0.86},    {0.12, 11, 399, 0.155},    {0.12, 15, 17, 5.5e-3},
+      {0.03, 5, 2.2, 0.58e-3}, {0.03, 8, 0.009, 3.7e-6}, {0.03, 11, 6e-5, 10e-9},  {0.03, 15, 8.5e-9, -1},
+      {0.06, 5, 62, 35e-3},    {0.06, 8, 4.4, 1.8e-3},   {0.06, 11, 0.11, 40e-6},  {0.06, 15, 3e-4, 87.5e-9},
+      {0.08, 5, 307, -1},      {0.08, 8, 55, 24e-3},     {0.08, 11, 3.4, 1.25e-3}, {0.08, 15, 0.027, 8.6e-6},
+      {0.12, 5, 2600, 1.9},    {0.12, 8, 1760, 0.86},    {0.12, 11, 399, 0.155},   {0.12, 15, 17, 5.5e-3},
   };
   // Half a unit of the figure's last printed digit (its significant digits, at most three).
   const auto half_unit = [](double v) {
@@ -227,7 +229,8 @@ TEST(Msf, ReadmeAccuracyTable) {
       case 11: a = mk::section_accuracy<mk::Modal<11>>(s, 21); break;
       default: a = mk::section_accuracy<mk::Modal<15>>(s, 21); break;
     }
-    EXPECT_NEAR(a.element_error_percent, f.percent, half_unit(f.percent)) << "l_max " << f.l_max << ", Modal<" << f.order << ">";
+    EXPECT_NEAR(a.element_error_percent, f.percent, half_unit(f.percent))
+        << "l_max " << f.l_max << ", Modal<" << f.order << ">";
     if (f.tip > 0) {
       EXPECT_NEAR(a.tip_position_error, f.tip, half_unit(f.tip)) << "l_max " << f.l_max << ", Modal<" << f.order << ">";
     }

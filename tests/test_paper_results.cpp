@@ -27,7 +27,8 @@ TEST(BoxMaximum, FindsAPlantedMaximumOffTheGrid) {
   Eigen::VectorXd planted(6);
   planted << 0.131, 0.872, 0.377, 0.619, 0.058, 0.913;
   const auto f = [&](const Eigen::VectorXd& x, Eigen::VectorXd& v) {
-    v[0] = std::exp(-(x - broad).squaredNorm() / (2 * 0.15 * 0.15)) + 1.5 * std::exp(-(x - planted).squaredNorm() / (2 * 0.25 * 0.25));
+    v[0] = std::exp(-(x - broad).squaredNorm() / (2 * 0.15 * 0.15)) +
+        1.5 * std::exp(-(x - planted).squaredNorm() / (2 * 0.25 * 0.25));
     v[1] = -(x - broad).squaredNorm();  // a second objective, maximised at the broad centre
   };
   an::BoxSearchOptions options;
@@ -82,7 +83,9 @@ TEST(PaperResults, Table3TipErrorOfThePapersOrder11) {
       7, Eigen::VectorXd::Zero(9), Eigen::VectorXd::Constant(9, 0.06), options);
   EXPECT_NEAR(found[0].value * 1e3, 4.045, 0.005);
   // rotation elements range over [-1, 1] on this box: normalised by 2
-  const auto percent = [&](int k) { return 100 * std::max(found[static_cast<std::size_t>(k)].value, found[static_cast<std::size_t>(k) + 1].value) / 2; };
+  const auto percent = [&](int k) {
+    return 100 * std::max(found[static_cast<std::size_t>(k)].value, found[static_cast<std::size_t>(k) + 1].value) / 2;
+  };
   EXPECT_NEAR(percent(1), 0.877, 0.005);  // paper 0.88
   EXPECT_NEAR(percent(3), 0.760, 0.005);  // paper 0.76
   EXPECT_NEAR(percent(5), 1.070, 0.005);  // paper 1.07
@@ -92,11 +95,12 @@ void expect_reachability(int reading_index, const std::array<int, 4>& expected_r
   const auto reading = mk::paper::frame_readings()[static_cast<std::size_t>(reading_index)];
   for (int line = 0; line < 4; ++line) {
     // No wall-time limit: the counts depend on the solver's restarts and evaluations alone.
-    const auto r = mk::paper::track_figure19_line<mk::Modal<11>>(reading, line, points, 20,
-                                                               [](double, const auto&, const auto&) {}, INFINITY);
+    const auto r = mk::paper::track_figure19_line<mk::Modal<11>>(
+        reading, line, points, 20, [](double, const auto&, const auto&) {}, INFINITY);
     EXPECT_EQ(r.reached + r.confirmed, r.points) << reading.name << " line " << char('a' + line);
     if (expected_reached[static_cast<std::size_t>(line)] >= 0) {
-      EXPECT_EQ(r.reached, expected_reached[static_cast<std::size_t>(line)]) << reading.name << " line " << char('a' + line);
+      EXPECT_EQ(r.reached, expected_reached[static_cast<std::size_t>(line)])
+          << reading.name << " line " << char('a' + line);
     }
   }
 }

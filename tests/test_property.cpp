@@ -20,15 +20,15 @@ double draw(std::mt19937_64& rng, double base) {
   std::uniform_int_distribution<int> kind(0, 9);
   const mk::test::Uniform u(0.0, 1.0);
   switch (kind(rng)) {
-    case 0: return 0.0;                                               // at l_min
-    case 1: return 0.06;                                              // at l_max
-    case 2: return -0.05 + 0.2 * u(rng);                              // beyond the limits
+    case 0: return 0.0;                                                            // at l_min
+    case 1: return 0.06;                                                           // at l_max
+    case 2: return -0.05 + 0.2 * u(rng);                                           // beyond the limits
     case 3: return std::pow(10.0, -320 + 330 * u(rng)) * (u(rng) < 0.5 ? -1 : 1);  // denormals .. 1e10
     case 4: return std::numeric_limits<double>::denorm_min() * (1 + 1000 * u(rng));
-    case 5: return base + 1e-12 * (u(rng) - 0.5);                     // a hair from straight
+    case 5: return base + 1e-12 * (u(rng) - 0.5);  // a hair from straight
     case 6: return base + 1e-9 * (u(rng) - 0.5);
     case 7: return std::pow(10.0, 300 * u(rng)) * (u(rng) < 0.5 ? -1 : 1);  // up to 1e300
-    default: return 0.06 * u(rng);                                    // typical
+    default: return 0.06 * u(rng);                                          // typical
   }
 }
 
@@ -69,8 +69,8 @@ TEST(Property, MillionRandomInputsKinematics) {
   int overflow_modal = 0, overflow_exact = 0;
   check_kinematics<mk::Modal<11>>(500000, rng, overflow_modal);
   check_kinematics<mk::Exact>(500000, rng, overflow_exact);
-  std::printf("10^6 inputs: %d (msf11) and %d (exact) overflowed and were reported invalid_input\n",
-              overflow_modal, overflow_exact);
+  std::printf("10^6 inputs: %d (msf11) and %d (exact) overflowed and were reported invalid_input\n", overflow_modal,
+              overflow_exact);
 }
 
 TEST(Property, RandomInputsSolvers) {

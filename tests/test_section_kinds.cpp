@@ -62,7 +62,11 @@ mk::TendonPairsParametersd tendons() {
   return mk::TendonPairsParametersd{}.with_length(0.12).with_radius(0.008).with_max_pull(0.012);
 }
 mk::SegmentedSectionParametersd segmented() {
-  return mk::SegmentedSectionParametersd{}.with_rest_length(0.15).with_radius(0.0125).with_limits(0.0, 0.06).with_segments(4);
+  return mk::SegmentedSectionParametersd{}
+      .with_rest_length(0.15)
+      .with_radius(0.0125)
+      .with_limits(0.0, 0.06)
+      .with_segments(4);
 }
 
 // Bending vector and arc length of each kind's q, written out independently of kinds/*.hpp.
@@ -148,8 +152,8 @@ TEST(SectionKinds, EveryKindIsFiniteAndExactAtAndNearStraight) {
   expect_straight_and_near_straight<mk::InextensibleBending, mk::Exact>(inextensible(), {0, 0}, {0.3, 1});
   expect_straight_and_near_straight<mk::InextensibleBending, mk::Modal<11>>(inextensible(), {0, 0}, {0.3, 1});
   expect_straight_and_near_straight<mk::TendonPairs, mk::Modal<11>>(tendons(), {0, 0}, {-1, 0.2});
-  expect_straight_and_near_straight<mk::Extensors, mk::Modal<11>>(mk::paper::prototype_section<double>(), {0.03, 0.03, 0.03},
-                                                                  {1, -0.5, 0.2});
+  expect_straight_and_near_straight<mk::Extensors, mk::Modal<11>>(mk::paper::prototype_section<double>(),
+                                                                  {0.03, 0.03, 0.03}, {1, -0.5, 0.2});
   expect_straight_and_near_straight<mk::SegmentedExtensors, mk::Modal<11>>(segmented(), {0.02, 0.02, 0.02},
                                                                            {1, -0.5, 0.2});
 }
@@ -188,7 +192,8 @@ TEST(SectionKinds, PaperExtensorsEqualTheSameShapeAsAnExtensibleBendingSection) 
   for (int n = 0; n < 100; ++n) {
     const auto l = mk::test::random_joints(paper, rng);
     Config::Joints q;
-    for (int k = 0; k < 3; ++k) q.segment<3>(3 * k) = shape_of(mk::paper::prototype_section<double>(), l.segment<3>(3 * k));
+    for (int k = 0; k < 3; ++k)
+      q.segment<3>(3 * k) = shape_of(mk::paper::prototype_section<double>(), l.segment<3>(3 * k));
     for (double xi : {3.0, 1.5}) EXPECT_LT(pose_error(mk::pose(paper, l, xi), mk::pose(config, q, xi), 0.5), 2e-15);
   }
 }
@@ -223,7 +228,7 @@ TEST(SectionKinds, SectionConfigurationReadsBackAConstantCurvatureTransform) {
   for (int n = 0; n < 500; ++n) {
     Eigen::Vector2d b(bend(rng), bend(rng));
     if (n % 50 == 0) b *= 1e-10 * (n / 50);  // at and next to straight
-    if (b.norm() >= 3.1) continue;            // the z axis tells bends below 180 degrees
+    if (b.norm() >= 3.1) continue;           // the z axis tells bends below 180 degrees
     const double s = length(rng);
     const auto fit = mk::section_configuration(webster_jones_b(b, s, 1.0));
     EXPECT_LT((fit.b - b).norm(), 1e-12) << b.transpose();
@@ -280,7 +285,8 @@ TEST(ActuatorLayouts, FourTendonsRoundTripAndTheirRedundantConstraintIsReported)
     ADD_FAILURE() << "no throw";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("not realised by any constant-curvature shape (residual 0.00025"),
-              std::string::npos) << e.what();
+              std::string::npos)
+        << e.what();
   }
 }
 
@@ -312,13 +318,24 @@ TEST(ActuatorLayouts, InvalidLayoutsAreRejectedWithTheReason) {
     return std::string("no throw");
   };
   using L = mk::ActuatorLayout<double>;
-  EXPECT_NE(message([] { L({0.0, 1.0}, {0.01, 0.01}); }).find("2 actuators; a section needs at least 3"), std::string::npos);
+  EXPECT_NE(message([] {
+              L({0.0, 1.0}, {0.01, 0.01});
+            }).find("2 actuators; a section needs at least 3"),
+            std::string::npos);
   EXPECT_NE(message([] { L({0.0, 1.0, 2.0}, {0.01, 0.01}); }).find("3 angles but 2 radii"), std::string::npos);
-  EXPECT_NE(message([] { L({0.0, 1.0, 2.0}, {0.01, 0.0, 0.01}); }).find("actuator 2: angle = 1, radius = 0"), std::string::npos);
-  EXPECT_NE(message([] { L({0.0, kPi, 2 * kPi}, {0.01, 0.01, 0.01}); }).find("one line through the axis"), std::string::npos);
+  EXPECT_NE(message([] {
+              L({0.0, 1.0, 2.0}, {0.01, 0.0, 0.01});
+            }).find("actuator 2: angle = 1, radius = 0"),
+            std::string::npos);
+  EXPECT_NE(message([] {
+              L({0.0, kPi, 2 * kPi}, {0.01, 0.01, 0.01});
+            }).find("one line through the axis"),
+            std::string::npos);
   const auto layout = L::evenly_spaced(4, 0.01);
-  EXPECT_NE(message([&] { layout.fit(Eigen::Vector3d::Zero(), true); }).find("3 displacements for 4 actuators"), std::string::npos);
-  EXPECT_NE(message([&] { layout.fit(Eigen::Vector4d(0, NAN, 0, 0), true); }).find("must be finite"), std::string::npos);
+  EXPECT_NE(message([&] { layout.fit(Eigen::Vector3d::Zero(), true); }).find("3 displacements for 4 actuators"),
+            std::string::npos);
+  EXPECT_NE(message([&] { layout.fit(Eigen::Vector4d(0, NAN, 0, 0), true); }).find("must be finite"),
+            std::string::npos);
 }
 
 // From first principles (docs/segmented_sections.md): n rigid links between discs, each disc i+1 =
@@ -372,9 +389,9 @@ void expect_jacobians(const typename Kind::template Parameters<double>& p,
   std::vector<typename Arm::Joints> points;
   typename Arm::Joints q;
   q << straight, straight;
-  points.push_back(q);                                   // straight
+  points.push_back(q);  // straight
   typename Arm::Joints nudge = Arm::Joints::LinSpaced(arm.num_joints(), 1.0, -0.7);
-  points.push_back(q + 1e-9 * nudge);                    // within 1e-9 of straight
+  points.push_back(q + 1e-9 * nudge);  // within 1e-9 of straight
   for (int n = 0; n < 5; ++n) points.push_back(mk::test::random_feasible(arm, rng));
   for (const auto& point : points) {
     for (double xi : {2.0, 1.5, 0.6}) {
@@ -575,7 +592,9 @@ void expect_disk_derivatives(const typename Kind::template Parameters<double>& p
       minus[j] -= h;
       numeric.col(j) = (project(plus) - project(minus)) / (2 * h);
     }
-    EXPECT_LT((J - numeric).cwiseAbs().maxCoeff(), 1e-8) << "q = " << q.transpose() << "\nJ\n" << J << "\nnumeric\n" << numeric;
+    EXPECT_LT((J - numeric).cwiseAbs().maxCoeff(), 1e-8) << "q = " << q.transpose() << "\nJ\n"
+                                                         << J << "\nnumeric\n"
+                                                         << numeric;
     // On the circle with a descent outward: the held set is the tangent, the derivative just outside.
     const Joints on_circle = projected;
     Joints outward = on_circle;
@@ -588,10 +607,12 @@ void expect_disk_derivatives(const typename Kind::template Parameters<double>& p
     Square just_outside;
     Joints at = outward;
     Kind::project(p, at, &just_outside);
-    EXPECT_LT((P.template topLeftCorner<2, 2>() - just_outside.template topLeftCorner<2, 2>()).cwiseAbs().maxCoeff(), 1e-8);
+    EXPECT_LT((P.template topLeftCorner<2, 2>() - just_outside.template topLeftCorner<2, 2>()).cwiseAbs().maxCoeff(),
+              1e-8);
     const Eigen::Vector2d tangent(-on_circle[1], on_circle[0]);
     EXPECT_LT((P.template topLeftCorner<2, 2>() * tangent - tangent).norm(), 1e-12 * tangent.norm());
-    EXPECT_LT((P.template topLeftCorner<2, 2>() * Eigen::Vector2d(on_circle[0], on_circle[1])).norm(), 1e-12 * p.max_bend);
+    EXPECT_LT((P.template topLeftCorner<2, 2>() * Eigen::Vector2d(on_circle[0], on_circle[1])).norm(),
+              1e-12 * p.max_bend);
     // A descent inward, or a point inside the disk: every direction free.
     EXPECT_TRUE(Kind::free_directions(p, on_circle, Joints(-descent)).isIdentity(0.0));
     Joints inside = on_circle * 0.5;
@@ -603,7 +624,8 @@ void expect_disk_derivatives(const typename Kind::template Parameters<double>& p
 }
 
 TEST(BendingDisk, ProjectionJacobianAndHeldDirectionsMatchCentralDifferences) {
-  expect_disk_derivatives<mk::InextensibleBending>(mk::InextensibleBendingParametersd{}.with_length(0.12).with_max_bend(kPi / 2));
+  expect_disk_derivatives<mk::InextensibleBending>(
+      mk::InextensibleBendingParametersd{}.with_length(0.12).with_max_bend(kPi / 2));
   expect_disk_derivatives<mk::ExtensibleBending>(
       mk::ExtensibleBendingParametersd{}.with_max_bend(2.5).with_length_range(0.1, 0.2));
 }
@@ -621,7 +643,8 @@ TEST(ActuatorLayouts, MapIsTheSlopeOfTheDisplacements) {
   for (int c = 0; c < 3; ++c) {
     Eigen::Vector3d x(b[0], b[1], e);
     x[c] += 1.0;
-    EXPECT_LT(((four.displacements(Eigen::Vector2d(x[0], x[1]), x[2]) - d) - A.col(c)).cwiseAbs().maxCoeff(), 1e-15) << c;
+    EXPECT_LT(((four.displacements(Eigen::Vector2d(x[0], x[1]), x[2]) - d) - A.col(c)).cwiseAbs().maxCoeff(), 1e-15)
+        << c;
   }
   // Tendon m at angle 0.3 + m pi / 2, radius 0.01: a pull where the bend points at it.
   EXPECT_NEAR(A(0, 0), -0.01 * std::cos(0.3), 1e-17);
@@ -654,7 +677,8 @@ void expect_float_matches_double(const typename Kind::template Parameters<double
     options.tolerance = 1e-5;  // float carries ~1e-7 m at these sizes; 1e-5 leaves the solver room
     const auto r = mk::solve_position(armf, target, armf.zero_joints(), options);
     EXPECT_TRUE(mk::within_limits(armf, r.q));
-    const double judged = (mk::tip_pose(armd, r.q.template cast<double>()).translation() - target.template cast<double>()).norm();
+    const double judged =
+        (mk::tip_pose(armd, r.q.template cast<double>()).translation() - target.template cast<double>()).norm();
     if (r.ok()) {
       EXPECT_LE(judged, 1.1e-5) << Kind::name();
     }
@@ -672,7 +696,8 @@ TEST(SectionKinds, FloatArmsOfEveryKindMatchDoubleAndSolve) {
       mk::InextensibleBendingParametersd{}.with_length(0.12).with_max_bend(kPi / 2));
   expect_float_matches_double<mk::TendonPairs, mk::Exact>(tendons());
   expect_float_matches_double<mk::SegmentedExtensors, mk::Modal<11>>(
-      mk::SegmentedSectionParametersd{}.with_rest_length(0.15).with_radius(0.0125).with_limits(0, 0.06).with_segments(3));
+      mk::SegmentedSectionParametersd{}.with_rest_length(0.15).with_radius(0.0125).with_limits(0, 0.06).with_segments(
+          3));
 }
 
 }  // namespace

@@ -16,7 +16,8 @@ namespace {
 template <class Model, class Scalar>
 mk::ElementVector<Scalar> elements(const Scalar* q3, Scalar xi = Scalar(1)) {
   mk::ElementVector<Scalar> e;
-  mk::evaluate_extensor_section<Model>(mk::paper::prototype_section<Scalar>(), mk::Vector3<Scalar>(q3[0], q3[1], q3[2]), xi, e);
+  mk::evaluate_extensor_section<Model>(mk::paper::prototype_section<Scalar>(), mk::Vector3<Scalar>(q3[0], q3[1], q3[2]),
+                                       xi, e);
   return e;
 }
 
@@ -57,7 +58,8 @@ TYPED_TEST(SectionModelsTyped, RotationsAreOrthonormalWithUnitDeterminant) {
       EXPECT_NEAR(R.determinant(), Scalar(1), 4 * tol);
     }
     const auto R11 = mk::rotation_from_elements(elements<mk::Modal<11>>(q, xi));
-    worst11 = std::max(worst11, double(((R11.transpose() * R11) - mk::Matrix3<Scalar>::Identity()).cwiseAbs().maxCoeff()));
+    worst11 =
+        std::max(worst11, double(((R11.transpose() * R11) - mk::Matrix3<Scalar>::Identity()).cwiseAbs().maxCoeff()));
   }
   // Modal<11>'s truncation: never more than the worst over the actuator box at the tip (the grid
   // includes the corner of largest bend), which is pinned to its measured figure.
@@ -123,10 +125,10 @@ TEST(SectionModels, ExactIsFiniteAndContinuousThroughTheStraightPose) {
 
 // Figure 15, section 2: q = [0, 0.036, 0] gives phi = 110 deg and lambda = 84.4 mm by eq. (2).
 TEST(SectionModels, CurveParametersOfFigure15Section2) {
-  const auto c = mk::CurveParametric::curve_parameters(mk::paper::prototype_section<double>(),
-                                                       mk::Vector3<double>(0, 0.036, 0));
-  EXPECT_NEAR(c[0], 0.084375, 1e-9);                 // lambda, m
-  EXPECT_NEAR(c[1] * 180 / EIGEN_PI, 110.0, 0.05);   // phi, deg
+  const auto c =
+      mk::CurveParametric::curve_parameters(mk::paper::prototype_section<double>(), mk::Vector3<double>(0, 0.036, 0));
+  EXPECT_NEAR(c[0], 0.084375, 1e-9);                // lambda, m
+  EXPECT_NEAR(c[1] * 180 / EIGEN_PI, 110.0, 0.05);  // phi, deg
 }
 
 // Straight poses: R = I and p = (0, 0, xi (L0 + l)) in every exact model; the CP model only bends.

@@ -136,7 +136,8 @@ bool reached(const Arm& arm, const Result& r, const Eigen::Vector3d& p, const Ei
   if (ok) {
     EXPECT_NEAR(double(r.position_error), m.position, 1e-12) << "the solver's position error is not the arm's";
     const Eigen::Matrix3d at = modalkin::pose(arm, r.q, xi < 0 ? double(arm.num_sections()) : xi, frame).linear();
-    EXPECT_TRUE(orientations_agree(double(r.orientation_error), m.angle, R, at)) << "the solver's orientation error is not the arm's";
+    EXPECT_TRUE(orientations_agree(double(r.orientation_error), m.angle, R, at))
+        << "the solver's orientation error is not the arm's";
   }
   return ok;
 }

@@ -26,10 +26,11 @@ namespace an = modalkin::analysis;
 
 namespace {
 
-constexpr const char* kElementNames[12] = {"T11", "T12", "T13", "T21", "T22", "T23", "T31", "T32", "T33",
-                                           "Px",  "Py",  "Pz"};
+constexpr const char* kElementNames[12] = {"T11", "T12", "T13", "T21", "T22", "T23",
+                                           "T31", "T32", "T33", "Px",  "Py",  "Pz"};
 // Table 3 as printed: Theta_3 row by row, then Psi_3.
-constexpr std::array<double, 12> kPaperTable3 = {0.88, 0.81, 1.02, 0.76, 0.76, 1.07, 0.82, 1.06, 0.43, 0.28, 0.31, 0.31};
+constexpr std::array<double, 12> kPaperTable3 = {0.88, 0.81, 1.02, 0.76, 0.76, 1.07,
+                                                 0.82, 1.06, 0.43, 0.28, 0.31, 0.31};
 
 template <class Model, int Sections>
 std::array<double, 12> tip_elements(const mk::Arm<double, Sections, Model>& arm, const Eigen::VectorXd& x) {
@@ -53,7 +54,8 @@ template <class Model, int Sections>
 ElementErrors element_errors(const std::array<double, 12>& range, const an::BoxSearchOptions& options, bool elements) {
   const auto arm = mk::paper::prototype_arm<double, Model, Sections>();
   const auto exact = mk::paper::prototype_arm<double, mk::Exact, Sections>();
-  const Eigen::VectorXd lower = Eigen::VectorXd::Constant(3 * Sections, 0.0), upper = Eigen::VectorXd::Constant(3 * Sections, 0.06);
+  const Eigen::VectorXd lower = Eigen::VectorXd::Constant(3 * Sections, 0.0),
+                        upper = Eigen::VectorXd::Constant(3 * Sections, 0.06);
   const int count = elements ? 25 : 1;
   const auto found = an::maximize_over_box(
       [&](const Eigen::VectorXd& x, Eigen::VectorXd& v) {
@@ -133,7 +135,8 @@ void tip_error_row(example::Csv& csv, const char* name, int order, const an::Box
   const auto one = element_errors<Model, 1>({}, section_search, false);
   const auto arm = element_errors<Model, 3>({}, arm_search, false);
   three = arm.tip_error;
-  std::fprintf(csv.get(), "%s,%d,%.6e,%.6e,%s\n", name, order, one.tip_error, arm.tip_error, joints(arm.tip_where).c_str());
+  std::fprintf(csv.get(), "%s,%d,%.6e,%.6e,%s\n", name, order, one.tip_error, arm.tip_error,
+               joints(arm.tip_where).c_str());
 }
 
 template <int... Orders>
@@ -164,11 +167,13 @@ int main(int argc, char** argv) {
   std::fprintf(table.get(), "tip_error_m,0.0043,%.9e,%.9e,,%s\n", paper11.tip_error, uniform11.tip_error,
                joints(paper11.tip_where).c_str());
 
-  example::Csv by_order(args.out / "tip_error_vs_order.csv", "model,order,one_section_m,three_sections_m,q_at_max_three");
+  example::Csv by_order(args.out / "tip_error_vs_order.csv",
+                        "model,order,one_section_m,three_sections_m,q_at_max_three");
   std::array<double, 11> three{};
   tip_errors_by_order(by_order, arm_search, section_search, std::make_integer_sequence<int, 11>{}, three);
   double full_three = 0, paper_three = 0;
-  tip_error_row<mk::ModalFull>(by_order, "msf", mk::generated::msf_full_precision_order, arm_search, section_search, full_three);
+  tip_error_row<mk::ModalFull>(by_order, "msf", mk::generated::msf_full_precision_order, arm_search, section_search,
+                               full_three);
   tip_error_row<mk::paper::PaperOrder11>(by_order, "paper_order_11", 11, arm_search, section_search, paper_three);
 
   // Checks: the search is not beaten by random samples; errors fall with the order at these bends;
@@ -178,9 +183,9 @@ int main(int argc, char** argv) {
   bool monotone = true;
   for (std::size_t i = 1; i < three.size(); ++i) monotone = monotone && three[i] <= three[i - 1] * 1.0001;
   const bool ok = sampled <= paper_three * (1 + 1e-9) && monotone && full_three < 1e-12 && paper11.tip_error > 0;
-  return example::verdict(
-      "error_accumulation", ok,
-      "tip error, paper's order 11 on three sections: " + example::sci(paper11.tip_error) + " m (paper 0.0043 m), " +
-          "Modal<11> " + example::sci(uniform11.tip_error) + " m; best of " + std::to_string(samples) +
-          " random samples " + example::sci(sampled) + " m; full order " + example::sci(full_three) + " m");
+  return example::verdict("error_accumulation", ok,
+                          "tip error, paper's order 11 on three sections: " + example::sci(paper11.tip_error) +
+                              " m (paper 0.0043 m), " + "Modal<11> " + example::sci(uniform11.tip_error) +
+                              " m; best of " + std::to_string(samples) + " random samples " + example::sci(sampled) +
+                              " m; full order " + example::sci(full_three) + " m");
 }

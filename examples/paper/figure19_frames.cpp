@@ -20,7 +20,8 @@ int main(int argc, char** argv) {
   const int points = args.short_run ? 5 : 20, starts = args.short_run ? 10 : 40;
   const auto readings = mk::paper::frame_readings();
   example::Csv table(args.out / "figure19_frames.csv",
-                     "model,reading,joint_offset_rad,tip_frame,inverse_target,line,points,reached,confirmed,worst_position_m,worst_orientation_rad");
+                     "model,reading,joint_offset_rad,tip_frame,inverse_target,line,points,reached,confirmed,worst_"
+                     "position_m,worst_orientation_rad");
   example::Csv solves(args.out / "figure19_points.csv", "model,reading,line,t,position_error,orientation_error,status");
   bool ok = true;
   std::string summary;
@@ -48,6 +49,6 @@ int main(int argc, char** argv) {
   study(std::common_type<mk::Modal<11>>{}, "msf11");
   study(std::common_type<mk::Exact>{}, "exact");
   summary = std::to_string(only >= 0 ? 1 : readings.size()) +
-            " readings, msf11 and exact, every unreached point confirmed by multistart";
+      " readings, msf11 and exact, every unreached point confirmed by multistart";
   return example::verdict("figure19_frames", ok, ok ? summary : "an unreached point was beaten by the multistart");
 }

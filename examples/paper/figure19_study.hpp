@@ -60,8 +60,8 @@ inline Eigen::Vector3d figure19_zxz(int line, double t) {
 
 struct LineResult {
   int points = 0;
-  int reached = 0;        // within 1e-6 m and 1e-5 rad
-  int confirmed = 0;      // unreached points where the multistart found nothing better
+  int reached = 0;                                   // within 1e-6 m and 1e-5 rad
+  int confirmed = 0;                                 // unreached points where the multistart found nothing better
   double worst_position = 0, worst_orientation = 0;  // over the unreached points
   std::vector<double> objective_gap;  // per unreached point: (ours - multistart) / ours, <= 1e-3 to confirm
 };

@@ -18,7 +18,8 @@ int main(int argc, char** argv) {
   const Eigen::Vector3d centre(0.3, 0.0, 0.3);
   const double radius = 0.05, standoff = 0.05;
   const int n = args.short_run ? 8 : 30;
-  example::Csv path(args.out / "inspection.csv", "point,target_x,target_y,target_z,tip_x,tip_y,tip_z,position_error,aim_error,status");
+  example::Csv path(args.out / "inspection.csv",
+                    "point,target_x,target_y,target_z,tip_x,tip_y,tip_z,position_error,aim_error,status");
   example::Csv arms(args.out / "inspection_arms.csv", example::kFrameHeader);
   {
     example::Csv sphere(args.out / "inspection_sphere.csv", "x,y,z,radius");
@@ -43,8 +44,8 @@ int main(int argc, char** argv) {
     const auto tip = mk::tip_pose(arm, r.q);
     ok = ok && mk::within_limits(arm, r.q) && tip.matrix().allFinite();
     std::fprintf(path.get(), "%d,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.3e,%.3e,%s\n", k, p.x(), p.y(), p.z(),
-                 tip.translation().x(), tip.translation().y(), tip.translation().z(), r.position_error, r.orientation_error,
-                 mk::to_string(r.status));
+                 tip.translation().x(), tip.translation().y(), tip.translation().z(), r.position_error,
+                 r.orientation_error, mk::to_string(r.status));
     if (k % (n / 4) == 0 || k == n - 1) {
       mk::try_backbone(arm, r.q, frames.data(), 31);
       for (int m = 0; m < 31; ++m) example::write_frame(arms.get(), "inspect" + std::to_string(k), m, frames[m]);

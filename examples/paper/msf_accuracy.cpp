@@ -12,7 +12,8 @@ namespace mk = modalkin;
 template <int... Orders>
 void row(std::FILE* f, const mk::SectionParameters<double>& s, double phi_deg, int grid,
          std::integer_sequence<int, Orders...>) {
-  ((std::fprintf(f, "%.1f,%d,%.6e\n", phi_deg, Orders + 1, mk::max_element_error<mk::Modal<Orders + 1>>(s, grid))), ...);
+  ((std::fprintf(f, "%.1f,%d,%.6e\n", phi_deg, Orders + 1, mk::max_element_error<mk::Modal<Orders + 1>>(s, grid))),
+   ...);
   std::fprintf(f, "%.1f,%d,%.6e\n", phi_deg, mk::generated::msf_full_precision_order,
                mk::max_element_error<mk::ModalFull>(s, grid));
 }

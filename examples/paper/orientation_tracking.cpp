@@ -22,15 +22,17 @@ int main(int argc, char** argv) {
   const auto args = example::parse(argc, argv);
   const auto readings = mk::paper::frame_readings();
   if (args.reading >= static_cast<int>(readings.size())) {
-    return example::verdict("orientation_tracking", false, "--reading takes 0 to " + std::to_string(readings.size() - 1));
+    return example::verdict("orientation_tracking", false,
+                            "--reading takes 0 to " + std::to_string(readings.size() - 1));
   }
   const auto& reading = readings[static_cast<std::size_t>(args.reading < 0 ? 0 : args.reading)];
   const Arm arm = mk::paper::prototype_arm<double, mk::Modal<11>>(reading.joint_offset_angle);
   mk::PoseOptions options;
   options.frame = reading.tip_frame;
   const int n = args.short_run ? 8 : 25;
-  example::Csv path(args.out / "orientation_tracking.csv",
-                    "case,point,t,target_x,target_y,target_z,tip_x,tip_y,tip_z,position_error,orientation_error,status");
+  example::Csv path(
+      args.out / "orientation_tracking.csv",
+      "case,point,t,target_x,target_y,target_z,tip_x,tip_y,tip_z,position_error,orientation_error,status");
   example::Csv arms(args.out / "orientation_tracking_arms.csv", example::kFrameHeader);
   const auto orientations = mk::paper::line_orientations();
   bool ok = true;
@@ -54,8 +56,8 @@ int main(int argc, char** argv) {
       if (hit) q = r.q;  // warm start along the path from reached points only
       const auto tip = mk::tip_pose(arm, r.q, reading.tip_frame);
       ok = ok && mk::within_limits(arm, r.q) && tip.matrix().allFinite() && r.status != mk::SolveStatus::invalid_input;
-      std::fprintf(path.get(), "%s,%d,%.4f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.3e,%.3e,%s\n", name.c_str(), k, t, p.x(), p.y(),
-                   p.z(), tip.translation().x(), tip.translation().y(), tip.translation().z(), r.position_error,
+      std::fprintf(path.get(), "%s,%d,%.4f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.3e,%.3e,%s\n", name.c_str(), k, t, p.x(),
+                   p.y(), p.z(), tip.translation().x(), tip.translation().y(), tip.translation().z(), r.position_error,
                    r.orientation_error, mk::to_string(r.status));
       if (k % (n / 4) == 0 || k == n - 1) {
         mk::try_backbone(arm, r.q, frames.data(), 31);
@@ -64,7 +66,7 @@ int main(int argc, char** argv) {
     }
     if (c == 3 && args.reading < 0) ok = ok && reached == n;  // under eq. 22 the sweep is realizable all the way
     summary += "(" + name + ") " + std::to_string(reached) + "/" + std::to_string(n) + " reached, worst " +
-               example::sci(worst_dp) + " m " + example::sci(worst_dtheta) + " rad; ";
+        example::sci(worst_dp) + " m " + example::sci(worst_dtheta) + " rad; ";
   }
   return example::verdict("orientation_tracking", ok, "frames: " + reading.name + "; " + summary);
 }

@@ -17,12 +17,14 @@ int main(int argc, char** argv) {
   const auto args = example::parse(argc, argv);
   const Arm arm = mk::paper::prototype_arm<double, mk::Modal<11>>();
   const int n = args.short_run ? 25 : 100;
-  example::Csv path(args.out / "tracking.csv", "trajectory,point,t,target_x,target_y,target_z,tip_x,tip_y,tip_z,error,us,iterations,status");
+  example::Csv path(args.out / "tracking.csv",
+                    "trajectory,point,t,target_x,target_y,target_z,tip_x,tip_y,tip_z,error,us,iterations,status");
   example::Csv arms(args.out / "tracking_arms.csv", example::kFrameHeader);
   bool ok = true;
   std::string summary;
   Arm::Frames frames(31);
-  for (const auto& [name, trajectory] : {std::pair{"spiral", &mk::paper::spiral_point}, std::pair{"arc", &mk::paper::arc_point}}) {
+  for (const auto& [name, trajectory] :
+       {std::pair{"spiral", &mk::paper::spiral_point}, std::pair{"arc", &mk::paper::arc_point}}) {
     std::mt19937_64 rng(18);
     std::uniform_real_distribution<double> u(0.0, 0.06);
     Arm::Joints q;
@@ -45,12 +47,13 @@ int main(int argc, char** argv) {
                    r.position_error, us, r.iterations, mk::to_string(r.status));
       if (k % (n / 5) == 0 || k == n - 1) {  // a few arm shapes along the way
         mk::try_backbone(arm, q, frames.data(), 31);
-        for (int m = 0; m < 31; ++m) example::write_frame(arms.get(), std::string(name) + std::to_string(k), m, frames[m]);
+        for (int m = 0; m < 31; ++m)
+          example::write_frame(arms.get(), std::string(name) + std::to_string(k), m, frames[m]);
       }
     }
     ok = ok && converged == n && worst <= 1e-6;
     summary += std::string(name) + " " + std::to_string(converged) + "/" + std::to_string(n) + " worst " +
-               example::sci(worst) + " m; ";
+        example::sci(worst) + " m; ";
   }
   return example::verdict("tracking", ok, summary);
 }

@@ -23,7 +23,8 @@ int main(int argc, char** argv) {
   const Eigen::Isometry3d start = mk::pose(arm, q, 3.0);
   const Eigen::Matrix3d level = start.linear();  // the object's orientation, held all along
   const int n = args.short_run ? 8 : 30;
-  example::Csv path(args.out / "whole_arm.csv", "point,target_x,target_y,target_z,grip_x,grip_y,grip_z,position_error,orientation_error,status");
+  example::Csv path(args.out / "whole_arm.csv",
+                    "point,target_x,target_y,target_z,grip_x,grip_y,grip_z,position_error,orientation_error,status");
   example::Csv arms(args.out / "whole_arm_arms.csv", example::kFrameHeader);
   Arm::Frames frames(41);
   int reached = 0;
@@ -38,7 +39,8 @@ int main(int argc, char** argv) {
     worst_dtheta = std::max(worst_dtheta, double(r.orientation_error));
     if (r.ok()) q = r.q;
     const auto grip = mk::pose(arm, r.q, 3.0);
-    ok = ok && mk::within_limits(arm, r.q) && grip.matrix().allFinite() && (r.q.tail<3>() - grasp.tail<3>()).norm() < 1e-12;
+    ok = ok && mk::within_limits(arm, r.q) && grip.matrix().allFinite() &&
+        (r.q.tail<3>() - grasp.tail<3>()).norm() < 1e-12;
     std::fprintf(path.get(), "%d,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.3e,%.3e,%s\n", k, p.x(), p.y(), p.z(),
                  grip.translation().x(), grip.translation().y(), grip.translation().z(), r.position_error,
                  r.orientation_error, mk::to_string(r.status));
@@ -49,6 +51,7 @@ int main(int argc, char** argv) {
   }
   ok = ok && reached == n;
   return example::verdict("whole_arm_manipulation", ok,
-                          std::to_string(reached) + "/" + std::to_string(n) + " path points at fixed orientation, worst " +
-                              example::sci(worst_dp) + " m " + example::sci(worst_dtheta) + " rad; grasp held");
+                          std::to_string(reached) + "/" + std::to_string(n) +
+                              " path points at fixed orientation, worst " + example::sci(worst_dp) + " m " +
+                              example::sci(worst_dtheta) + " rad; grasp held");
 }

@@ -32,6 +32,6 @@ int main(int argc, char** argv) {
   }
   ok = ok && reach1 <= 0.21 + 1e-12 && reach3 <= 0.63 + 1e-12;
   return example::verdict("workspace", ok,
-                          std::to_string(n) + " samples each; farthest tip " + std::to_string(reach1) + " m (one section), " +
-                              std::to_string(reach3) + " m (three)");
+                          std::to_string(n) + " samples each; farthest tip " + std::to_string(reach1) +
+                              " m (one section), " + std::to_string(reach3) + " m (three)");
 }

@@ -37,7 +37,9 @@ void import_numpy() {
   if (numpy != nullptr) return;
   nb::module_ np = nb::module_::import_("numpy");
   const auto keep = [&](const char* name) { return nb::object(np.attr(name)).release(); };
-  numpy = new Numpy{keep("empty"), keep("asarray"), keep("ascontiguousarray"),
+  numpy = new Numpy{keep("empty"),
+                    keep("asarray"),
+                    keep("ascontiguousarray"),
                     {keep("float64"), keep("bool_"), keep("uint8"), keep("int32")}};
 }
 
@@ -83,26 +85,33 @@ InArray as_float64(nb::handle value, const char* name) {
     try {
       converted = numpy->asarray(value, numpy->dtypes[0]);
     } catch (const nb::python_error&) {
-      throw nb::type_error((std::string(name) + ": expected numbers (a float64 array or a sequence of numbers), "
-                            "got a " + python_type_name(value) + " that is not one").c_str());
+      throw nb::type_error((std::string(name) +
+                            ": expected numbers (a float64 array or a sequence of numbers), "
+                            "got a " +
+                            python_type_name(value) + " that is not one")
+                               .c_str());
     }
     source = converted;
   } else if (!PyObject_CheckBuffer(value.ptr())) {
-    throw nb::type_error((std::string(name) + ": expected a float64 array or a sequence of numbers, got " +
-                          python_type_name(value)).c_str());
+    throw nb::type_error(
+        (std::string(name) + ": expected a float64 array or a sequence of numbers, got " + python_type_name(value))
+            .c_str());
   }
   InArray a;
   if (PyObject_GetBuffer(source.ptr(), &a.view_, PyBUF_RECORDS_RO) != 0) {
     PyErr_Clear();
     throw nb::type_error((std::string(name) + ": expected a float64 array, got a " + python_type_name(value) +
-                          " whose buffer cannot be read").c_str());
+                          " whose buffer cannot be read")
+                             .c_str());
   }
   a.holds_view_ = true;
   if (!is_float64(a.view_)) {
-    const std::string dtype = nb::hasattr(value, "dtype") ? text_of(nb::object(value.attr("dtype")))
-                                                          : "'" + std::string(a.view_.format ? a.view_.format : "B") + "'";
+    const std::string dtype = nb::hasattr(value, "dtype")
+        ? text_of(nb::object(value.attr("dtype")))
+        : "'" + std::string(a.view_.format ? a.view_.format : "B") + "'";
     throw nb::type_error((std::string(name) + ": expected a float64 array, got dtype " + dtype +
-                          " (convert it with .astype(numpy.float64))").c_str());
+                          " (convert it with .astype(numpy.float64))")
+                             .c_str());
   }
   if (a.view_.ndim > static_cast<int>(InArray::kMaxDims)) {
     throw nb::value_error((std::string(name) + ": " + std::to_string(a.view_.ndim) + " dimensions").c_str());
@@ -163,6 +172,11 @@ Eigen::VectorXd to_vector(const InArray& a, std::size_t row) {
   return v;
 }
 
+void copy_row(const InArray& a, std::size_t row, Eigen::VectorXd& v) noexcept {
+  const BatchArray<const double> rows = batch_rows(a);
+  for (Eigen::Index k = 0; k < v.size(); ++k) v[k] = rows(row, static_cast<std::size_t>(k));
+}
+
 Eigen::Vector3d to_vector3(const InArray& a, std::size_t row) {
   const BatchArray<const double> rows = batch_rows(a);
   return {rows(row, 0), rows(row, 1), rows(row, 2)};
@@ -211,7 +225,8 @@ OutArray out_array(nb::handle out, std::initializer_list<std::size_t> shape) {
   bool fits = view.ndim == static_cast<int>(shape.size());
   std::ptrdiff_t stride = 8;
   for (int i = view.ndim; fits && i-- > 0;) {
-    fits = view.shape[i] == static_cast<Py_ssize_t>(shape.begin()[i]) && (view.shape[i] < 2 || view.strides[i] == stride);
+    fits =
+        view.shape[i] == static_cast<Py_ssize_t>(shape.begin()[i]) && (view.shape[i] < 2 || view.strides[i] == stride);
     stride *= view.shape[i];
   }
   void* data = view.buf;

@@ -76,6 +76,8 @@ inline BatchArray<const double> batch_rows(const InArray& a) {
 
 // A 1-D array of length n as an Eigen vector (copied: the arm's Joints).
 Eigen::VectorXd to_vector(const InArray& a, std::size_t row = 0);
+// The same into v, which must have the row's length: no allocation.
+void copy_row(const InArray& a, std::size_t row, Eigen::VectorXd& v) noexcept;
 Eigen::Vector3d to_vector3(const InArray& a, std::size_t row = 0);
 // A (3, 3), or row r of an (M, 3, 3), array.
 Eigen::Matrix3d to_matrix3(const InArray& a, std::size_t row = 0);
@@ -89,7 +91,9 @@ class OutArray {
   explicit OutArray(nb::object array, void* data) : array_(std::move(array)), data_(data) {}
   double* data() const noexcept { return static_cast<double*>(data_); }
   template <class T>
-  T* data_as() const noexcept { return static_cast<T*>(data_); }
+  T* data_as() const noexcept {
+    return static_cast<T*>(data_);
+  }
   nb::object object() const { return array_; }
   bool valid() const noexcept { return array_.is_valid(); }
 

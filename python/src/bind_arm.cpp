@@ -29,7 +29,8 @@ double single_xi(const AnyArm& arm, nb::handle xi, const char* what) {
   const bool has_axes = nb::hasattr(xi, "shape") && nb::len(nb::object(xi.attr("shape"))) > 0;  // (1,) is not a number
   if (has_axes || nb::isinstance<nb::bool_>(xi) || !nb::try_cast(xi, value, /*convert=*/true)) {
     throw nb::type_error((std::string(what) + ": xi must be a number (or None for the tip), got " +
-                          nb::cast<std::string>(nb::handle(xi.type()).attr("__name__"))).c_str());
+                          nb::cast<std::string>(nb::handle(xi.type()).attr("__name__")))
+                             .c_str());
   }
   return value;
 }
@@ -46,7 +47,7 @@ struct BatchXiArgument {
 BatchXiArgument batch_xi(const AnyArm& arm, nb::handle xi, std::size_t M, const char* what) {
   BatchXiArgument out;
   const bool array_like = nb::isinstance<nb::list>(xi) || nb::isinstance<nb::tuple>(xi) ||
-                          (nb::hasattr(xi, "shape") && nb::len(nb::object(xi.attr("shape"))) > 0);
+      (nb::hasattr(xi, "shape") && nb::len(nb::object(xi.attr("shape"))) > 0);
   if (!array_like) {
     out.all = single_xi(arm, xi, what);
     return out;
@@ -102,8 +103,11 @@ nb::object pose(const PyArm& self, nb::handle q, nb::handle xi, JointFrame frame
   const InArray Q = joints_argument(arm, q);
   if (Q.ndim() == 1) {
     const double at = single_xi(arm, xi, "pose");
-    const Eigen::VectorXd joints = to_vector(Q);
     OutArray out = out_array(out_argument, {4, 4});
+    // The arm's own scratch (no allocation), filled after the last call into Python: under the GIL no
+    // other thread runs between here and the result.
+    Eigen::VectorXd& joints = arm.joints_scratch();
+    copy_row(Q, 0, joints);
     if (arm.pose(joints, at, frame, out.data()) != Status::ok) reject(arm, "pose", joints, at);
     return out.object();
   }
@@ -128,9 +132,10 @@ nb::object jacobian(const PyArm& self, nb::handle q, nb::handle xi, JointFrame f
   const std::size_t n = static_cast<std::size_t>(arm.num_joints());
   if (Q.ndim() == 1) {
     const double at = single_xi(arm, xi, "jacobian");
-    const Eigen::VectorXd joints = to_vector(Q);
     OutArray J = out_array(out_argument, {6, n});
     OutArray T = with_pose ? new_array({4, 4}) : OutArray();
+    Eigen::VectorXd& joints = arm.joints_scratch();  // as in pose
+    copy_row(Q, 0, joints);
     if (arm.jacobian(joints, at, frame, J.data(), with_pose ? T.data() : nullptr) != Status::ok) {
       reject(arm, "jacobian", joints, at);
     }
@@ -155,8 +160,8 @@ nb::object backbone(const PyArm& self, nb::handle q, int count, const std::strin
   const AnyArm& arm = *self.impl;
   const OnInvalid mode = on_invalid(invalid);
   if (count < 2 || count > 1000000) {
-    throw nb::value_error(("backbone: count = " + std::to_string(count) +
-                           ": expected 2 (base and tip) to 1000000 frames").c_str());
+    throw nb::value_error(
+        ("backbone: count = " + std::to_string(count) + ": expected 2 (base and tip) to 1000000 frames").c_str());
   }
   const InArray Q = joints_argument(arm, q);
   const std::size_t frames = static_cast<std::size_t>(count);
@@ -202,7 +207,8 @@ nb::object project_to_limits(const PyArm& self, nb::handle q) {
     for (Eigen::Index j = 0; j < joints.size(); ++j) {
       if (!std::isfinite(joints[j])) {
         throw nb::value_error(("project_to_limits: q" + (Q.ndim() == 2 ? "[" + std::to_string(r) + "]" : "") + "[" +
-                               std::to_string(j) + "] = " + std::to_string(joints[j]) + ": q must be finite").c_str());
+                               std::to_string(j) + "] = " + std::to_string(joints[j]) + ": q must be finite")
+                                  .c_str());
       }
     }
     arm.project_to_limits(joints);
@@ -221,7 +227,8 @@ std::vector<Parameters> sections_of(const nb::sequence& sections, const char* ki
     if (!nb::try_cast(sections[i], p)) {
       throw nb::type_error(("sections[" + std::to_string(i) + "] is a " +
                             nb::cast<std::string>(nb::handle(sections[i].type()).attr("__name__")) +
-                            ", sections[0] a " + kind_class + ": an arm's sections are of one kind").c_str());
+                            ", sections[0] a " + kind_class + ": an arm's sections are of one kind")
+                               .c_str());
     }
     out.push_back(p);
   }
@@ -295,9 +302,11 @@ std::string repr(const PyArm& self) {
 
 nb::list sections_list(const PyArm& self) {
   nb::list out;
-  std::visit([&](const auto& list) {
-    for (const auto& p : list) out.append(nb::cast(p));
-  }, self.sections);
+  std::visit(
+      [&](const auto& list) {
+        for (const auto& p : list) out.append(nb::cast(p));
+      },
+      self.sections);
   return out;
 }
 
@@ -315,8 +324,10 @@ void bind_arm(nb::module_& m) {
            "model"_a = "msf11", "routed"_a = false,
            nb::sig(("def __init__(self, sections: Sequence[SectionParameters | ExtensibleBendingParameters | "
                     "InextensibleBendingParameters | TendonPairsParameters | SegmentedSectionParameters], "
-                    "joint_offsets: " + array_like + " | None = None, base: " + array_like +
-                    " | None = None, model: str = 'msf11', routed: bool = False) -> None").c_str()),
+                    "joint_offsets: " +
+                    array_like + " | None = None, base: " + array_like +
+                    " | None = None, model: str = 'msf11', routed: bool = False) -> None")
+                       .c_str()),
            "sections: one parameter object per section, all of one kind (the kind of the arm).\n"
            "joint_offsets: (N, 4, 4) rigid transforms, offset k after section k (None: identities).\n"
            "base: (4, 4) rigid transform of the arm's base in the world (None: the identity).\n"
@@ -328,97 +339,129 @@ void bind_arm(nb::module_& m) {
       .def("pose", &pose, "q"_a, "xi"_a.none() = nb::none(), "frame"_a = JointFrame::after_offset, nb::kw_only(),
            "threads"_a = 1, "invalid"_a = "raise", "out"_a.none() = nb::none(),
            nb::sig(("def pose(self, q: " + array_like + ", xi: " + xi_type +
-                    " = None, frame: JointFrame = modalkin._modalkin.JointFrame.after_offset, *, threads: int = 1, invalid: str = 'raise', "
-                    "out: numpy.typing.NDArray[numpy.float64] | None = None) -> " + ndarray).c_str()),
+                    " = None, frame: JointFrame = modalkin._modalkin.JointFrame.after_offset, *, threads: int = 1, "
+                    "invalid: str = 'raise', "
+                    "out: numpy.typing.NDArray[numpy.float64] | None = None) -> " +
+                    ndarray)
+                       .c_str()),
            "The pose at xi: q of shape (n,) gives (4, 4); a batch q of shape (M, n) gives (M, 4, 4), with\n"
            "xi one number or one per row (M,), computed by the C++ batch functions with the GIL released on\n"
            "`threads` threads (0: one per hardware thread).\n"
            "Raises ValueError for a non-finite q or xi, or xi outside [0, N], naming the entry; for a batch,\n"
            "invalid='nan' gives NaN rows instead. out: a C-contiguous float64 array of the result's shape to\n"
            "write into (and return): no allocation per call, for loops at a controller's rate.")
-      .def("jacobian", &jacobian, "q"_a, "xi"_a.none() = nb::none(), "frame"_a = JointFrame::after_offset, nb::kw_only(),
-           "with_pose"_a = false, "threads"_a = 1, "invalid"_a = "raise", "out"_a.none() = nb::none(),
+      .def("jacobian", &jacobian, "q"_a, "xi"_a.none() = nb::none(), "frame"_a = JointFrame::after_offset,
+           nb::kw_only(), "with_pose"_a = false, "threads"_a = 1, "invalid"_a = "raise", "out"_a.none() = nb::none(),
            nb::sig(("def jacobian(self, q: " + array_like + ", xi: " + xi_type +
-                    " = None, frame: JointFrame = modalkin._modalkin.JointFrame.after_offset, *, with_pose: bool = False, threads: int = 1, "
-                    "invalid: str = 'raise', out: numpy.typing.NDArray[numpy.float64] | None = None) -> " + ndarray + " | tuple[" +
-                    ndarray + ", " + ndarray + "]").c_str()),
+                    " = None, frame: JointFrame = modalkin._modalkin.JointFrame.after_offset, *, with_pose: bool = "
+                    "False, threads: int = 1, "
+                    "invalid: str = 'raise', out: numpy.typing.NDArray[numpy.float64] | None = None) -> " +
+                    ndarray + " | tuple[" + ndarray + ", " + ndarray + "]")
+                       .c_str()),
            "The geometric Jacobian at xi, (6, n): linear velocity (m per unit of q) on top, angular (rad per\n"
            "unit) below, in the base frame; columns of sections beyond xi are zero. A batch q (M, n) gives\n"
            "(M, 6, n). with_pose=True returns (J, T) with the pose(s) too. Errors and out as pose().")
       .def("backbone", &backbone, "q"_a, "count"_a = 32, nb::kw_only(), "invalid"_a = "raise",
-           nb::sig(("def backbone(self, q: " + array_like + ", count: int = 32, *, invalid: str = 'raise') -> " +
-                    ndarray).c_str()),
+           nb::sig(
+               ("def backbone(self, q: " + array_like + ", count: int = 32, *, invalid: str = 'raise') -> " + ndarray)
+                   .c_str()),
            "Frames at `count` points evenly spaced in xi over [0, N], (count, 4, 4); at integer xi, after the\n"
            "joint offset. A batch q (M, n) gives (M, count, 4, 4).")
-      .def("tip_pose",
-           [](const PyArm& self, nb::handle q) { return pose(self, q, nb::none(), JointFrame::after_offset, 1, "raise", nb::none()); },
-           "q"_a, nb::sig(("def tip_pose(self, q: " + array_like + ") -> " + ndarray).c_str()),
-           "pose(q) at the tip, xi = N (after the last joint offset: a tool offset).")
+      .def(
+          "tip_pose",
+          [](const PyArm& self, nb::handle q) {
+            return pose(self, q, nb::none(), JointFrame::after_offset, 1, "raise", nb::none());
+          },
+          "q"_a, nb::sig(("def tip_pose(self, q: " + array_like + ") -> " + ndarray).c_str()),
+          "pose(q) at the tip, xi = N (after the last joint offset: a tool offset).")
       .def("within_limits", &within_limits, "q"_a,
-           nb::sig(("def within_limits(self, q: " + array_like + ") -> bool | numpy.typing.NDArray[numpy.bool_]").c_str()),
+           nb::sig(
+               ("def within_limits(self, q: " + array_like + ") -> bool | numpy.typing.NDArray[numpy.bool_]").c_str()),
            "True when q (n,) is finite and within every section's feasible set; a bool array for (M, n).")
       .def("project_to_limits", &project_to_limits, "q"_a,
            nb::sig(("def project_to_limits(self, q: " + array_like + ") -> " + ndarray).c_str()),
            "q moved to the nearest feasible point of each section (a new array of q's shape).")
-      .def("zero_joints", [](const PyArm& self) {
-             return from_vector(Eigen::VectorXd::Zero(self.impl->num_joints()));
-           }, nb::sig(("def zero_joints(self) -> " + ndarray).c_str()), "q = 0, shape (n,).")
-      .def_prop_ro("kind", [](const PyArm& self) { return std::string(self.impl->kind()); },
-                   "The section kind: 'extensors', 'extensible_bending', 'inextensible_bending', 'tendon_pairs',\n"
-                   "'segmented_extensors'.")
-      .def_prop_ro("routed", [](const PyArm& self) { return self.routed; },
-                   "True for tendon-pair sections commanded by motors routed through the proximal sections.")
-      .def_prop_ro("model", [](const PyArm& self) { return self.impl->model(); }, "The section model's name.")
-      .def_prop_ro("num_sections", [](const PyArm& self) { return self.impl->num_sections(); }, "N.")
-      .def_prop_ro("num_joints", [](const PyArm& self) { return self.impl->num_joints(); }, "n = dof * N.")
-      .def_prop_ro("dof", [](const PyArm& self) { return self.impl->dof(); }, "Joint variables per section.")
-      .def_prop_ro("box_limits", [](const PyArm& self) { return self.impl->box_limits(); },
-                   "True when the feasible set is the box [lower_limits, upper_limits] (else a disk of bending\n"
-                   "inside it).")
-      .def_prop_ro("joint_names", [](const PyArm& self) {
-             std::vector<std::string> names;
-             for (int j = 0; j < self.impl->num_joints(); ++j) names.push_back(self.impl->joint_name(j));
-             return names;
-           }, "What each joint variable is, e.g. 'section 2 actuator 1'.")
-      .def_prop_ro("lower_limits", [](const PyArm& self) { return from_vector(self.impl->lower_limits()); },
-                   nb::sig(("def lower_limits(self) -> " + ndarray).c_str()), "The box bounding the feasible set, (n,).")
-      .def_prop_ro("upper_limits", [](const PyArm& self) { return from_vector(self.impl->upper_limits()); },
-                   nb::sig(("def upper_limits(self) -> " + ndarray).c_str()), "The box bounding the feasible set, (n,).")
-      .def_prop_ro("joint_offsets", [](const PyArm& self) {
-             const std::size_t N = static_cast<std::size_t>(self.impl->num_sections());
-             OutArray out = new_array({N, 4, 4});
-             for (std::size_t k = 0; k < N; ++k) {
-               const Eigen::Matrix4d T = self.impl->joint_offset(static_cast<int>(k)).matrix();
-               for (int i = 0; i < 4; ++i)
-                 for (int c = 0; c < 4; ++c) out.data()[16 * k + 4 * i + c] = T(i, c);
-             }
-             return out.object();
-           }, nb::sig(("def joint_offsets(self) -> " + ndarray).c_str()), "(N, 4, 4): offset k follows section k.")
-      .def_prop_ro("base", [](const PyArm& self) { return from_transform(self.impl->base()); },
-                   nb::sig(("def base(self) -> " + ndarray).c_str()), "(4, 4): the base mount.")
+      .def(
+          "zero_joints", [](const PyArm& self) { return from_vector(Eigen::VectorXd::Zero(self.impl->num_joints())); },
+          nb::sig(("def zero_joints(self) -> " + ndarray).c_str()), "q = 0, shape (n,).")
+      .def_prop_ro(
+          "kind", [](const PyArm& self) { return std::string(self.impl->kind()); },
+          "The section kind: 'extensors', 'extensible_bending', 'inextensible_bending', 'tendon_pairs',\n"
+          "'segmented_extensors'.")
+      .def_prop_ro(
+          "routed", [](const PyArm& self) { return self.routed; },
+          "True for tendon-pair sections commanded by motors routed through the proximal sections.")
+      .def_prop_ro(
+          "model", [](const PyArm& self) { return self.impl->model(); }, "The section model's name.")
+      .def_prop_ro(
+          "num_sections", [](const PyArm& self) { return self.impl->num_sections(); }, "N.")
+      .def_prop_ro(
+          "num_joints", [](const PyArm& self) { return self.impl->num_joints(); }, "n = dof * N.")
+      .def_prop_ro(
+          "dof", [](const PyArm& self) { return self.impl->dof(); }, "Joint variables per section.")
+      .def_prop_ro(
+          "box_limits", [](const PyArm& self) { return self.impl->box_limits(); },
+          "True when the feasible set is the box [lower_limits, upper_limits] (else a disk of bending\n"
+          "inside it).")
+      .def_prop_ro(
+          "joint_names",
+          [](const PyArm& self) {
+            std::vector<std::string> names;
+            for (int j = 0; j < self.impl->num_joints(); ++j) names.push_back(self.impl->joint_name(j));
+            return names;
+          },
+          "What each joint variable is, e.g. 'section 2 actuator 1'.")
+      .def_prop_ro(
+          "lower_limits", [](const PyArm& self) { return from_vector(self.impl->lower_limits()); },
+          nb::sig(("def lower_limits(self) -> " + ndarray).c_str()), "The box bounding the feasible set, (n,).")
+      .def_prop_ro(
+          "upper_limits", [](const PyArm& self) { return from_vector(self.impl->upper_limits()); },
+          nb::sig(("def upper_limits(self) -> " + ndarray).c_str()), "The box bounding the feasible set, (n,).")
+      .def_prop_ro(
+          "joint_offsets",
+          [](const PyArm& self) {
+            const std::size_t N = static_cast<std::size_t>(self.impl->num_sections());
+            OutArray out = new_array({N, 4, 4});
+            for (std::size_t k = 0; k < N; ++k) {
+              const Eigen::Matrix4d T = self.impl->joint_offset(static_cast<int>(k)).matrix();
+              for (int i = 0; i < 4; ++i)
+                for (int c = 0; c < 4; ++c) out.data()[16 * k + 4 * i + c] = T(i, c);
+            }
+            return out.object();
+          },
+          nb::sig(("def joint_offsets(self) -> " + ndarray).c_str()), "(N, 4, 4): offset k follows section k.")
+      .def_prop_ro(
+          "base", [](const PyArm& self) { return from_transform(self.impl->base()); },
+          nb::sig(("def base(self) -> " + ndarray).c_str()), "(4, 4): the base mount.")
       .def_prop_ro("sections", &sections_list, "The sections' parameters (copies).")
-      .def("__reduce__", [](const PyArm& self) {  // pickle (multiprocessing): rebuilt from its description
+      .def("__reduce__",
+           [](const PyArm& self) {  // pickle (multiprocessing): rebuilt from its description
              const nb::object arm = nb::cast(self, nb::rv_policy::reference);
-             return nb::make_tuple(nb::type<PyArm>(), nb::make_tuple(sections_list(self), arm.attr("joint_offsets"),
-                                                                  arm.attr("base"), self.impl->model(), self.routed));
+             return nb::make_tuple(nb::type<PyArm>(),
+                                   nb::make_tuple(sections_list(self), arm.attr("joint_offsets"), arm.attr("base"),
+                                                  self.impl->model(), self.routed));
            })
       .def("__repr__", &repr);
 
-  m.def("prototype_arm",
-        [](const std::string& model, int sections, double joint_offset_angle) {
-          if (sections < 1 || sections > 1000) {
-            throw nb::value_error(("prototype_arm: sections = " + std::to_string(sections) + ": expected 1 to 1000").c_str());
-          }
-          ArmSpec spec;
-          spec.joint_offsets.assign(static_cast<std::size_t>(sections), paper::prototype_joint_offset<double>(joint_offset_angle));
-          const std::vector<SectionParameters<double>> s(static_cast<std::size_t>(sections), paper::prototype_section<double>());
-          PyArm arm{make_extensors_arm(model, s, spec), s, false};
-          return arm;
-        },
-        "model"_a = "msf11", "sections"_a = 3, "joint_offset_angle"_a = paper::kPrototypeJointOffsetAngle,
-        "The paper's prototype (section 5): identical extensor sections, L0 = 0.15 m, r = 0.0125 m,\n"
-        "actuators l in [0, 0.06] m, each section followed by Rz(joint_offset_angle) (eq. 22: pi/3 rad).\n"
-        "sections=4 is the whole-arm manipulation arm of section 5.5.");
+  m.def(
+      "prototype_arm",
+      [](const std::string& model, int sections, double joint_offset_angle) {
+        if (sections < 1 || sections > 1000) {
+          throw nb::value_error(
+              ("prototype_arm: sections = " + std::to_string(sections) + ": expected 1 to 1000").c_str());
+        }
+        ArmSpec spec;
+        spec.joint_offsets.assign(static_cast<std::size_t>(sections),
+                                  paper::prototype_joint_offset<double>(joint_offset_angle));
+        const std::vector<SectionParameters<double>> s(static_cast<std::size_t>(sections),
+                                                       paper::prototype_section<double>());
+        PyArm arm{make_extensors_arm(model, s, spec), s, false};
+        return arm;
+      },
+      "model"_a = "msf11", "sections"_a = 3, "joint_offset_angle"_a = paper::kPrototypeJointOffsetAngle,
+      "The paper's prototype (section 5): identical extensor sections, L0 = 0.15 m, r = 0.0125 m,\n"
+      "actuators l in [0, 0.06] m, each section followed by Rz(joint_offset_angle) (eq. 22: pi/3 rad).\n"
+      "sections=4 is the whole-arm manipulation arm of section 5.5.");
 
   m.def("model_names", &model_names, "The section models this module was compiled with, by name.");
 }

@@ -50,8 +50,11 @@ struct Column {
 
 struct BatchColumns {
   explicit BatchColumns(std::size_t M)
-      : status(M, DType::uint8), position_error(M, DType::float64), orientation_error(M, DType::float64),
-        iterations(M, DType::int32), restarts(M, DType::int32) {}
+      : status(M, DType::uint8),
+        position_error(M, DType::float64),
+        orientation_error(M, DType::float64),
+        iterations(M, DType::int32),
+        restarts(M, DType::int32) {}
   Column<std::uint8_t> status;
   Column<double> position_error, orientation_error;
   Column<std::int32_t> iterations, restarts;
@@ -63,13 +66,29 @@ struct BatchColumns {
     restarts[r] = result.restarts;
   }
   PyBatchSolveResult finish(OutArray q, std::size_t M) {
-    return {q.object(), status.array.object(), position_error.array.object(), orientation_error.array.object(),
-            iterations.array.object(), restarts.array.object(), M};
+    return {q.object(),
+            status.array.object(),
+            position_error.array.object(),
+            orientation_error.array.object(),
+            iterations.array.object(),
+            restarts.array.object(),
+            M};
   }
 };
 
-
 // The start: None (q = 0, clamped into the limits by the solver), one (n,) for every row, or (M, n).
+// A batch row as a SolveResult without q (BatchColumns takes q from the batch's array).
+Result to_result(const BatchSolution& s) {
+  Result result;
+  result.status = s.status;
+  result.position_error = s.position_error;
+  result.orientation_error = s.orientation_error;
+  result.iterations = s.iterations;
+  result.restarts = s.restarts;
+  result.detail = s.detail;
+  return result;
+}
+
 struct Starts {
   InArray array;
   Eigen::VectorXd zero;
@@ -102,10 +121,13 @@ Starts starts(const AnyArm& arm, nb::handle q0, std::size_t M, bool batch) {
 double xi_option(nb::handle xi) {
   if (xi.is_none()) return -1.0;
   double value;
-  if (nb::isinstance<nb::bool_>(xi) || !nb::try_cast(xi, value, true)) throw nb::type_error("xi must be a number or None (the tip)");
+  if (nb::isinstance<nb::bool_>(xi) || !nb::try_cast(xi, value, true))
+    throw nb::type_error("xi must be a number or None (the tip)");
   if (!(value >= 0)) {
-    throw nb::value_error(("xi = " + std::to_string(value) + ": expected a point along the arm, 0 <= xi <= N "
-                           "(or None for the tip)").c_str());
+    throw nb::value_error(("xi = " + std::to_string(value) +
+                           ": expected a point along the arm, 0 <= xi <= N "
+                           "(or None for the tip)")
+                              .c_str());
   }
   return value;
 }
@@ -153,15 +175,7 @@ nb::object solve_position(const PyArm& self, nb::handle target, nb::handle q0, d
     arm.batch_solve_position(workers, batch_rows(T), M, start.rows, Q.data(), solutions.data(), options);
   }
   BatchColumns columns(M);
-  for (std::size_t r = 0; r < M; ++r) {
-    Result result;
-    result.status = solutions[r].status;
-    result.position_error = solutions[r].position_error;
-    result.orientation_error = solutions[r].status == SolveStatus::invalid_input ? INFINITY : 0.0;
-    result.iterations = solutions[r].iterations;
-    result.restarts = solutions[r].restarts;
-    columns.set(r, result);
-  }
+  for (std::size_t r = 0; r < M; ++r) columns.set(r, to_result(solutions[r]));
   return nb::cast(columns.finish(Q, M));
 }
 
@@ -175,37 +189,35 @@ nb::object solve_pose_task(const AnyArm& arm, PoseTask task, const InArray* posi
     return position != nullptr ? to_vector3(*position, position->ndim() == 2 ? r : 0) : Eigen::Vector3d::Zero().eval();
   };
   const auto target_rotation = [&](std::size_t r) {
-    return rotation != nullptr ? to_matrix3(*rotation, rotation->ndim() == 3 ? r : 0) : Eigen::Matrix3d::Identity().eval();
+    return rotation != nullptr ? to_matrix3(*rotation, rotation->ndim() == 3 ? r : 0)
+                               : Eigen::Matrix3d::Identity().eval();
   };
   const int n = arm.num_joints();
   if (!batch) {
     return nb::cast(to_python(arm.solve_pose(task, target_position(0), target_rotation(0), start.row(0, n), options)));
   }
-  // Read every target while the GIL is held; the solves then run without it.
-  std::vector<Eigen::Vector3d> positions(M);
-  std::vector<Eigen::Matrix3d> rotations(M);
+  // Read every target while the GIL is held; the C++ batch solve then runs without it.
+  std::vector<double> positions(3 * M), rotations(9 * M);
   for (std::size_t r = 0; r < M; ++r) {
-    positions[r] = target_position(r);
-    rotations[r] = target_rotation(r);
+    const Eigen::Vector3d p = target_position(r);
+    const Eigen::Matrix3d R = target_rotation(r);
+    for (std::size_t i = 0; i < 3; ++i) {
+      positions[3 * r + i] = p[static_cast<Eigen::Index>(i)];
+      for (std::size_t c = 0; c < 3; ++c)
+        rotations[9 * r + 3 * i + c] = R(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(c));
+    }
   }
   Workers* workers = thread_pool(threads);
   OutArray Q = new_array({M, static_cast<std::size_t>(n)});
-  BatchColumns columns(M);
-  auto rows = [&](std::size_t begin, std::size_t end) {
-    for (std::size_t r = begin; r < end; ++r) {
-      const Result result = arm.solve_pose(task, positions[r], rotations[r], start.row(r, n), options);
-      for (int j = 0; j < n; ++j) Q.data()[r * static_cast<std::size_t>(n) + static_cast<std::size_t>(j)] = result.q[j];
-      columns.set(r, result);
-    }
-  };
+  std::vector<BatchSolution> solutions(M);
   {
     nb::gil_scoped_release released;
-    if (workers != nullptr) {
-      workers->run(M, 1, rows);
-    } else {
-      rows(0, M);
-    }
+    arm.batch_solve_pose(workers, task, BatchArray<const double>::rows(positions.data(), 3),
+                         BatchArray<const double>::rows(rotations.data(), 9), M, start.rows, Q.data(), solutions.data(),
+                         options);
   }
+  BatchColumns columns(M);
+  for (std::size_t r = 0; r < M; ++r) columns.set(r, to_result(solutions[r]));
   return nb::cast(columns.finish(Q, M));
 }
 
@@ -252,8 +264,9 @@ void bind_solvers(nb::module_& m) {
   const std::string array_like = kArrayLike, ndarray = "numpy.typing.NDArray[numpy.float64]";
   nb::class_<PySolveResult>(m, "SolveResult",
                             "The best point a solver found, whatever the status: q is always within the limits.")
-      .def_prop_ro("q", [](const PySolveResult& r) { return from_vector(r.q); },
-                   nb::sig(("def q(self) -> " + ndarray).c_str()), "(n,): the joint variables")
+      .def_prop_ro(
+          "q", [](const PySolveResult& r) { return from_vector(r.q); }, nb::sig(("def q(self) -> " + ndarray).c_str()),
+          "(n,): the joint variables")
       .def_ro("status", &PySolveResult::status, "How the solve ended (SolveStatus).")
       .def_ro("position_error", &PySolveResult::position_error, "m: |p(q) - target| (0 when not asked for)")
       .def_ro("orientation_error", &PySolveResult::orientation_error,
@@ -261,42 +274,52 @@ void bind_solvers(nb::module_& m) {
       .def_ro("iterations", &PySolveResult::iterations, "over all attempts")
       .def_ro("restarts", &PySolveResult::restarts, "attempts after the first")
       .def_ro("detail", &PySolveResult::detail, "for invalid_input: the input at fault")
-      .def_prop_ro("ok", [](const PySolveResult& r) { return r.status == SolveStatus::converged; }, "status == converged")
+      .def_prop_ro(
+          "ok", [](const PySolveResult& r) { return r.status == SolveStatus::converged; }, "status == converged")
       .def("__bool__", [](const PySolveResult& r) { return r.status == SolveStatus::converged; })
       .def("__repr__", &repr);
 
-  nb::class_<PyBatchSolveResult>(m, "BatchSolveResult",
-                                 "The rows of a batch solve, as arrays over the leading axis M.")
-      .def_prop_ro("q", [](const PyBatchSolveResult& r) { return r.q; }, nb::sig(("def q(self) -> " + ndarray).c_str()),
-                   "(M, n): each row's best q, within the limits")
-      .def_prop_ro("status", [](const PyBatchSolveResult& r) { return r.status; },
-                   nb::sig("def status(self) -> numpy.typing.NDArray[numpy.uint8]"),
-                   "(M,) uint8: SolveStatus values (SolveStatus(int(s)) names one)")
-      .def_prop_ro("position_error", [](const PyBatchSolveResult& r) { return r.position_error; },
-                   nb::sig(("def position_error(self) -> " + ndarray).c_str()), "(M,), m")
-      .def_prop_ro("orientation_error", [](const PyBatchSolveResult& r) { return r.orientation_error; },
-                   nb::sig(("def orientation_error(self) -> " + ndarray).c_str()), "(M,), rad")
-      .def_prop_ro("iterations", [](const PyBatchSolveResult& r) { return r.iterations; },
-                   nb::sig("def iterations(self) -> numpy.typing.NDArray[numpy.int32]"), "(M,)")
-      .def_prop_ro("restarts", [](const PyBatchSolveResult& r) { return r.restarts; },
-                   nb::sig("def restarts(self) -> numpy.typing.NDArray[numpy.int32]"), "(M,)")
-      .def_prop_ro("ok", [](const PyBatchSolveResult& r) {
-             return r.status.attr("__eq__")(static_cast<int>(SolveStatus::converged));
-           }, nb::sig("def ok(self) -> numpy.typing.NDArray[numpy.bool_]"), "(M,) bool: status == converged")
+  nb::class_<PyBatchSolveResult>(m, "BatchSolveResult", "The rows of a batch solve, as arrays over the leading axis M.")
+      .def_prop_ro(
+          "q", [](const PyBatchSolveResult& r) { return r.q; }, nb::sig(("def q(self) -> " + ndarray).c_str()),
+          "(M, n): each row's best q, within the limits")
+      .def_prop_ro(
+          "status", [](const PyBatchSolveResult& r) { return r.status; },
+          nb::sig("def status(self) -> numpy.typing.NDArray[numpy.uint8]"),
+          "(M,) uint8: SolveStatus values (SolveStatus(int(s)) names one)")
+      .def_prop_ro(
+          "position_error", [](const PyBatchSolveResult& r) { return r.position_error; },
+          nb::sig(("def position_error(self) -> " + ndarray).c_str()), "(M,), m")
+      .def_prop_ro(
+          "orientation_error", [](const PyBatchSolveResult& r) { return r.orientation_error; },
+          nb::sig(("def orientation_error(self) -> " + ndarray).c_str()), "(M,), rad")
+      .def_prop_ro(
+          "iterations", [](const PyBatchSolveResult& r) { return r.iterations; },
+          nb::sig("def iterations(self) -> numpy.typing.NDArray[numpy.int32]"), "(M,)")
+      .def_prop_ro(
+          "restarts", [](const PyBatchSolveResult& r) { return r.restarts; },
+          nb::sig("def restarts(self) -> numpy.typing.NDArray[numpy.int32]"), "(M,)")
+      .def_prop_ro(
+          "ok",
+          [](const PyBatchSolveResult& r) { return r.status.attr("__eq__")(static_cast<int>(SolveStatus::converged)); },
+          nb::sig("def ok(self) -> numpy.typing.NDArray[numpy.bool_]"), "(M,) bool: status == converged")
       .def("__len__", [](const PyBatchSolveResult& r) { return r.size; })
-      .def("__getitem__", [](const PyBatchSolveResult& r, long i) {
-             const long M = static_cast<long>(r.size);
-             if (i < 0) i += M;
-             if (i < 0 || i >= M) throw nb::index_error("BatchSolveResult index out of range");
-             PySolveResult row;
-             row.q = to_vector(as_float64(r.q, "q"), static_cast<std::size_t>(i));
-             row.status = static_cast<SolveStatus>(nb::cast<int>(r.status[i]));
-             row.position_error = nb::cast<double>(r.position_error[i]);
-             row.orientation_error = nb::cast<double>(r.orientation_error[i]);
-             row.iterations = nb::cast<int>(r.iterations[i]);
-             row.restarts = nb::cast<int>(r.restarts[i]);
-             return row;
-           }, "i"_a, "Row i as a SolveResult.")
+      .def(
+          "__getitem__",
+          [](const PyBatchSolveResult& r, long i) {
+            const long M = static_cast<long>(r.size);
+            if (i < 0) i += M;
+            if (i < 0 || i >= M) throw nb::index_error("BatchSolveResult index out of range");
+            PySolveResult row;
+            row.q = to_vector(as_float64(r.q, "q"), static_cast<std::size_t>(i));
+            row.status = static_cast<SolveStatus>(nb::cast<int>(r.status[i]));
+            row.position_error = nb::cast<double>(r.position_error[i]);
+            row.orientation_error = nb::cast<double>(r.orientation_error[i]);
+            row.iterations = nb::cast<int>(r.iterations[i]);
+            row.restarts = nb::cast<int>(r.restarts[i]);
+            return row;
+          },
+          "i"_a, "Row i as a SolveResult.")
       .def("__repr__", [](const PyBatchSolveResult& r) {
         std::ostringstream s;
         s << "BatchSolveResult(M=" << r.size;
@@ -314,11 +337,14 @@ void bind_solvers(nb::module_& m) {
         "tolerance"_a = po.tolerance, "max_iterations"_a = po.max_iterations, "gain"_a = po.gain,
         "method"_a = po.method, "max_step"_a = po.max_step, "restarts"_a = po.restarts, "xi"_a.none() = nb::none(),
         "frame"_a = po.frame, "threads"_a = 1,
-        nb::sig(("def solve_position(arm: Arm, target: " + array_like + ", q0: " + array_like +
-                 " | None = None, *, tolerance: float = 1e-09, max_iterations: int = 100, gain: float = 1.0, "
-                 "method: PositionMethod = modalkin._modalkin.PositionMethod.damped_least_squares, max_step: float = 0.01, "
-                 "restarts: int = 8, xi: float | None = None, frame: JointFrame = modalkin._modalkin.JointFrame.after_offset, "
-                 "threads: int = 1) -> SolveResult | BatchSolveResult").c_str()),
+        nb::sig(
+            ("def solve_position(arm: Arm, target: " + array_like + ", q0: " + array_like +
+             " | None = None, *, tolerance: float = 1e-09, max_iterations: int = 100, gain: float = 1.0, "
+             "method: PositionMethod = modalkin._modalkin.PositionMethod.damped_least_squares, max_step: float = 0.01, "
+             "restarts: int = 8, xi: float | None = None, frame: JointFrame = "
+             "modalkin._modalkin.JointFrame.after_offset, "
+             "threads: int = 1) -> SolveResult | BatchSolveResult")
+                .c_str()),
         "Position IK (Newton-Raphson within the limits): the point at xi (None: the tip) at target (m).\n"
         "target (3,) gives a SolveResult; (M, 3) a BatchSolveResult, solved by the C++ batch function on\n"
         "`threads` threads with the GIL released. q0: the start (n,), or (M, n) one per row; None is q = 0\n"
@@ -327,115 +353,129 @@ void bind_solvers(nb::module_& m) {
   const PoseOptions pp;
   const std::string pose_kwargs =
       "*, position_tolerance: float = 1e-07, orientation_tolerance: float = 1e-06, orientation_weight: float = 0.1, "
-      "algorithm: PoseAlgorithm = modalkin._modalkin.PoseAlgorithm.lbfgs, max_evaluations: int = 300, max_time: float = 0.05, "
-      "restarts: int = 20, xi: float | None = None, frame: JointFrame = modalkin._modalkin.JointFrame.after_offset, threads: int = 1";
+      "algorithm: PoseAlgorithm = modalkin._modalkin.PoseAlgorithm.lbfgs, max_evaluations: int = 300, max_time: float "
+      "= 0.05, "
+      "restarts: int = 20, xi: float | None = None, frame: JointFrame = modalkin._modalkin.JointFrame.after_offset, "
+      "threads: int = 1";
   const char* pose_doc_tail =
       "\nOptions: tolerances in m and rad; orientation_weight (m per rad) weighs a radian against a metre;\n"
       "max_evaluations per attempt and max_time (s) for the whole solve; restarts from deterministic\n"
       "Halton points. A batch (M targets) runs on `threads` threads with the GIL released and returns\n"
       "a BatchSolveResult.";
 
-  m.def("solve_pose",
-        [=](const PyArm& self, nb::handle position, nb::handle rotation, nb::handle q0, double position_tolerance,
-            double orientation_tolerance, double orientation_weight, PoseAlgorithm algorithm, int max_evaluations,
-            double max_time, int restarts, nb::handle xi, JointFrame frame, int threads) {
-          const PoseOptions o = pose_options(position_tolerance, orientation_tolerance, orientation_weight, algorithm,
-                                             max_evaluations, max_time, restarts, xi, frame);
-          const InArray P = as_float64(position, "position");
-          if (rotation.is_none()) {  // position is the target transform, (4, 4) or (M, 4, 4)
-            if (P.ndim() == 3) {
-              require_shape(P, "target", {-1, 4, 4});
-            } else {
-              require_shape(P, "target", {4, 4});
-            }
-            const bool batch = P.ndim() == 3;
-            const std::size_t M = batch ? P.shape(0) : 1;
-            // Rows 0-2 of each transform: the position is column 3, the rotation the 3 x 3 block.
-            std::vector<double> p(3 * M), R(9 * M);
-            for (std::size_t r = 0; r < M; ++r) {
-              const Eigen::Isometry3d T = to_transform(P, r);
-              for (int i = 0; i < 3; ++i) {
-                p[3 * r + static_cast<std::size_t>(i)] = T(i, 3);
-                for (int c = 0; c < 3; ++c) R[9 * r + static_cast<std::size_t>(3 * i + c)] = T(i, c);
-              }
-            }
-            const InArray Pv = batch ? InArray::contiguous(p.data(), {M, 3}) : InArray::contiguous(p.data(), {3});
-            const InArray Rv = batch ? InArray::contiguous(R.data(), {M, 3, 3}) : InArray::contiguous(R.data(), {3, 3});
-            return solve_pose_task(*self.impl, PoseTask::pose, &Pv, &Rv, M, batch, q0, o, threads);
-          }
-          const bool batch = targets(P, "position", 3);
-          const std::size_t M = batch ? P.shape(0) : 1;
-          const InArray R = as_float64(rotation, "rotation");
-          require_rotations(R, "rotation", batch, M);
-          return solve_pose_task(*self.impl, PoseTask::pose, &P, &R, M, batch, q0, o, threads);
-        },
-        "arm"_a, "position"_a, "rotation"_a.none() = nb::none(), "q0"_a.none() = nb::none(), nb::kw_only(),
-        "position_tolerance"_a = pp.position_tolerance, "orientation_tolerance"_a = pp.orientation_tolerance,
-        "orientation_weight"_a = pp.orientation_weight, "algorithm"_a = pp.algorithm,
-        "max_evaluations"_a = pp.max_evaluations, "max_time"_a = pp.max_time, "restarts"_a = pp.restarts,
-        "xi"_a.none() = nb::none(), "frame"_a = pp.frame, "threads"_a = 1,
-        nb::sig(("def solve_pose(arm: Arm, position: " + array_like + ", rotation: " + array_like +
-                 " | None = None, q0: " + array_like + " | None = None, " + pose_kwargs +
-                 ") -> SolveResult | BatchSolveResult").c_str()),
-        (std::string("Pose IK (NLopt, within the limits): the frame at xi at position (3,) m with rotation (3, 3);\n"
-                     "or position a (4, 4) target transform and rotation None. Batches: (M, 3) positions with\n"
-                     "(3, 3) or (M, 3, 3) rotations, or (M, 4, 4) transforms.") + pose_doc_tail).c_str());
-
-  m.def("solve_orientation",
-        [=](const PyArm& self, nb::handle rotation, nb::handle q0, double position_tolerance,
-            double orientation_tolerance, double orientation_weight, PoseAlgorithm algorithm, int max_evaluations,
-            double max_time, int restarts, nb::handle xi, JointFrame frame, int threads) {
-          const PoseOptions o = pose_options(position_tolerance, orientation_tolerance, orientation_weight, algorithm,
-                                             max_evaluations, max_time, restarts, xi, frame);
-          const InArray R = as_float64(rotation, "rotation");
-          const bool batch = R.ndim() == 3;
-          const std::size_t M = batch ? R.shape(0) : 1;
-          require_rotations(R, "rotation", batch, M);
-          return solve_pose_task(*self.impl, PoseTask::orientation, nullptr, &R, M, batch, q0, o, threads);
-        },
-        "arm"_a, "rotation"_a, "q0"_a.none() = nb::none(), nb::kw_only(), "position_tolerance"_a = pp.position_tolerance,
-        "orientation_tolerance"_a = pp.orientation_tolerance, "orientation_weight"_a = pp.orientation_weight,
-        "algorithm"_a = pp.algorithm, "max_evaluations"_a = pp.max_evaluations, "max_time"_a = pp.max_time,
-        "restarts"_a = pp.restarts, "xi"_a.none() = nb::none(), "frame"_a = pp.frame, "threads"_a = 1,
-        nb::sig(("def solve_orientation(arm: Arm, rotation: " + array_like + ", q0: " + array_like +
-                 " | None = None, " + pose_kwargs + ") -> SolveResult | BatchSolveResult").c_str()),
-        (std::string("Orientation IK: the frame at xi with rotation (3, 3), the position left free (section 5.4);\n"
-                     "(M, 3, 3) for a batch.") + pose_doc_tail).c_str());
-
-  m.def("solve_aim",
-        [=](const PyArm& self, nb::handle position, nb::handle direction, nb::handle q0, double position_tolerance,
-            double orientation_tolerance, double orientation_weight, PoseAlgorithm algorithm, int max_evaluations,
-            double max_time, int restarts, nb::handle xi, JointFrame frame, int threads) {
-          const PoseOptions o = pose_options(position_tolerance, orientation_tolerance, orientation_weight, algorithm,
-                                             max_evaluations, max_time, restarts, xi, frame);
-          const InArray P = as_float64(position, "position");
-          const bool batch = targets(P, "position", 3);
-          const std::size_t M = batch ? P.shape(0) : 1;
-          const InArray D = as_float64(direction, "direction");
-          if (D.ndim() == 2) {
-            require_shape(D, "direction", {static_cast<long>(M), 3});
+  m.def(
+      "solve_pose",
+      [=](const PyArm& self, nb::handle position, nb::handle rotation, nb::handle q0, double position_tolerance,
+          double orientation_tolerance, double orientation_weight, PoseAlgorithm algorithm, int max_evaluations,
+          double max_time, int restarts, nb::handle xi, JointFrame frame, int threads) {
+        const PoseOptions o = pose_options(position_tolerance, orientation_tolerance, orientation_weight, algorithm,
+                                           max_evaluations, max_time, restarts, xi, frame);
+        const InArray P = as_float64(position, "position");
+        if (rotation.is_none()) {  // position is the target transform, (4, 4) or (M, 4, 4)
+          if (P.ndim() == 3) {
+            require_shape(P, "target", {-1, 4, 4});
           } else {
-            require_shape(D, "direction", {3});
+            require_shape(P, "target", {4, 4});
           }
-          // The direction as the third column of a frame (what the C++ solve_aim builds): columns 0-1 unused.
-          std::vector<double> R(9 * M, 0.0);
+          const bool batch = P.ndim() == 3;
+          const std::size_t M = batch ? P.shape(0) : 1;
+          // Rows 0-2 of each transform: the position is column 3, the rotation the 3 x 3 block.
+          std::vector<double> p(3 * M), R(9 * M);
           for (std::size_t r = 0; r < M; ++r) {
-            const Eigen::Vector3d d = to_vector3(D, D.ndim() == 2 ? r : 0);
-            for (int i = 0; i < 3; ++i) R[9 * r + static_cast<std::size_t>(3 * i + 2)] = d[i];
+            const Eigen::Isometry3d T = to_transform(P, r);
+            for (int i = 0; i < 3; ++i) {
+              p[3 * r + static_cast<std::size_t>(i)] = T(i, 3);
+              for (int c = 0; c < 3; ++c) R[9 * r + static_cast<std::size_t>(3 * i + c)] = T(i, c);
+            }
           }
+          const InArray Pv = batch ? InArray::contiguous(p.data(), {M, 3}) : InArray::contiguous(p.data(), {3});
           const InArray Rv = batch ? InArray::contiguous(R.data(), {M, 3, 3}) : InArray::contiguous(R.data(), {3, 3});
-          return solve_pose_task(*self.impl, PoseTask::aim, &P, &Rv, M, batch, q0, o, threads);
-        },
-        "arm"_a, "position"_a, "direction"_a, "q0"_a.none() = nb::none(), nb::kw_only(),
-        "position_tolerance"_a = pp.position_tolerance, "orientation_tolerance"_a = pp.orientation_tolerance,
-        "orientation_weight"_a = pp.orientation_weight, "algorithm"_a = pp.algorithm,
-        "max_evaluations"_a = pp.max_evaluations, "max_time"_a = pp.max_time, "restarts"_a = pp.restarts,
-        "xi"_a.none() = nb::none(), "frame"_a = pp.frame, "threads"_a = 1,
-        nb::sig(("def solve_aim(arm: Arm, position: " + array_like + ", direction: " + array_like + ", q0: " +
-                 array_like + " | None = None, " + pose_kwargs + ") -> SolveResult | BatchSolveResult").c_str()),
-        (std::string("Aim IK: the frame at xi at position (3,) m with its z axis along direction (3,) (any\n"
-                     "length > 0), the rotation about it free: a camera or a tool (section 5.5). (M, 3) for both in\n"
-                     "a batch (or one direction for all).") + pose_doc_tail).c_str());
+          return solve_pose_task(*self.impl, PoseTask::pose, &Pv, &Rv, M, batch, q0, o, threads);
+        }
+        const bool batch = targets(P, "position", 3);
+        const std::size_t M = batch ? P.shape(0) : 1;
+        const InArray R = as_float64(rotation, "rotation");
+        require_rotations(R, "rotation", batch, M);
+        return solve_pose_task(*self.impl, PoseTask::pose, &P, &R, M, batch, q0, o, threads);
+      },
+      "arm"_a, "position"_a, "rotation"_a.none() = nb::none(), "q0"_a.none() = nb::none(), nb::kw_only(),
+      "position_tolerance"_a = pp.position_tolerance, "orientation_tolerance"_a = pp.orientation_tolerance,
+      "orientation_weight"_a = pp.orientation_weight, "algorithm"_a = pp.algorithm,
+      "max_evaluations"_a = pp.max_evaluations, "max_time"_a = pp.max_time, "restarts"_a = pp.restarts,
+      "xi"_a.none() = nb::none(), "frame"_a = pp.frame, "threads"_a = 1,
+      nb::sig(("def solve_pose(arm: Arm, position: " + array_like + ", rotation: " + array_like +
+               " | None = None, q0: " + array_like + " | None = None, " + pose_kwargs +
+               ") -> SolveResult | BatchSolveResult")
+                  .c_str()),
+      (std::string("Pose IK (NLopt, within the limits): the frame at xi at position (3,) m with rotation (3, 3);\n"
+                   "or position a (4, 4) target transform and rotation None. Batches: (M, 3) positions with\n"
+                   "(3, 3) or (M, 3, 3) rotations, or (M, 4, 4) transforms.") +
+       pose_doc_tail)
+          .c_str());
+
+  m.def(
+      "solve_orientation",
+      [=](const PyArm& self, nb::handle rotation, nb::handle q0, double position_tolerance,
+          double orientation_tolerance, double orientation_weight, PoseAlgorithm algorithm, int max_evaluations,
+          double max_time, int restarts, nb::handle xi, JointFrame frame, int threads) {
+        const PoseOptions o = pose_options(position_tolerance, orientation_tolerance, orientation_weight, algorithm,
+                                           max_evaluations, max_time, restarts, xi, frame);
+        const InArray R = as_float64(rotation, "rotation");
+        const bool batch = R.ndim() == 3;
+        const std::size_t M = batch ? R.shape(0) : 1;
+        require_rotations(R, "rotation", batch, M);
+        return solve_pose_task(*self.impl, PoseTask::orientation, nullptr, &R, M, batch, q0, o, threads);
+      },
+      "arm"_a, "rotation"_a, "q0"_a.none() = nb::none(), nb::kw_only(), "position_tolerance"_a = pp.position_tolerance,
+      "orientation_tolerance"_a = pp.orientation_tolerance, "orientation_weight"_a = pp.orientation_weight,
+      "algorithm"_a = pp.algorithm, "max_evaluations"_a = pp.max_evaluations, "max_time"_a = pp.max_time,
+      "restarts"_a = pp.restarts, "xi"_a.none() = nb::none(), "frame"_a = pp.frame, "threads"_a = 1,
+      nb::sig(("def solve_orientation(arm: Arm, rotation: " + array_like + ", q0: " + array_like + " | None = None, " +
+               pose_kwargs + ") -> SolveResult | BatchSolveResult")
+                  .c_str()),
+      (std::string("Orientation IK: the frame at xi with rotation (3, 3), the position left free (section 5.4);\n"
+                   "(M, 3, 3) for a batch.") +
+       pose_doc_tail)
+          .c_str());
+
+  m.def(
+      "solve_aim",
+      [=](const PyArm& self, nb::handle position, nb::handle direction, nb::handle q0, double position_tolerance,
+          double orientation_tolerance, double orientation_weight, PoseAlgorithm algorithm, int max_evaluations,
+          double max_time, int restarts, nb::handle xi, JointFrame frame, int threads) {
+        const PoseOptions o = pose_options(position_tolerance, orientation_tolerance, orientation_weight, algorithm,
+                                           max_evaluations, max_time, restarts, xi, frame);
+        const InArray P = as_float64(position, "position");
+        const bool batch = targets(P, "position", 3);
+        const std::size_t M = batch ? P.shape(0) : 1;
+        const InArray D = as_float64(direction, "direction");
+        if (D.ndim() == 2) {
+          require_shape(D, "direction", {static_cast<long>(M), 3});
+        } else {
+          require_shape(D, "direction", {3});
+        }
+        // The direction as the third column of a frame (what the C++ solve_aim builds): columns 0-1 unused.
+        std::vector<double> R(9 * M, 0.0);
+        for (std::size_t r = 0; r < M; ++r) {
+          const Eigen::Vector3d d = to_vector3(D, D.ndim() == 2 ? r : 0);
+          for (int i = 0; i < 3; ++i) R[9 * r + static_cast<std::size_t>(3 * i + 2)] = d[i];
+        }
+        const InArray Rv = batch ? InArray::contiguous(R.data(), {M, 3, 3}) : InArray::contiguous(R.data(), {3, 3});
+        return solve_pose_task(*self.impl, PoseTask::aim, &P, &Rv, M, batch, q0, o, threads);
+      },
+      "arm"_a, "position"_a, "direction"_a, "q0"_a.none() = nb::none(), nb::kw_only(),
+      "position_tolerance"_a = pp.position_tolerance, "orientation_tolerance"_a = pp.orientation_tolerance,
+      "orientation_weight"_a = pp.orientation_weight, "algorithm"_a = pp.algorithm,
+      "max_evaluations"_a = pp.max_evaluations, "max_time"_a = pp.max_time, "restarts"_a = pp.restarts,
+      "xi"_a.none() = nb::none(), "frame"_a = pp.frame, "threads"_a = 1,
+      nb::sig(("def solve_aim(arm: Arm, position: " + array_like + ", direction: " + array_like +
+               ", q0: " + array_like + " | None = None, " + pose_kwargs + ") -> SolveResult | BatchSolveResult")
+                  .c_str()),
+      (std::string("Aim IK: the frame at xi at position (3,) m with its z axis along direction (3,) (any\n"
+                   "length > 0), the rotation about it free: a camera or a tool (section 5.5). (M, 3) for both in\n"
+                   "a batch (or one direction for all).") +
+       pose_doc_tail)
+          .c_str());
 }
 
 }  // namespace modalkin::python

@@ -1,4 +1,4 @@
-#include "any_arm.hpp"
+#include "arm_interface.hpp"
 #include "model_list.hpp"
 
 namespace modalkin::python {

@@ -1,7 +1,7 @@
 #pragma once
 // The section models the Python module is compiled with, by name: "cp", "exact", "msf1" ... "msf15"
 // (the paper's orders) and "msf38" (full precision). with_model(name, f) calls f(Model{}) for the
-// model of that name; each kind's factory (arms_<kind>.cpp) instantiates its arm for all of them.
+// model of that name; each kind's factory (instantiate_<kind>.cpp) instantiates its arm for all of them.
 
 #include <string>
 #include <utility>

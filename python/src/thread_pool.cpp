@@ -3,7 +3,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "py_arm.hpp"
+#include "arm_object.hpp"
 
 namespace modalkin::python {
 

@@ -28,10 +28,10 @@ struct BoxSearchOptions {
 };
 
 struct BoxMaximum {
-  Eigen::VectorXd x;                // where the maximum lies
-  double value = -INFINITY;         // the maximum found
-  double grid_value = -INFINITY;    // the best grid value, before refinement
-  long evaluations = 0;             // of f, grid and refinement, for this objective's refinement
+  Eigen::VectorXd x;              // where the maximum lies
+  double value = -INFINITY;       // the maximum found
+  double grid_value = -INFINITY;  // the best grid value, before refinement
+  long evaluations = 0;           // of f, grid and refinement, for this objective's refinement
 };
 
 namespace detail {
@@ -112,7 +112,8 @@ std::vector<BoxMaximum> maximize_over_box(F&& f, int count, const Eigen::VectorX
     detail::Refinement<std::remove_reference_t<F>> refinement{f, m, count, Eigen::VectorXd(n), Eigen::VectorXd(count)};
     for (const detail::Seat& seat : seats[static_cast<std::size_t>(m)]) {
       Eigen::VectorXd start(n);
-      for (int i = 0; i < n; ++i) start[i] = lower[i] + (upper[i] - lower[i]) * seat.index[static_cast<std::size_t>(i)] / (p - 1);
+      for (int i = 0; i < n; ++i)
+        start[i] = lower[i] + (upper[i] - lower[i]) * seat.index[static_cast<std::size_t>(i)] / (p - 1);
       if (seat.value > best.grid_value) best.grid_value = seat.value;
       if (seat.value > best.value) {
         best.value = seat.value;

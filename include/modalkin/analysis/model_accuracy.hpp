@@ -18,10 +18,10 @@
 namespace modalkin {
 
 struct SectionAccuracy {
-  double max_bend_degrees = 0;            // largest bending angle within the limits (l1 = l_min, l2 = l3 = l_max)
-  double element_error_percent = 0;       // worst of the nine elements, normalised by each element's range
-  double rotation_defect = 0;             // max |R^T R - I| over the grid (0 up to rounding for orthonormal models)
-  double tip_position_error = 0;          // m, max |p_model - p_exact| at the section's tip
+  double max_bend_degrees = 0;       // largest bending angle within the limits (l1 = l_min, l2 = l3 = l_max)
+  double element_error_percent = 0;  // worst of the nine elements, normalised by each element's range
+  double rotation_defect = 0;        // max |R^T R - I| over the grid (0 up to rounding for orthonormal models)
+  double tip_position_error = 0;     // m, max |p_model - p_exact| at the section's tip
 };
 
 // Over a grid x grid x grid lattice of the actuator box, at the section's tip. A model that returns a
@@ -41,7 +41,8 @@ SectionAccuracy section_accuracy(const SectionParameters<double>& s, int grid = 
       return false;
     }
     const Matrix3<double> R = rotation_from_elements(model);
-    a.rotation_defect = std::max(a.rotation_defect, (R.transpose() * R - Matrix3<double>::Identity()).cwiseAbs().maxCoeff());
+    a.rotation_defect =
+        std::max(a.rotation_defect, (R.transpose() * R - Matrix3<double>::Identity()).cwiseAbs().maxCoeff());
     a.tip_position_error =
         std::max(a.tip_position_error, (translation_from_elements(model) - translation_from_elements(exact)).norm());
     return true;
@@ -54,7 +55,8 @@ template <class Arm>
 std::vector<SectionAccuracy> model_accuracy(const Arm& arm, int grid = 15) {
   std::vector<SectionAccuracy> report;
   for (int i = 0; i < arm.num_sections(); ++i) {
-    report.push_back(section_accuracy<typename Arm::Model>(arm.sections()[static_cast<std::size_t>(i)].template cast<double>(), grid));
+    report.push_back(section_accuracy<typename Arm::Model>(
+        arm.sections()[static_cast<std::size_t>(i)].template cast<double>(), grid));
   }
   return report;
 }

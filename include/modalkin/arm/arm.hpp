@@ -65,8 +65,8 @@ class Arm {
                                       std::array<T, (kJoints > 0 ? kJoints : 1)>>;
   using SectionList = std::conditional_t<Sections == Eigen::Dynamic, std::vector<Section>,
                                          std::array<Section, (Sections > 0 ? Sections : 1)>>;
-  using OffsetList = std::conditional_t<Sections == Eigen::Dynamic, Frames,
-                                        std::array<Transform, (Sections > 0 ? Sections : 1)>>;
+  using OffsetList =
+      std::conditional_t<Sections == Eigen::Dynamic, Frames, std::array<Transform, (Sections > 0 ? Sections : 1)>>;
 
   // Throws std::invalid_argument when a section's parameters are invalid (naming the section, from 1,
   // the field and its value), when the counts disagree, or when an offset or the base mount is not a
@@ -147,8 +147,8 @@ class Arm {
   static void require_rigid(const Transform& T, const std::string& what) {
     const Matrix3<Scalar> R = T.linear();
     const Scalar defect = T.matrix().allFinite()
-                              ? Scalar((R.transpose() * R - Matrix3<Scalar>::Identity()).cwiseAbs().maxCoeff())
-                              : Scalar(INFINITY);
+        ? Scalar((R.transpose() * R - Matrix3<Scalar>::Identity()).cwiseAbs().maxCoeff())
+        : Scalar(INFINITY);
     const bool bottom_row_ok = T.matrix().row(3).isApprox(Eigen::Matrix<Scalar, 1, 4>(0, 0, 0, 1));
     if (defect < Scalar(1e-5) && R.determinant() > Scalar(0) && bottom_row_ok) return;
     std::ostringstream m;

@@ -11,7 +11,7 @@ namespace modalkin {
 // Section k's box, without allocating.
 template <class A>
 void section_limits(const A& arm, int k, typename A::SectionJoints& lower, typename A::SectionJoints& upper) noexcept {
-  A::Kind::bounds(chain_of(arm).sections()[static_cast<std::size_t>(k)], lower, upper);
+  A::Kind::limits(chain_of(arm).sections()[static_cast<std::size_t>(k)], lower, upper);
 }
 
 template <class A>

@@ -90,7 +90,7 @@ class RoutedArm {
   }
 
   const Chain& chain() const noexcept { return arm_; }
-  const MotorMap& motor_map() const noexcept { return M_; }  // mu = M q
+  const MotorMap& motor_map() const noexcept { return M_; }                // mu = M q
   const MotorMap& chain_joint_map() const noexcept { return M_inverse_; }  // q = M^-1 mu
 
   int num_sections() const noexcept { return arm_.num_sections(); }
@@ -106,8 +106,8 @@ class RoutedArm {
   // The angle of a joint offset that rotates about z (and may translate along it).
   static Scalar z_rotation(const Transform& T, int j) {
     const auto R = T.linear();
-    const Scalar tilt = std::abs(double(R(2, 2)) - 1.0) + std::abs(double(T.translation()[0])) +
-                        std::abs(double(T.translation()[1]));
+    const Scalar tilt =
+        std::abs(double(R(2, 2)) - 1.0) + std::abs(double(T.translation()[0])) + std::abs(double(T.translation()[1]));
     if (tilt > Scalar(1e-12)) {
       std::ostringstream m;
       m << "modalkin: RoutedArm: the joint offset of section " << j + 1

@@ -28,9 +28,8 @@ namespace modalkin {
 
 // ---- poses: element 4 i + c of a row is T(i, c) ---------------------------------------------------
 template <int Lanes = simd::kDefaultLanes, class Arm>
-std::size_t batch_pose(const Arm& arm, BatchArray<const double> Q, std::size_t M, BatchXi xi,
-                       BatchArray<double> poses, Status* status = nullptr,
-                       JointFrame frame = JointFrame::after_offset) noexcept {
+std::size_t batch_pose(const Arm& arm, BatchArray<const double> Q, std::size_t M, BatchXi xi, BatchArray<double> poses,
+                       Status* status = nullptr, JointFrame frame = JointFrame::after_offset) noexcept {
   static_assert(std::is_same_v<typename Arm::Scalar, double>, "batch_pose: an arm of doubles");
   if (M == 0) return 0;
   return detail::pose_rows_any<Lanes>(arm, Q, 0, M, xi, frame, poses, status);
@@ -74,15 +73,15 @@ std::size_t batch_jacobian(Workers& workers, const Arm& arm, BatchArray<const do
 // solves branch per target (steps, restarts, active sets), so they share the threads, not the lanes.
 template <class Arm>
 std::size_t batch_solve_position(const Arm& arm, BatchArray<const double> targets, std::size_t M,
-                                 BatchArray<const double> q0, BatchArray<double> Q,
-                                 BatchSolution* solutions = nullptr, const PositionOptions& options = {}) noexcept {
+                                 BatchArray<const double> q0, BatchArray<double> Q, BatchSolution* solutions = nullptr,
+                                 const PositionOptions& options = {}) noexcept {
   return detail::solve_rows(arm, targets, 0, M, q0, options, Q, solutions);
 }
 
 template <class Arm>
 std::size_t batch_solve_position(Workers& workers, const Arm& arm, BatchArray<const double> targets, std::size_t M,
-                                 BatchArray<const double> q0, BatchArray<double> Q,
-                                 BatchSolution* solutions = nullptr, const PositionOptions& options = {}) noexcept {
+                                 BatchArray<const double> q0, BatchArray<double> Q, BatchSolution* solutions = nullptr,
+                                 const PositionOptions& options = {}) noexcept {
   return detail::shared_rows(workers, M, 1, [&](std::size_t begin, std::size_t end) {
     return detail::solve_rows(arm, targets, begin, end, q0, options, Q, solutions);
   });
@@ -93,13 +92,13 @@ template <int Lanes = simd::kDefaultLanes, class Arm>
 std::size_t batch_pose(const Arm& arm, const double* Q, std::size_t M, BatchXi xi, double* poses,
                        Status* status = nullptr, JointFrame frame = JointFrame::after_offset) noexcept {
   return batch_pose<Lanes>(arm, BatchArray<const double>::rows(Q, static_cast<std::size_t>(arm.num_joints())), M, xi,
-                    BatchArray<double>::rows(poses, 16), status, frame);
+                           BatchArray<double>::rows(poses, 16), status, frame);
 }
 template <int Lanes = simd::kDefaultLanes, class Arm>
 std::size_t batch_pose(Workers& workers, const Arm& arm, const double* Q, std::size_t M, BatchXi xi, double* poses,
                        Status* status = nullptr, JointFrame frame = JointFrame::after_offset) noexcept {
-  return batch_pose<Lanes>(workers, arm, BatchArray<const double>::rows(Q, static_cast<std::size_t>(arm.num_joints())), M,
-                    xi, BatchArray<double>::rows(poses, 16), status, frame);
+  return batch_pose<Lanes>(workers, arm, BatchArray<const double>::rows(Q, static_cast<std::size_t>(arm.num_joints())),
+                           M, xi, BatchArray<double>::rows(poses, 16), status, frame);
 }
 template <int Lanes = simd::kDefaultLanes, class Arm>
 std::size_t batch_jacobian(const Arm& arm, const double* Q, std::size_t M, BatchXi xi, double* jacobians,
@@ -107,8 +106,9 @@ std::size_t batch_jacobian(const Arm& arm, const double* Q, std::size_t M, Batch
                            JointFrame frame = JointFrame::after_offset) noexcept {
   const std::size_t n = static_cast<std::size_t>(arm.num_joints());
   const BatchArray<double> P = BatchArray<double>::rows(poses, 16);
-  return batch_jacobian<Lanes>(arm, BatchArray<const double>::rows(Q, n), M, xi, BatchArray<double>::rows(jacobians, 6 * n),
-                        status, poses != nullptr ? &P : nullptr, frame);
+  return batch_jacobian<Lanes>(arm, BatchArray<const double>::rows(Q, n), M, xi,
+                               BatchArray<double>::rows(jacobians, 6 * n), status, poses != nullptr ? &P : nullptr,
+                               frame);
 }
 template <int Lanes = simd::kDefaultLanes, class Arm>
 std::size_t batch_jacobian(Workers& workers, const Arm& arm, const double* Q, std::size_t M, BatchXi xi,
@@ -117,7 +117,8 @@ std::size_t batch_jacobian(Workers& workers, const Arm& arm, const double* Q, st
   const std::size_t n = static_cast<std::size_t>(arm.num_joints());
   const BatchArray<double> P = BatchArray<double>::rows(poses, 16);
   return batch_jacobian<Lanes>(workers, arm, BatchArray<const double>::rows(Q, n), M, xi,
-                        BatchArray<double>::rows(jacobians, 6 * n), status, poses != nullptr ? &P : nullptr, frame);
+                               BatchArray<double>::rows(jacobians, 6 * n), status, poses != nullptr ? &P : nullptr,
+                               frame);
 }
 // q0_stride: n for a start per row, 0 for one start for all.
 template <class Arm>
@@ -131,8 +132,8 @@ std::size_t batch_solve_position(const Arm& arm, const double* targets, std::siz
 }
 template <class Arm>
 std::size_t batch_solve_position(Workers& workers, const Arm& arm, const double* targets, std::size_t M,
-                                 const double* q0, std::size_t q0_stride, double* Q,
-                                 BatchSolution* solutions = nullptr, const PositionOptions& options = {}) noexcept {
+                                 const double* q0, std::size_t q0_stride, double* Q, BatchSolution* solutions = nullptr,
+                                 const PositionOptions& options = {}) noexcept {
   const std::size_t n = static_cast<std::size_t>(arm.num_joints());
   return batch_solve_position(workers, arm, BatchArray<const double>::rows(targets, 3), M,
                               BatchArray<const double>{q0, static_cast<std::ptrdiff_t>(q0_stride), 1},

@@ -42,13 +42,34 @@ struct Lanes {
   Scalar operator[](int l) const noexcept { return v[l]; }
   void set(int l, const Scalar& s) noexcept { v[l] = s; }
 
-  Lanes& operator+=(const Lanes& o) noexcept { v += o.v; return *this; }
-  Lanes& operator-=(const Lanes& o) noexcept { v -= o.v; return *this; }
-  Lanes& operator*=(const Lanes& o) noexcept { v *= o.v; return *this; }
-  Lanes& operator*=(const Scalar& s) noexcept { v *= s; return *this; }
-  Lanes& operator/=(const Scalar& s) noexcept { v /= s; return *this; }
-  friend Lanes operator-(Lanes a) noexcept { a.v = -a.v; return a; }
-  friend Lanes operator*(const Scalar& s, Lanes a) noexcept { a.v = s * a.v; return a; }
+  Lanes& operator+=(const Lanes& o) noexcept {
+    v += o.v;
+    return *this;
+  }
+  Lanes& operator-=(const Lanes& o) noexcept {
+    v -= o.v;
+    return *this;
+  }
+  Lanes& operator*=(const Lanes& o) noexcept {
+    v *= o.v;
+    return *this;
+  }
+  Lanes& operator*=(const Scalar& s) noexcept {
+    v *= s;
+    return *this;
+  }
+  Lanes& operator/=(const Scalar& s) noexcept {
+    v /= s;
+    return *this;
+  }
+  friend Lanes operator-(Lanes a) noexcept {
+    a.v = -a.v;
+    return a;
+  }
+  friend Lanes operator*(const Scalar& s, Lanes a) noexcept {
+    a.v = s * a.v;
+    return a;
+  }
 #else
   Scalar v[W];
 

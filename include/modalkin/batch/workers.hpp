@@ -1,5 +1,5 @@
 #pragma once
-// Workers: a fixed set of threads for the batch functions (batch.hpp). The threads start once, when
+// Workers: a fixed set of threads for the batch functions (batch/batch.hpp). The threads start once, when
 // the object is built (that allocates); each run() afterwards hands out [0, count) in chunks whose
 // boundaries are multiples of `grain` (first come, first served: rows that cost more, such as IK
 // targets that need restarts, do not hold up the others), joins in on the caller's thread, and
@@ -46,8 +46,11 @@ class Workers {
     // About 64 chunks per thread: enough to even out unequal rows, few enough to cost nothing.
     const std::size_t grains = (count + grain - 1) / grain;
     const std::size_t per_chunk = std::max<std::size_t>(1, grains / (64 * size()));
-    Job job{count, per_chunk * grain, &task,
-            [](void* t, std::size_t b, std::size_t e) { (*static_cast<Task*>(t))(b, e); }, {0}};
+    Job job{count,
+            per_chunk * grain,
+            &task,
+            [](void* t, std::size_t b, std::size_t e) { (*static_cast<Task*>(t))(b, e); },
+            {0}};
     if (size() == 1 || grains <= 1) {
       job.work();
       return;

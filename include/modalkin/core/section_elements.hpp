@@ -24,9 +24,7 @@ using Matrix3 = Eigen::Matrix<Scalar, 3, 3>;
 template <class Derived>
 Matrix3<typename Derived::Scalar> rotation_from_elements(const Eigen::MatrixBase<Derived>& e) {
   Matrix3<typename Derived::Scalar> R;
-  R << e[kR11], e[kR12], e[kR13],
-       e[kR12], e[kR22], e[kR23],
-      -e[kR13], -e[kR23], e[kR33];
+  R << e[kR11], e[kR12], e[kR13], e[kR12], e[kR22], e[kR23], -e[kR13], -e[kR23], e[kR33];
   return R;
 }
 

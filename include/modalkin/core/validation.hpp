@@ -21,8 +21,8 @@ bool is_finite(const Scalar& x) {
 template <class Scalar>
 [[noreturn]] void reject_section(int index, const char* field, const Scalar& value, const std::string& rule) {
   std::ostringstream message;
-  message << "modalkin: section " << index + 1 << ": " << field << " " << rule << " (got " << field << " = "
-          << value << (value == value ? "" : ": not set?") << ")";
+  message << "modalkin: section " << index + 1 << ": " << field << " " << rule << " (got " << field << " = " << value
+          << (value == value ? "" : ": not set?") << ")";
   throw std::invalid_argument(message.str());
 }
 }  // namespace detail

@@ -58,7 +58,8 @@ SolveResult<typename Arm::Joints, typename Arm::Scalar> solve_pose_zxz(
     const Arm& arm, const Eigen::Matrix<typename Arm::Scalar, 3, 1>& position,
     const Eigen::Matrix<typename Arm::Scalar, 3, 1>& zxz, const typename Arm::Joints& q0,
     const PoseOptions& options = {}) noexcept {
-  if (!zxz.allFinite()) return solve_pose(arm, position, Eigen::Matrix<typename Arm::Scalar, 3, 3>::Zero().eval(), q0, options);
+  if (!zxz.allFinite())
+    return solve_pose(arm, position, Eigen::Matrix<typename Arm::Scalar, 3, 3>::Zero().eval(), q0, options);
   return solve_pose(arm, position, rotation_from_zxz(zxz), q0, options);
 }
 
@@ -88,6 +89,5 @@ SolveResult<typename Arm::Joints, typename Arm::Scalar> solve_orientation(
   return detail::solve_pose_task(arm, Eigen::Matrix<typename Arm::Scalar, 3, 1>::Zero().eval(), rotation,
                                  PoseTask::orientation, q0, options);
 }
-
 
 }  // namespace modalkin

@@ -11,7 +11,6 @@
 
 namespace modalkin {
 
-
 // NLopt's gradient algorithms; L-BFGS is the default because it converges most often in the least time
 // (docs/ik.md has the measurements).
 enum class PoseAlgorithm : std::uint8_t {
@@ -25,10 +24,10 @@ struct PoseOptions {
   double orientation_tolerance = 1e-6;  // rad
   double orientation_weight = 0.1;      // m per rad: how much one radian of error weighs against a metre
   PoseAlgorithm algorithm = PoseAlgorithm::lbfgs;
-  int max_evaluations = 300;            // per attempt
-  double max_time = 0.05;               // s, for the whole solve including restarts
-  int restarts = 20;                    // further attempts from Halton start points
-  double xi = -1.0;                     // point along the arm; negative means the tip
+  int max_evaluations = 300;                    // per attempt
+  double max_time = 0.05;                       // s, for the whole solve including restarts
+  int restarts = 20;                            // further attempts from Halton start points
+  double xi = -1.0;                             // point along the arm; negative means the tip
   JointFrame frame = JointFrame::after_offset;  // at an integer xi: before or after that joint's offset
 };
 

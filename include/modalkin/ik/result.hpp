@@ -29,13 +29,13 @@ constexpr const char* to_string(SolveStatus s) {
 
 template <class Joints, class Scalar>
 struct SolveResult {
-  Joints q;                        // always within the actuator limits
+  Joints q;  // always within the actuator limits
   SolveStatus status = SolveStatus::invalid_input;
   Scalar position_error = Scalar(INFINITY);     // |p(q) - p_target|, m (0 when not asked for)
   Scalar orientation_error = Scalar(INFINITY);  // angle of R_target^T R(q), rad (0 when not asked for)
-  int iterations = 0;              // over all attempts
-  int restarts = 0;                // attempts after the first
-  const char* detail = "";         // for invalid_input: the input at fault (a static string)
+  int iterations = 0;                           // over all attempts
+  int restarts = 0;                             // attempts after the first
+  const char* detail = "";                      // for invalid_input: the input at fault (a static string)
   bool ok() const { return status == SolveStatus::converged; }
 };
 

@@ -52,7 +52,7 @@ struct ExtensibleBending {
   // The feasible set is smaller than its box of limits (a disk of bending): solvers project.
   static constexpr bool kBoxLimits = false;
   // The map is linear (configuration_jacobian is constant) and configuration() takes SIMD lanes for q:
-  // the batch functions run it on them (detail/batch_kernels.hpp), the same arithmetic as here.
+  // the batch functions run it on them (batch/detail/kernels.hpp), the same arithmetic as here.
   static constexpr bool kLinearMap = true;
   template <class Scalar>
   using Parameters = ExtensibleBendingParameters<Scalar>;
@@ -98,7 +98,7 @@ struct ExtensibleBending {
   }
 
   template <class Scalar>
-  static void bounds(const Parameters<Scalar>& p, Joints<Scalar>& lower, Joints<Scalar>& upper) noexcept {
+  static void limits(const Parameters<Scalar>& p, Joints<Scalar>& lower, Joints<Scalar>& upper) noexcept {
     lower = Joints<Scalar>(-p.max_bend, -p.max_bend, p.min_length);
     upper = Joints<Scalar>(p.max_bend, p.max_bend, p.max_length);
   }

@@ -22,10 +22,10 @@ namespace modalkin {
 struct Extensors {
   static constexpr const char* name() { return "extensors"; }
   static constexpr int kDof = 3;
-  // The feasible set is its box of limits (bounds()): solvers need no projection beyond clamping.
+  // The feasible set is its box of limits (limits()): solvers need no projection beyond clamping.
   static constexpr bool kBoxLimits = true;
   // The map is linear (configuration_jacobian is constant) and configuration() takes SIMD lanes for q:
-  // the batch functions run it on them (detail/batch_kernels.hpp), the same arithmetic as here.
+  // the batch functions run it on them (batch/detail/kernels.hpp), the same arithmetic as here.
   static constexpr bool kLinearMap = true;
   template <class Scalar>
   using Parameters = SectionParameters<Scalar>;
@@ -33,18 +33,22 @@ struct Extensors {
   using Joints = Eigen::Matrix<Scalar, kDof, 1>;
 
   // What joint variable m of a section is, for messages.
-  static constexpr const char* joint_name(int m) { return m == 0 ? "actuator 1" : (m == 1 ? "actuator 2" : "actuator 3"); }
+  static constexpr const char* joint_name(int m) {
+    return m == 0 ? "actuator 1" : (m == 1 ? "actuator 2" : "actuator 3");
+  }
 
   template <class Scalar>
   static void validate(const Parameters<Scalar>& p, int index) {
     modalkin::validate(p, index);
   }
 
-  // The map's per-section constants, computed once when the arm is built (detail/configuration_map.hpp).
+  // The map's per-section constants, computed once when the arm is built (arm/detail/configuration_map.hpp).
   template <class Scalar>
   struct ConfigurationMap {
     explicit ConfigurationMap(const Parameters<Scalar>& p)
-        : inv(Scalar(1) / (Scalar(3) * p.radius)), sqrt3_inv(Scalar(1.7320508075688772) * inv), rest_length(p.rest_length) {}
+        : inv(Scalar(1) / (Scalar(3) * p.radius)),
+          sqrt3_inv(Scalar(1.7320508075688772) * inv),
+          rest_length(p.rest_length) {}
     Scalar inv;        // 1 / (3 r)
     Scalar sqrt3_inv;  // sqrt(3) / (3 r)
     Scalar rest_length;
@@ -67,10 +71,8 @@ struct Extensors {
                                                                     const Joints<Scalar>&) noexcept {
     const Scalar third(Scalar(1) / Scalar(3));
     ConfigurationJacobian<Scalar, kDof> d;
-    d << Scalar(-2) * m.inv, m.inv, m.inv,
-         Scalar(0), -m.sqrt3_inv, m.sqrt3_inv,
-         Scalar(0), Scalar(0), Scalar(0),
-         third, third, third;
+    d << Scalar(-2) * m.inv, m.inv, m.inv, Scalar(0), -m.sqrt3_inv, m.sqrt3_inv, Scalar(0), Scalar(0), Scalar(0), third,
+        third, third;
     return d;
   }
   template <class Scalar>
@@ -88,7 +90,7 @@ struct Extensors {
 
   // ---- the feasible set: the box [l_min, l_max]^3 ------------------------------------------------
   template <class Scalar>
-  static void bounds(const Parameters<Scalar>& p, Joints<Scalar>& lower, Joints<Scalar>& upper) noexcept {
+  static void limits(const Parameters<Scalar>& p, Joints<Scalar>& lower, Joints<Scalar>& upper) noexcept {
     lower.setConstant(p.l_min);
     upper.setConstant(p.l_max);
   }

@@ -44,7 +44,7 @@ struct InextensibleBending {
   // The feasible set is smaller than its box of limits (a disk of bending): solvers project.
   static constexpr bool kBoxLimits = false;
   // The map is linear (configuration_jacobian is constant) and configuration() takes SIMD lanes for q:
-  // the batch functions run it on them (detail/batch_kernels.hpp), the same arithmetic as here.
+  // the batch functions run it on them (batch/detail/kernels.hpp), the same arithmetic as here.
   static constexpr bool kLinearMap = true;
   template <class Scalar>
   using Parameters = InextensibleBendingParameters<Scalar>;
@@ -85,7 +85,7 @@ struct InextensibleBending {
   }
 
   template <class Scalar>
-  static void bounds(const Parameters<Scalar>& p, Joints<Scalar>& lower, Joints<Scalar>& upper) noexcept {
+  static void limits(const Parameters<Scalar>& p, Joints<Scalar>& lower, Joints<Scalar>& upper) noexcept {
     lower.setConstant(-p.max_bend);
     upper.setConstant(p.max_bend);
   }

@@ -12,7 +12,7 @@
 //   configuration(P, q)                 q -> (b, s)
 //   configuration_jacobian(P, q)        d(b, s)/dq, 4 x kDof
 //   step_length(P, m)                   metres of motion per unit of joint m (solvers' max_step)
-//   bounds(P, lower, upper)             the box that holds the feasible set
+//   limits(P, lower, upper)             the box of joint limits that holds the feasible set
 //   feasible(P, q)                      q in the feasible set
 //   project(P, q, D*)                   q <- nearest feasible point; D = d project/dq when given
 //   free_directions(P, q, descent)      projector onto the directions a solver may move in at q
@@ -37,26 +37,26 @@ template <class Kind, class = void>
 struct HasKindContract : std::false_type {};
 template <class Kind>
 struct HasKindContract<
-    Kind, std::void_t<decltype(Kind::name()), decltype(int{Kind::kDof}), decltype(bool{Kind::kBoxLimits}),
-                      typename Kind::template Parameters<double>, typename Kind::template Joints<double>,
-                      decltype(Kind::joint_name(0)),
-                      decltype(Kind::validate(std::declval<const typename Kind::template Parameters<double>&>(), 0)),
-                      decltype(Kind::configuration(std::declval<const typename Kind::template Parameters<double>&>(),
-                                                   std::declval<const typename Kind::template Joints<double>&>())),
-                      decltype(Kind::configuration_jacobian(
-                          std::declval<const typename Kind::template Parameters<double>&>(),
-                          std::declval<const typename Kind::template Joints<double>&>())),
-                      decltype(Kind::step_length(std::declval<const typename Kind::template Parameters<double>&>(), 0)),
-                      decltype(Kind::bounds(std::declval<const typename Kind::template Parameters<double>&>(),
-                                            std::declval<typename Kind::template Joints<double>&>(),
-                                            std::declval<typename Kind::template Joints<double>&>())),
-                      decltype(Kind::feasible(std::declval<const typename Kind::template Parameters<double>&>(),
-                                              std::declval<const typename Kind::template Joints<double>&>())),
-                      decltype(Kind::project(std::declval<const typename Kind::template Parameters<double>&>(),
-                                             std::declval<typename Kind::template Joints<double>&>())),
-                      decltype(Kind::free_directions(std::declval<const typename Kind::template Parameters<double>&>(),
-                                                     std::declval<const typename Kind::template Joints<double>&>(),
-                                                     std::declval<const typename Kind::template Joints<double>&>()))>>
+    Kind,
+    std::void_t<decltype(Kind::name()), decltype(int{Kind::kDof}), decltype(bool{Kind::kBoxLimits}),
+                typename Kind::template Parameters<double>, typename Kind::template Joints<double>,
+                decltype(Kind::joint_name(0)),
+                decltype(Kind::validate(std::declval<const typename Kind::template Parameters<double>&>(), 0)),
+                decltype(Kind::configuration(std::declval<const typename Kind::template Parameters<double>&>(),
+                                             std::declval<const typename Kind::template Joints<double>&>())),
+                decltype(Kind::configuration_jacobian(std::declval<const typename Kind::template Parameters<double>&>(),
+                                                      std::declval<const typename Kind::template Joints<double>&>())),
+                decltype(Kind::step_length(std::declval<const typename Kind::template Parameters<double>&>(), 0)),
+                decltype(Kind::limits(std::declval<const typename Kind::template Parameters<double>&>(),
+                                      std::declval<typename Kind::template Joints<double>&>(),
+                                      std::declval<typename Kind::template Joints<double>&>())),
+                decltype(Kind::feasible(std::declval<const typename Kind::template Parameters<double>&>(),
+                                        std::declval<const typename Kind::template Joints<double>&>())),
+                decltype(Kind::project(std::declval<const typename Kind::template Parameters<double>&>(),
+                                       std::declval<typename Kind::template Joints<double>&>())),
+                decltype(Kind::free_directions(std::declval<const typename Kind::template Parameters<double>&>(),
+                                               std::declval<const typename Kind::template Joints<double>&>(),
+                                               std::declval<const typename Kind::template Joints<double>&>()))>>
     : std::true_type {};
 }  // namespace detail
 

@@ -19,9 +19,9 @@ namespace modalkin {
 template <class Scalar>
 struct SectionParameters {
   Scalar rest_length = Scalar(std::numeric_limits<double>::quiet_NaN());  // L0, m: length unactuated, > 0
-  Scalar radius = Scalar(std::numeric_limits<double>::quiet_NaN());       // r, m: actuators' distance from the axis, > 0
-  Scalar l_min = Scalar(std::numeric_limits<double>::quiet_NaN());        // m: lower limit of every actuator's length change
-  Scalar l_max = Scalar(std::numeric_limits<double>::quiet_NaN());        // m: upper limit, l_min <= l_max
+  Scalar radius = Scalar(std::numeric_limits<double>::quiet_NaN());  // r, m: actuators' distance from the axis, > 0
+  Scalar l_min = Scalar(std::numeric_limits<double>::quiet_NaN());   // m: lower limit of every actuator's length change
+  Scalar l_max = Scalar(std::numeric_limits<double>::quiet_NaN());   // m: upper limit, l_min <= l_max
 
   SectionParameters& with_rest_length(const Scalar& value) {
     rest_length = value;

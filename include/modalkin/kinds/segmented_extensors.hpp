@@ -75,8 +75,8 @@ void arcsine_ratio(const Scalar& y2, Scalar& A, Scalar& dA_over_y) noexcept {
   using std::sqrt;
   if (y2 < Scalar(1e-2)) {
     // asin(y) / y = sum c_k y^(2k), c_k = (2k)! / (4^k (k!)^2 (2k + 1))
-    constexpr double c[] = {1.0, 1.0 / 6, 3.0 / 40, 5.0 / 112, 35.0 / 1152, 63.0 / 2816, 231.0 / 13312,
-                            143.0 / 10240, 6435.0 / 557056};
+    constexpr double c[] = {1.0,         1.0 / 6,       3.0 / 40,      5.0 / 112,      35.0 / 1152,
+                            63.0 / 2816, 231.0 / 13312, 143.0 / 10240, 6435.0 / 557056};
     constexpr int n = 9;
     A = Scalar(c[n - 1]);
     dA_over_y = Scalar(2 * (n - 1) * c[n - 1]);
@@ -95,7 +95,7 @@ void arcsine_ratio(const Scalar& y2, Scalar& A, Scalar& dA_over_y) noexcept {
 struct SegmentedExtensors {
   static constexpr const char* name() { return "segmented_extensors"; }
   static constexpr int kDof = 3;
-  // The feasible set is its box of limits (bounds()): solvers need no projection beyond clamping.
+  // The feasible set is its box of limits (limits()): solvers need no projection beyond clamping.
   static constexpr bool kBoxLimits = true;
   template <class Scalar>
   using Parameters = SegmentedSectionParameters<Scalar>;
@@ -154,8 +154,8 @@ struct SegmentedExtensors {
   }
 
   template <class Scalar>
-  static void bounds(const Parameters<Scalar>& p, Joints<Scalar>& lower, Joints<Scalar>& upper) noexcept {
-    Extensors::bounds(p.as_continuum(), lower, upper);
+  static void limits(const Parameters<Scalar>& p, Joints<Scalar>& lower, Joints<Scalar>& upper) noexcept {
+    Extensors::limits(p.as_continuum(), lower, upper);
   }
   template <class Scalar>
   static bool feasible(const Parameters<Scalar>& p, const Joints<Scalar>& q) noexcept {

@@ -50,10 +50,10 @@ using TendonPairsParametersd = TendonPairsParameters<double>;
 struct TendonPairs {
   static constexpr const char* name() { return "tendon_pairs"; }
   static constexpr int kDof = 2;
-  // The feasible set is its box of limits (bounds()): solvers need no projection beyond clamping.
+  // The feasible set is its box of limits (limits()): solvers need no projection beyond clamping.
   static constexpr bool kBoxLimits = true;
   // The map is linear (configuration_jacobian is constant) and configuration() takes SIMD lanes for q:
-  // the batch functions run it on them (detail/batch_kernels.hpp), the same arithmetic as here.
+  // the batch functions run it on them (batch/detail/kernels.hpp), the same arithmetic as here.
   static constexpr bool kLinearMap = true;
   template <class Scalar>
   using Parameters = TendonPairsParameters<Scalar>;
@@ -73,7 +73,7 @@ struct TendonPairs {
     if (!(p.max_pull > 0)) detail::reject_section(index, "max_pull", p.max_pull, "must be > 0");
   }
 
-  // The map's per-section constants, computed once when the arm is built (detail/configuration_map.hpp).
+  // The map's per-section constants, computed once when the arm is built (arm/detail/configuration_map.hpp).
   // b = d * (1 / r): within an ulp of d / r, without the division on every call.
   template <class Scalar>
   struct ConfigurationMap {
@@ -112,7 +112,7 @@ struct TendonPairs {
   }
 
   template <class Scalar>
-  static void bounds(const Parameters<Scalar>& p, Joints<Scalar>& lower, Joints<Scalar>& upper) noexcept {
+  static void limits(const Parameters<Scalar>& p, Joints<Scalar>& lower, Joints<Scalar>& upper) noexcept {
     lower.setConstant(-p.max_pull);
     upper.setConstant(p.max_pull);
   }

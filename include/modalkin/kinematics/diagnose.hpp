@@ -17,8 +17,8 @@ std::string diagnose(const A& arm, const typename A::Joints& q, const typename A
   using Scalar = typename A::Scalar;
   std::ostringstream m;
   if (q.size() != arm.num_joints()) {
-    m << "q has " << q.size() << " entries; this arm needs " << arm.num_joints() << " (" << A::kDof
-      << " per section, " << arm.num_sections() << " sections)";
+    m << "q has " << q.size() << " entries; this arm needs " << arm.num_joints() << " (" << A::kDof << " per section, "
+      << arm.num_sections() << " sections)";
   } else if (!q.allFinite()) {
     int j = 0;
     while (detail::is_finite(q[j])) ++j;

@@ -29,9 +29,9 @@ Status try_jacobian(const A& arm, Workspace<A>& ws, const typename A::Joints& q,
   } else {
     using Scalar = typename A::Scalar;
     return detail::run_hot<Scalar>([&] {
-      return detail::chain_derivatives<0>(arm, ws, q, xi, frame, J, pose, [&J](int j, const auto& D, const auto& Theta) {
-        detail::angular_column<Scalar>(J, j, D, Theta);
-      });
+      return detail::chain_derivatives<0>(
+          arm, ws, q, xi, frame, J, pose,
+          [&J](int j, const auto& D, const auto& Theta) { detail::angular_column<Scalar>(J, j, D, Theta); });
     });
   }
 }
@@ -52,9 +52,8 @@ typename A::Jacobian jacobian(const A& arm, const typename A::Joints& q, const t
 }
 
 template <class A>
-Status try_position_jacobian(const A& arm, Workspace<A>& ws, const typename A::Joints& q,
-                             const typename A::Scalar& xi, typename A::PositionJacobian& Jp,
-                             typename A::Transform* pose = nullptr,
+Status try_position_jacobian(const A& arm, Workspace<A>& ws, const typename A::Joints& q, const typename A::Scalar& xi,
+                             typename A::PositionJacobian& Jp, typename A::Transform* pose = nullptr,
                              JointFrame frame = JointFrame::after_offset) noexcept {
   if constexpr (kMapsJoints<A>) {
     if (q.size() != arm.num_joints()) return Status::invalid_input;

@@ -30,9 +30,9 @@ class Workspace<A, false> {
     return static_cast<int>(before.size()) >= arm.num_sections() && static_cast<int>(dT.size()) >= arm.num_joints();
   }
 
-  typename A::template PerJoint<Frame> dT{};      // dT/dq_j for the joints so far, [dTheta dPsi; 0 0]
-  typename A::template PerSection<Local> L{};     // each section's transform, its offset folded in
-  typename A::template PerJoint<Local> dL{};      // and its partials
+  typename A::template PerJoint<Frame> dT{};        // dT/dq_j for the joints so far, [dTheta dPsi; 0 0]
+  typename A::template PerSection<Local> L{};       // each section's transform, its offset folded in
+  typename A::template PerJoint<Local> dL{};        // and its partials
   typename A::template PerSection<Frame> before{};  // the product of the sections before each
 
  private:

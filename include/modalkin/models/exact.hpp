@@ -26,14 +26,28 @@ SincFamily<Scalar> sinc_family(const Scalar& w) noexcept {
   if (w < Scalar(1)) {
     // Coefficients (-1)^j / (2j+1)! and (-1)^j / (2j+2)!, Horner in w.
     constexpr int kTerms = 11;
-    constexpr double s_coefficient[kTerms] = {
-        1.0, -1.0 / 6, 1.0 / 120, -1.0 / 5040, 1.0 / 362880, -1.0 / 39916800, 1.0 / 6227020800.0,
-        -1.0 / 1307674368000.0, 1.0 / 355687428096000.0, -1.0 / 121645100408832000.0,
-        1.0 / 51090942171709440000.0};
-    constexpr double g_coefficient[kTerms] = {
-        1.0 / 2, -1.0 / 24, 1.0 / 720, -1.0 / 40320, 1.0 / 3628800, -1.0 / 479001600, 1.0 / 87178291200.0,
-        -1.0 / 20922789888000.0, 1.0 / 6402373705728000.0, -1.0 / 2432902008176640000.0,
-        1.0 / 1124000727777607680000.0};
+    constexpr double s_coefficient[kTerms] = {1.0,
+                                              -1.0 / 6,
+                                              1.0 / 120,
+                                              -1.0 / 5040,
+                                              1.0 / 362880,
+                                              -1.0 / 39916800,
+                                              1.0 / 6227020800.0,
+                                              -1.0 / 1307674368000.0,
+                                              1.0 / 355687428096000.0,
+                                              -1.0 / 121645100408832000.0,
+                                              1.0 / 51090942171709440000.0};
+    constexpr double g_coefficient[kTerms] = {1.0 / 2,
+                                              -1.0 / 24,
+                                              1.0 / 720,
+                                              -1.0 / 40320,
+                                              1.0 / 3628800,
+                                              -1.0 / 479001600,
+                                              1.0 / 87178291200.0,
+                                              -1.0 / 20922789888000.0,
+                                              1.0 / 6402373705728000.0,
+                                              -1.0 / 2432902008176640000.0,
+                                              1.0 / 1124000727777607680000.0};
     Scalar S(s_coefficient[kTerms - 1]), G(g_coefficient[kTerms - 1]);
     Scalar dS(Scalar(kTerms - 1) * s_coefficient[kTerms - 1]), dG(Scalar(kTerms - 1) * g_coefficient[kTerms - 1]);
     for (int j = kTerms - 2; j >= 0; --j) {
@@ -57,7 +71,7 @@ SincFamily<Scalar> sinc_family(const Scalar& w) noexcept {
 
 struct Exact {
   static constexpr const char* name() { return "exact"; }
-  static constexpr bool singularity_free = true;  // finite for every finite q (short of overflow)
+  static constexpr bool singularity_free = true;     // finite for every finite q (short of overflow)
   static constexpr bool evaluates_on_lanes = false;  // sines and square roots: the batch functions go row by row
 
   template <class Scalar>

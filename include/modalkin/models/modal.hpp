@@ -17,7 +17,7 @@ struct Modal {
                 "Modal<Order>: that order is not generated (see codegen/generate.py)");
   static constexpr int order = Order;
   static constexpr const char* name() { return "msf"; }
-  static constexpr bool singularity_free = true;  // polynomials: finite for every finite q (short of overflow)
+  static constexpr bool singularity_free = true;    // polynomials: finite for every finite q (short of overflow)
   static constexpr bool evaluates_on_lanes = true;  // polynomials: the batch functions run them on SIMD lanes
 
   template <class Scalar>

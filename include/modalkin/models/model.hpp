@@ -27,14 +27,15 @@ template <class Model, class = void>
 struct HasModelContract : std::false_type {};
 template <class Model>
 struct HasModelContract<
-    Model, std::void_t<decltype(Model::name()), decltype(bool{Model::singularity_free}),
-                       decltype(bool{Model::evaluates_on_lanes}),
-                       decltype(Model::evaluate(std::declval<const Configuration<double>&>(), std::declval<const double&>(),
-                                                std::declval<ElementVector<double>&>())),
-                       decltype(Model::evaluate(std::declval<const Configuration<double>&>(), std::declval<const double&>(),
-                                                std::declval<ElementVector<double>&>(),
-                                                std::declval<const ConfigurationJacobian<double, 3>&>(),
-                                                std::declval<ElementPartials<double, 3>&>()))>> : std::true_type {};
+    Model,
+    std::void_t<decltype(Model::name()), decltype(bool{Model::singularity_free}),
+                decltype(bool{Model::evaluates_on_lanes}),
+                decltype(Model::evaluate(std::declval<const Configuration<double>&>(), std::declval<const double&>(),
+                                         std::declval<ElementVector<double>&>())),
+                decltype(Model::evaluate(std::declval<const Configuration<double>&>(), std::declval<const double&>(),
+                                         std::declval<ElementVector<double>&>(),
+                                         std::declval<const ConfigurationJacobian<double, 3>&>(),
+                                         std::declval<ElementPartials<double, 3>&>()))>> : std::true_type {};
 }  // namespace detail
 
 // True when Model writes the whole contract above (for double).

@@ -45,8 +45,9 @@ template <class Scalar, class Model>
 Arm<Scalar, Eigen::Dynamic, Model> prototype_arm_dynamic(int sections,
                                                          double joint_offset_angle = kPrototypeJointOffsetAngle) {
   typename Arm<Scalar, Eigen::Dynamic, Model>::SectionList s(static_cast<std::size_t>(sections < 0 ? 0 : sections),
-                                                            prototype_section<Scalar>());
-  typename Arm<Scalar, Eigen::Dynamic, Model>::OffsetList o(s.size(), prototype_joint_offset<Scalar>(joint_offset_angle));
+                                                             prototype_section<Scalar>());
+  typename Arm<Scalar, Eigen::Dynamic, Model>::OffsetList o(s.size(),
+                                                            prototype_joint_offset<Scalar>(joint_offset_angle));
   return Arm<Scalar, Eigen::Dynamic, Model>(s, o);
 }
 

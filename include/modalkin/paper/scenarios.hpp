@@ -15,8 +15,7 @@ inline constexpr double kPi = 3.14159265358979323846;
 // Section 5.3. The paper's text names them the other way round; these are its formulas. Both end
 // at t = 1 in the all-l_max straight pose (0, 0, 0.63), where the CP model is singular.
 inline Eigen::Vector3d spiral_point(double t) {
-  return {0.35 * std::sin(kPi * t) * std::cos(5 * t), 0.35 * std::sin(kPi * t) * std::sin(5 * t),
-          0.83 * t - 0.2};
+  return {0.35 * std::sin(kPi * t) * std::cos(5 * t), 0.35 * std::sin(kPi * t) * std::sin(5 * t), 0.83 * t - 0.2};
 }
 inline Eigen::Vector3d arc_point(double t) { return {0.25 * std::sin(kPi * t), 0.0, -0.2 + 0.83 * t}; }
 

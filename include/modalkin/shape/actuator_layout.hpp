@@ -62,8 +62,9 @@ class ActuatorLayout {
         for (int j = 0; j < 2; ++j) N(i, j) += A(m, i) * A(m, j);
     }
     if (!(N.determinant() > Scalar(1e-12) * N.trace() * N.trace())) {
-      throw std::invalid_argument("modalkin: ActuatorLayout: the actuators lie on one line through the axis; "
-                                  "they cannot tell the bending direction");
+      throw std::invalid_argument(
+          "modalkin: ActuatorLayout: the actuators lie on one line through the axis; "
+          "they cannot tell the bending direction");
     }
   }
 
@@ -114,8 +115,8 @@ class ActuatorLayout {
   // realisable. extensible = false fixes s = L (tendons on an inextensible backbone).
   Fit fit(const Vector& d, bool extensible) const {
     if (d.size() != size()) {
-      throw std::invalid_argument("modalkin: ActuatorLayout::fit: " + std::to_string(d.size()) +
-                                  " displacements for " + std::to_string(size()) + " actuators");
+      throw std::invalid_argument("modalkin: ActuatorLayout::fit: " + std::to_string(d.size()) + " displacements for " +
+                                  std::to_string(size()) + " actuators");
     }
     if (!d.allFinite()) throw std::invalid_argument("modalkin: ActuatorLayout::fit: displacements must be finite");
     // The normal equations, 3 x 3 (2 x 2 inextensible), summed by hand: Eigen's dynamic-size products

@@ -79,8 +79,8 @@ SectionFit<Scalar> section_configuration(const Eigen::Transform<Scalar, 3, Eigen
   using std::hypot;
   using std::sin;
   const Eigen::Matrix<Scalar, 3, 1> z = T.linear().col(2), p = T.translation();
-  const Scalar tilt = hypot(z[0], z[1]);                 // sin theta
-  const Scalar theta = atan2(tilt, z[2]);                // in [0, pi]
+  const Scalar tilt = hypot(z[0], z[1]);                                                            // sin theta
+  const Scalar theta = atan2(tilt, z[2]);                                                           // in [0, pi]
   const Scalar ratio = tilt > Scalar(1e-8) ? theta / tilt : Scalar(1) + theta * theta / Scalar(6);  // theta / sin theta
   const Eigen::Matrix<Scalar, 2, 1> b(ratio * z[0], ratio * z[1]);
   const Scalar half = theta / Scalar(2);
@@ -90,13 +90,13 @@ SectionFit<Scalar> section_configuration(const Eigen::Transform<Scalar, 3, Eigen
   const Scalar phi = theta > Scalar(0) ? atan2(b[1], b[0]) : Scalar(0);
   const Scalar c = cos(phi), sn = sin(phi), C = cos(theta), S = sin(theta);
   Eigen::Matrix<Scalar, 3, 3> R;
-  R << c * c * C + sn * sn, c * sn * (C - Scalar(1)), c * S,
-       c * sn * (C - Scalar(1)), sn * sn * C + c * c, sn * S,
-       -c * S, -sn * S, C;
+  R << c * c * C + sn * sn, c * sn * (C - Scalar(1)), c * S, c * sn * (C - Scalar(1)), sn * sn * C + c * c, sn * S,
+      -c * S, -sn * S, C;
   const Scalar sin_half = sin(half);
   const Scalar reach = theta > Scalar(1e-8) ? s / theta : Scalar(0);  // radius of curvature, or 0 when straight
   const Eigen::Matrix<Scalar, 3, 1> p_cc = theta > Scalar(1e-8)
-      ? Eigen::Matrix<Scalar, 3, 1>(reach * c * Scalar(2) * sin_half * sin_half, reach * sn * Scalar(2) * sin_half * sin_half, reach * S)
+      ? Eigen::Matrix<Scalar, 3, 1>(reach * c * Scalar(2) * sin_half * sin_half,
+                                    reach * sn * Scalar(2) * sin_half * sin_half, reach * S)
       : Eigen::Matrix<Scalar, 3, 1>(s * b[0] / Scalar(2), s * b[1] / Scalar(2), s);
   const Eigen::Matrix<Scalar, 3, 3> E = R.transpose() * T.linear();
   const Eigen::Matrix<Scalar, 3, 1> v(E(2, 1) - E(1, 2), E(0, 2) - E(2, 0), E(1, 0) - E(0, 1));

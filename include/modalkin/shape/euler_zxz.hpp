@@ -14,8 +14,7 @@ template <class Scalar>
 Eigen::Matrix<Scalar, 3, 3> rotation_from_zxz(const Eigen::Matrix<Scalar, 3, 1>& angles) {
   using Axis = Eigen::AngleAxis<Scalar>;
   using V = Eigen::Matrix<Scalar, 3, 1>;
-  return (Axis(angles[0], V::UnitZ()) * Axis(angles[1], V::UnitX()) * Axis(angles[2], V::UnitZ()))
-      .toRotationMatrix();
+  return (Axis(angles[0], V::UnitZ()) * Axis(angles[1], V::UnitX()) * Axis(angles[2], V::UnitZ())).toRotationMatrix();
 }
 
 // beta in [0, pi]. Away from the singularity this is eq. (14) as printed.

@@ -23,7 +23,7 @@ class JointOffset {
       : rotation_(T.linear()), translation_(T.translation()) {
     has_translation_ = !translation_.isZero(Scalar(0));
     const bool about_z = rotation_(2, 2) == Scalar(1) && rotation_(0, 2) == Scalar(0) && rotation_(1, 2) == Scalar(0) &&
-                         rotation_(2, 0) == Scalar(0) && rotation_(2, 1) == Scalar(0);
+        rotation_(2, 0) == Scalar(0) && rotation_(2, 1) == Scalar(0);
     kind_ = rotation_.isIdentity(Scalar(0)) ? Kind::identity : (about_z ? Kind::about_z : Kind::general);
   }
 
@@ -47,7 +47,7 @@ class JointOffset {
   }
 
   // L <- L T^J for a section's transform or its derivative ([dR dp; 0 0] T^J = [dR R_J, dp + dR t_J]).
-  // Local: LocalTransform<Scalar>, or its lane form (batch.hpp): anything with r[9] and p[3].
+  // Local: LocalTransform<Scalar>, or its lane form (batch/detail/lane_frames.hpp): anything with r[9] and p[3].
   template <class Local>
   void right_multiply(Local& L) const noexcept {
     using Value = std::decay_t<decltype(L.r[0])>;  // Scalar, or a lane type

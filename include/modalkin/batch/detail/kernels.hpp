@@ -1,6 +1,6 @@
 #pragma once
-// The batch functions' inner loops (batch.hpp): one block of W configurations at a time, lanes =
-// configurations (simd/lanes.hpp). A linear kind's map (kLinearMap) runs on the lanes with its own
+// The batch functions' inner loops (batch/batch.hpp): one block of W configurations at a time, lanes =
+// configurations (batch/lanes.hpp). A linear kind's map (kLinearMap) runs on the lanes with its own
 // scalar code; any other map lane by lane (it may take square roots and arcsines); the generated MSFs
 // and every product after them run on whole lanes.
 //
@@ -16,6 +16,7 @@
 
 #include "modalkin/batch/array.hpp"
 #include "modalkin/generated/msf.hpp"
+#include "modalkin/batch/detail/lane_frames.hpp"
 #include "modalkin/batch/lanes.hpp"
 #include "modalkin/core/status.hpp"
 #include "modalkin/core/xi.hpp"
@@ -35,14 +36,9 @@ class BatchKernel {
   using Model = typename Arm::Model;
   using Kind = typename Arm::Kind;
   static constexpr bool kLinearMap = HasLinearMap<Kind>::value;
-
-  struct Local {  // a section's transform (or a derivative) per lane, as detail::LocalTransform
-    L r[9];
-    L p[3];
-  };
-  struct Frame {  // rows 0-2 of a homogeneous transform per lane: c[column][row]
-    L c[4][3];
-  };
+  using Local = LaneLocal<W>;
+  using Frame = LaneFrame<W>;
+  static void frame_finite(const Frame& T, bool (&finite)[W]) noexcept { lane_frame_finite(T, finite); }
 
   // One block of W rows: first .. first + lanes - 1 of the batch, the last one repeated in the spare
   // lanes of a partial block (computed and dropped).
@@ -59,7 +55,8 @@ class BatchKernel {
     if constexpr (kLinearMap) {  // a constant dconfiguration/dq
       if constexpr (Arm::kSections == Eigen::Dynamic) slopes_.resize(static_cast<std::size_t>(arm.num_sections()));
       const typename Kind::template Joints<double> zero = Kind::template Joints<double>::Zero();
-      for (int k = 0; k < arm.num_sections(); ++k) slopes_[k] = Kind::configuration_jacobian(arm.configuration_map(k), zero);
+      for (int k = 0; k < arm.num_sections(); ++k)
+        slopes_[k] = Kind::configuration_jacobian(arm.configuration_map(k), zero);
     }
   }
 
@@ -130,14 +127,6 @@ class BatchKernel {
     }
   }
 
-  // Per lane: is every entry of T finite?
-  static void frame_finite(const Frame& T, bool (&finite)[W]) noexcept {
-    L sum(0.0);
-    for (int c = 0; c < 4; ++c)
-      for (int i = 0; i < 3; ++i) sum += T.c[c][i] * 0.0;
-    for (int l = 0; l < W; ++l) finite[l] = sum[l] == 0.0;
-  }
-
   // Lanes [0, b.lanes) of v to element k of their rows of `out` (one vector store when it can).
   static void scatter(const Block& b, const L& v, const BatchArray<double>& out, std::size_t k) noexcept {
     if (b.lanes == W && out.row_stride == 1) {
@@ -157,11 +146,6 @@ class BatchKernel {
     L d[9][kDof];
     L& operator()(int i, int m) noexcept { return d[i][m]; }
   };
-
-  static void set_identity(Frame& T) noexcept {
-    for (int c = 0; c < 4; ++c)
-      for (int i = 0; i < 3; ++i) T.c[c][i] = L(c == i ? 1.0 : 0.0);
-  }
 
   // Section k's configuration (and dconfiguration/dq) per lane and its xi per lane: the part of a
   // section before the MSF. A linear map runs on the lanes, any other lane by lane.
@@ -224,43 +208,6 @@ class BatchKernel {
     for (int i = 0; i < 3; ++i) S.p[i] = simd::select(applies, folded.p[i], S.p[i]);
   }
 
-  // T <- T S, as detail::right_multiply (the same operations in the same order).
-  static void right_multiply(Frame& T, const Local& S) noexcept {
-    for (int i = 0; i < 3; ++i) {
-      const L a0 = T.c[0][i], a1 = T.c[1][i], a2 = T.c[2][i];
-      T.c[3][i] += a0 * S.p[0] + a1 * S.p[1] + a2 * S.p[2];
-      T.c[0][i] = a0 * S.r[0] + a1 * S.r[1] + a2 * S.r[2];
-      T.c[1][i] = a0 * S.r[3] + a1 * S.r[4] + a2 * S.r[5];
-      T.c[2][i] = a0 * S.r[6] + a1 * S.r[7] + a2 * S.r[8];
-    }
-  }
-
-  // out = T [dR dp; 0 0], as detail::times_derivative.
-  static void times_derivative(const Frame& T, const Local& dS, Frame& out) noexcept {
-    for (int i = 0; i < 3; ++i) {
-      const L a0 = T.c[0][i], a1 = T.c[1][i], a2 = T.c[2][i];
-      out.c[0][i] = a0 * dS.r[0] + a1 * dS.r[1] + a2 * dS.r[2];
-      out.c[1][i] = a0 * dS.r[3] + a1 * dS.r[4] + a2 * dS.r[5];
-      out.c[2][i] = a0 * dS.r[6] + a1 * dS.r[7] + a2 * dS.r[8];
-      out.c[3][i] = a0 * dS.p[0] + a1 * dS.p[1] + a2 * dS.p[2];
-    }
-  }
-
-  // T <- B T for the base mount B (a derivative, Homogeneous false, takes no translation).
-  template <bool Homogeneous>
-  static void base_times(const Eigen::Matrix<double, 4, 4>& B, Frame& T) noexcept {
-    for (int c = 0; c < 4; ++c) {
-      const L t0 = T.c[c][0], t1 = T.c[c][1], t2 = T.c[c][2];
-      for (int i = 0; i < 3; ++i) {
-        T.c[c][i] = B(i, 0) * t0 + B(i, 1) * t1 + B(i, 2) * t2;
-        if (Homogeneous && c == 3) T.c[c][i] += L(B(i, 3));
-      }
-    }
-  }
-
-  static Local from_elements(const L (&e)[9]) noexcept {
-    return {{e[kR11], e[kR12], -e[kR13], e[kR12], e[kR22], -e[kR23], e[kR13], e[kR23], e[kR33]}, {e[kPx], e[kPy], e[kPz]}};
-  }
   static Local from_partials(const Partials& de, int m) noexcept {
     L e[9];
     for (int i = 0; i < 9; ++i) e[i] = de.d[i][m];
@@ -274,7 +221,7 @@ class BatchKernel {
   const BatchArray<const double>& Q_;
   const BatchXi& xi_;
   JointFrame frame_;
-  PerArm<L, Arm::kJoints> q_{};           // the block's joints, lane per row
+  PerArm<L, Arm::kJoints> q_{};                                           // the block's joints, lane per row
   PerArm<ConfigurationJacobian<double, kDof>, Arm::kSections> slopes_{};  // linear maps: dconfiguration/dq
   double xi_lanes_[W] = {};
   bool valid_[W] = {};

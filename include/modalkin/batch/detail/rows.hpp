@@ -17,20 +17,13 @@
 #include "modalkin/arm/arm.hpp"
 #include "modalkin/batch/array.hpp"
 #include "modalkin/batch/detail/kernels.hpp"
+#include "modalkin/batch/detail/scalar_rows.hpp"
 #include "modalkin/batch/workers.hpp"
 #include "modalkin/ik/position.hpp"
 #include "modalkin/kinematics/jacobian.hpp"
 #include "modalkin/kinematics/pose.hpp"
 
 namespace modalkin {
-
-// One row of a batch position solve: SolveResult without q (written to the caller's storage).
-struct BatchSolution {
-  SolveStatus status = SolveStatus::invalid_input;
-  double position_error = INFINITY;
-  int iterations = 0;
-  int restarts = 0;
-};
 
 namespace detail {
 
@@ -41,11 +34,7 @@ template <class Scalar, int Sections, class Model, class Kind>
 struct IsPlainArm<Arm<Scalar, Sections, Model, Kind>> : std::true_type {};
 
 template <class Arm>
-constexpr bool kBatchOnLanes = IsPlainArm<Arm>::value && Arm::Model::evaluates_on_lanes;
-
-inline void fill_nan(const BatchArray<double>& out, std::size_t r, std::size_t count) noexcept {
-  for (std::size_t k = 0; k < count; ++k) out(r, k) = std::numeric_limits<double>::quiet_NaN();
-}
+constexpr bool kBatchOnLanes = IsPlainArm<Arm>::value&& Arm::Model::evaluates_on_lanes;
 
 // Per lane of a block: the status and the count of good rows; a bad row's `width` elements of out
 // become NaN.
@@ -63,7 +52,8 @@ std::size_t settle(const bool (&good)[W], const Block& b, const BatchArray<doubl
 }
 
 template <class Kernel>
-void write_pose(const typename Kernel::Block& b, const typename Kernel::Frame& T, const BatchArray<double>& poses) noexcept {
+void write_pose(const typename Kernel::Block& b, const typename Kernel::Frame& T,
+                const BatchArray<double>& poses) noexcept {
   using L = typename Kernel::L;
   for (int i = 0; i < 3; ++i)
     for (int c = 0; c < 4; ++c) Kernel::scatter(b, T.c[c][i], poses, static_cast<std::size_t>(4 * i + c));
@@ -116,11 +106,10 @@ std::size_t jacobian_rows(const Arm& arm, const BatchArray<const double>& Q, std
       const typename Kernel::Frame& D = dT[j];
       Kernel::frame_finite(D, column_good);
       for (int l = 0; l < W; ++l) good[l] = good[l] && column_good[l];
-      // (dTheta Theta^T)(a, c), as try_jacobian (kinematics/detail/chain.hpp, angular_column)
-      const auto product = [&](int a, int c) { return D.c[0][a] * T.c[0][c] + D.c[1][a] * T.c[1][c] + D.c[2][a] * T.c[2][c]; };
-      const L half(0.5);
-      const L column[6] = {D.c[3][0], D.c[3][1], D.c[3][2], (product(2, 1) - product(1, 2)) * half,
-                           (product(0, 2) - product(2, 0)) * half, (product(1, 0) - product(0, 1)) * half};
+      // The angular rows as try_jacobian's (core/detail/frame_product.hpp): entry (a, c) is c[c][a].
+      const auto w = angular_velocity([&](int a, int c) -> const L& { return D.c[c][a]; },
+                                      [&](int a, int c) -> const L& { return T.c[c][a]; });
+      const L column[6] = {D.c[3][0], D.c[3][1], D.c[3][2], w.x, w.y, w.z};
       for (int r = 0; r < 6; ++r) Kernel::scatter(b, column[r], jacobians, n * static_cast<std::size_t>(r) + j);
     }
     for (int l = 0; l < W; ++l) good[l] = kernel.valid(l) && (good[l] || !Arm::Model::singularity_free);
@@ -133,90 +122,11 @@ std::size_t jacobian_rows(const Arm& arm, const BatchArray<const double>& Q, std
   return ok;
 }
 
-// The scalar path, row by row (models that do not run on lanes).
-template <class Arm>
-typename Arm::Joints row_joints(const Arm& arm, const BatchArray<const double>& Q, std::size_t r,
-                                typename Arm::Joints& q) noexcept {
-  for (int j = 0; j < arm.num_joints(); ++j) q[j] = Q(r, static_cast<std::size_t>(j));
-  return q;
-}
-
-inline void write_transform(const Eigen::Matrix4d& T, const BatchArray<double>& out, std::size_t r) noexcept {
-  for (int i = 0; i < 4; ++i)
-    for (int c = 0; c < 4; ++c) out(r, static_cast<std::size_t>(4 * i + c)) = T(i, c);
-}
-
-template <class Arm>
-std::size_t pose_rows_scalar(const Arm& arm, const BatchArray<const double>& Q, std::size_t begin, std::size_t end,
-                             const BatchXi& xi, JointFrame frame, const BatchArray<double>& poses,
-                             Status* status) noexcept {
-  typename Arm::Joints q = arm.zero_joints();  // a runtime joint count: allocated once per call
-  Workspace<Arm> workspace(arm);
-  typename Arm::Transform T;
-  std::size_t ok = 0;
-  for (std::size_t r = begin; r < end; ++r) {
-    row_joints(arm, Q, r, q);
-    const Status s = try_pose(arm, workspace, q, xi(r), T, frame);
-    if (s == Status::ok) {
-      write_transform(T.matrix(), poses, r);
-    } else {
-      fill_nan(poses, r, 16);
-    }
-    if (status != nullptr) status[r] = s;
-    ok += s == Status::ok ? 1 : 0;
-  }
-  return ok;
-}
-
-template <class Arm>
-std::size_t jacobian_rows_scalar(const Arm& arm, const BatchArray<const double>& Q, std::size_t begin,
-                                 std::size_t end, const BatchXi& xi, JointFrame frame,
-                                 const BatchArray<double>& jacobians, Status* status,
-                                 const BatchArray<double>* poses) noexcept {
-  const std::size_t n = static_cast<std::size_t>(arm.num_joints());
-  typename Arm::Joints q = arm.zero_joints();
-  typename Arm::Jacobian J(6, arm.num_joints());
-  Workspace<Arm> workspace(arm);
-  typename Arm::Transform T;
-  std::size_t ok = 0;
-  for (std::size_t r = begin; r < end; ++r) {
-    row_joints(arm, Q, r, q);
-    const Status s = try_jacobian(arm, workspace, q, xi(r), J, &T, frame);
-    if (s == Status::ok) {
-      for (int i = 0; i < 6; ++i)
-        for (std::size_t j = 0; j < n; ++j) jacobians(r, n * static_cast<std::size_t>(i) + j) = J(i, static_cast<Eigen::Index>(j));
-      if (poses != nullptr) write_transform(T.matrix(), *poses, r);
-    } else {
-      fill_nan(jacobians, r, 6 * n);
-      if (poses != nullptr) fill_nan(*poses, r, 16);
-    }
-    if (status != nullptr) status[r] = s;
-    ok += s == Status::ok ? 1 : 0;
-  }
-  return ok;
-}
-
-template <class Arm>
-std::size_t solve_rows(const Arm& arm, const BatchArray<const double>& targets, std::size_t begin, std::size_t end,
-                       const BatchArray<const double>& q0, const PositionOptions& options, const BatchArray<double>& Q,
-                       BatchSolution* solutions) noexcept {
-  typename Arm::Joints start = arm.zero_joints();
-  std::size_t converged = 0;
-  for (std::size_t r = begin; r < end; ++r) {
-    row_joints(arm, q0, r, start);
-    const Eigen::Vector3d target(targets(r, 0), targets(r, 1), targets(r, 2));
-    const auto result = solve_position(arm, target, start, options);
-    for (int j = 0; j < arm.num_joints(); ++j) Q(r, static_cast<std::size_t>(j)) = result.q[j];
-    if (solutions != nullptr) solutions[r] = {result.status, result.position_error, result.iterations, result.restarts};
-    converged += result.ok() ? 1 : 0;
-  }
-  return converged;
-}
-
 // Rows [begin, end) on lanes where the arm's model runs on them, else row by row.
 template <int Lanes, class Arm>
 std::size_t pose_rows_any(const Arm& arm, const BatchArray<const double>& Q, std::size_t begin, std::size_t end,
-                          const BatchXi& xi, JointFrame frame, const BatchArray<double>& poses, Status* status) noexcept {
+                          const BatchXi& xi, JointFrame frame, const BatchArray<double>& poses,
+                          Status* status) noexcept {
   if constexpr (kBatchOnLanes<Arm>) {
     return pose_rows<Arm, Lanes>(arm, Q, begin, end, xi, frame, poses, status);
   } else {

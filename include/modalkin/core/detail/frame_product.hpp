@@ -3,6 +3,8 @@
 // Isometry layout), so right-multiplying by a section's transform is twelve whole-column multiply-adds;
 // the section's transform stays twelve scalars in registers (docs/implementation_notes.md).
 
+#include <type_traits>
+
 #include <Eigen/Core>
 
 #include "modalkin/core/section_elements.hpp"
@@ -46,6 +48,21 @@ inline void times_derivative(const Frame<Scalar>& T, const LocalTransform<Scalar
   out.col(1) = a0 * dL.r[3] + a1 * dL.r[4] + a2 * dL.r[5];
   out.col(2) = a0 * dL.r[6] + a1 * dL.r[7] + a2 * dL.r[8];
   out.col(3) = a0 * dL.p[0] + a1 * dL.p[1] + a2 * dL.p[2];
+}
+
+// The angular velocity of a rotation Theta moving by D = dTheta/dq (eq. 16): the vee of the skew part
+// of D Theta^T, (D Theta^T)(a, b) = sum_c D(a, c) Theta(b, c). d(a, c) and t(a, c) read the entries of
+// D and Theta (a scalar or a lane type): the scalar Jacobian and the batch kernels share this formula.
+template <class DEntry, class ThetaEntry>
+auto angular_velocity(const DEntry& d, const ThetaEntry& t) noexcept {
+  using Value = std::decay_t<decltype(d(0, 0))>;  // a plain scalar or lane type, never an expression
+  const auto product = [&](int a, int b) -> Value { return d(a, 0) * t(b, 0) + d(a, 1) * t(b, 1) + d(a, 2) * t(b, 2); };
+  const Value half(0.5);
+  struct Omega {
+    Value x, y, z;
+  };
+  return Omega{(product(2, 1) - product(1, 2)) * half, (product(0, 2) - product(2, 0)) * half,
+               (product(1, 0) - product(0, 1)) * half};
 }
 
 }  // namespace modalkin::detail

@@ -50,8 +50,7 @@ SolveResult<typename Arm::Joints, typename Arm::Scalar> solve_pose_task(
   if (invalid == nullptr && xi > Scalar(arm.num_sections())) invalid = "options.xi must be <= the section count";
   if (invalid == nullptr && !position.allFinite()) invalid = "the target position must be finite";
   if (invalid == nullptr) {
-    const bool rotation_ok =
-        rotation.allFinite() && rotation.determinant() > Scalar(0) &&
+    const bool rotation_ok = rotation.allFinite() && rotation.determinant() > Scalar(0) &&
         (rotation.transpose() * rotation - Eigen::Matrix<Scalar, 3, 3>::Identity()).cwiseAbs().maxCoeff() <
             Scalar(kTargetRotationDefect);
     if (!rotation_ok) {
@@ -66,9 +65,18 @@ SolveResult<typename Arm::Joints, typename Arm::Scalar> solve_pose_task(
   }
   const Eigen::Matrix<Scalar, 3, 3>& target_rotation = rotation;
 
-  PoseProblem<Arm> problem{arm, position, target_rotation, xi, options.frame, task,
-                           options.orientation_weight * options.orientation_weight, result.q, INFINITY, 0,
-                           typename Arm::Jacobian(6, arm.num_joints()), typename Arm::PoseDerivatives(12, arm.num_joints())};
+  PoseProblem<Arm> problem{arm,
+                           position,
+                           target_rotation,
+                           xi,
+                           options.frame,
+                           task,
+                           options.orientation_weight * options.orientation_weight,
+                           result.q,
+                           INFINITY,
+                           0,
+                           typename Arm::Jacobian(6, arm.num_joints()),
+                           typename Arm::PoseDerivatives(12, arm.num_joints())};
   const unsigned n = static_cast<unsigned>(arm.num_joints());
   Eigen::VectorXd lower(n), upper(n), x(n);  // NLopt works in double whatever the arm's scalar
   const Joints lowest = lower_limits(arm), highest = upper_limits(arm);
@@ -114,8 +122,9 @@ SolveResult<typename Arm::Joints, typename Arm::Scalar> solve_pose_task(
     nlopt_set_xtol_abs1(opt, 1e-15);
     nlopt_set_ftol_abs(opt, 1e-30);
     // f at the tolerances, with margin: stop as soon as both residuals are surely met
-    const double stop = 0.01 * std::min(options.position_tolerance * options.position_tolerance,
-                                        problem.weight2 * options.orientation_tolerance * options.orientation_tolerance);
+    const double stop = 0.01 *
+        std::min(options.position_tolerance * options.position_tolerance,
+                 problem.weight2 * options.orientation_tolerance * options.orientation_tolerance);
     nlopt_set_stopval(opt, stop);
     for (unsigned j = 0; j < n; ++j) x[j] = std::min(upper[j], std::max(lower[j], double(start[j])));
     double minf = HUGE_VAL;

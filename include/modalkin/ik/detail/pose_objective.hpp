@@ -61,8 +61,8 @@ struct PoseProblem {
   Joints best_q;
   double best_f = INFINITY;
   int evaluations = 0;
-  typename Arm::Jacobian J;          // NLopt's objective
-  typename Arm::PoseDerivatives D;   // the polish and the stationarity test
+  typename Arm::Jacobian J;         // NLopt's objective
+  typename Arm::PoseDerivatives D;  // the polish and the stationarity test
 
   // f(q) and, when asked, NLopt's gradient: df/dq_j = 2 (p - p*) . Jv_j + w^2 Jw_j . v with
   // v = vee(R R*^T - R* R^T), from the geometric Jacobian. That is the exact gradient for an orthonormal
@@ -92,7 +92,7 @@ struct PoseProblem {
     if (gradient != nullptr) {
       for (int j = 0; j < arm.num_joints(); ++j) {
         gradient[j] = weight2 * double(J.col(j).template tail<3>().dot(v)) +
-                      (with_position ? 2.0 * double(J.col(j).template head<3>().dot(e)) : 0.0);
+            (with_position ? 2.0 * double(J.col(j).template head<3>().dot(e)) : 0.0);
       }
     }
     return std::isfinite(f) ? f : HUGE_VAL;

@@ -22,8 +22,8 @@ void project_to_box(const Scalar& lower, const Scalar& upper, Joints& q, Square*
 
 // A coordinate on a bound whose descent points outward is held: P's diagonal entry becomes 0.
 template <class Scalar, class Joints, class Square>
-void hold_in_box(const Scalar& lower, const Scalar& upper, const Joints& q, const Joints& descent, Square& P,
-                 int first, int count) noexcept {
+void hold_in_box(const Scalar& lower, const Scalar& upper, const Joints& q, const Joints& descent, Square& P, int first,
+                 int count) noexcept {
   for (int m = first; m < first + count; ++m) {
     if ((q[m] <= lower && descent[m] < Scalar(0)) || (q[m] >= upper && descent[m] > Scalar(0))) P(m, m) = Scalar(0);
   }

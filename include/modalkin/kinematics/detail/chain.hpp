@@ -40,7 +40,8 @@ bool finite_result(const Frame<typename A::Scalar>& T) noexcept {
 // Section k's transform from its elements (or a derivative of it from their partials), times its
 // joint offset when that applies here.
 template <class A, class Elements>
-LocalTransform<typename A::Scalar> section_transform(const A& arm, int k, const Elements& e, bool with_offset) noexcept {
+LocalTransform<typename A::Scalar> section_transform(const A& arm, int k, const Elements& e,
+                                                     bool with_offset) noexcept {
   LocalTransform<typename A::Scalar> L = LocalTransform<typename A::Scalar>::from_elements(e);
   if (with_offset) arm.prepared_offset(k).right_multiply(L);
   return L;
@@ -110,7 +111,7 @@ Status chain_derivatives(const A& arm, Workspace<A>& ws, const typename A::Joint
     const bool offset_here = offset_applies(k, at, frame);
     const LocalTransform<Scalar> L = section_transform(arm, k, e, offset_here);
     for (int j = 0; j < kDof * k; ++j) right_multiply(dT[j], L);  // earlier joints: carried through
-    for (int m = 0; m < kDof; ++m) {  // this section's joints: d(T L)/dq = T dL
+    for (int m = 0; m < kDof; ++m) {                              // this section's joints: d(T L)/dq = T dL
       times_derivative(T, section_transform(arm, k, de.col(m), offset_here), dT[kDof * k + m]);
     }
     right_multiply(T, L);  // eq. (11), (13)
@@ -132,13 +133,14 @@ Status chain_derivatives(const A& arm, Workspace<A>& ws, const typename A::Joint
   return Status::ok;
 }
 
-// The Jacobian's angular rows from dT/dq_j: (dTheta Theta^T)^vee, the skew part entry by entry.
+// The Jacobian's angular rows from dT/dq_j and T (core/detail/frame_product.hpp).
 template <class Scalar, class Jacobian>
 void angular_column(Jacobian& J, int j, const Frame<Scalar>& D, const Frame<Scalar>& Theta) noexcept {
-  const auto product = [&](int a, int b) { return D(a, 0) * Theta(b, 0) + D(a, 1) * Theta(b, 1) + D(a, 2) * Theta(b, 2); };
-  J(3, j) = (product(2, 1) - product(1, 2)) / Scalar(2);
-  J(4, j) = (product(0, 2) - product(2, 0)) / Scalar(2);
-  J(5, j) = (product(1, 0) - product(0, 1)) / Scalar(2);
+  const auto w = angular_velocity([&](int a, int c) -> const Scalar& { return D(a, c); },
+                                  [&](int a, int c) -> const Scalar& { return Theta(a, c); });
+  J(3, j) = w.x;
+  J(4, j) = w.y;
+  J(5, j) = w.z;
 }
 
 // One pass out (the sections, their partials and the prefixes) and one back (the tip seen from each

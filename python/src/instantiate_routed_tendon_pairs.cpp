@@ -1,5 +1,5 @@
-// Tendon-pair sections routed through the proximal sections, motors as joints, every model (bound_arm.hpp).
-#include "bound_arm.hpp"
+// Tendon-pair sections routed through the proximal sections, motors as joints, every model (typed_arm.hpp).
+#include "typed_arm.hpp"
 
 namespace modalkin::python {
 

@@ -1,5 +1,5 @@
 #pragma once
-// AnyArm (any_arm.hpp) for one compiled arm type: modalkin::Arm<double, Dynamic, Model, Kind>, or a
+// AnyArm (arm_interface.hpp) for one compiled arm type: modalkin::Arm<double, Dynamic, Model, Kind>, or a
 // RoutedArm of one. Every call forwards to the C++ library's own function: the Python results are
 // the C++ results.
 
@@ -10,7 +10,7 @@
 #include <utility>
 #include <vector>
 
-#include "any_arm.hpp"
+#include "arm_interface.hpp"
 #include "model_list.hpp"
 #include "modalkin/arm/arm.hpp"
 #include "modalkin/arm/feasible_set.hpp"
@@ -25,14 +25,18 @@ template <class A>
 struct IsRouted<RoutedArm<A>> : std::true_type {};
 
 template <class ArmType>
-class BoundArm final : public AnyArm {
+class TypedArm final : public AnyArm {
  public:
   using Model = typename ArmType::Model;
   using Kind = typename ArmType::Kind;
-  static_assert(std::is_same_v<typename ArmType::Joints, Vector>, "BoundArm: an arm with a runtime section count");
+  static_assert(std::is_same_v<typename ArmType::Joints, Vector>, "TypedArm: an arm with a runtime section count");
 
-  BoundArm(ArmType arm, const char* kind)
-      : arm_(std::move(arm)), workspace_(arm_), jacobian_(6, arm_.num_joints()), kind_(kind) {}
+  TypedArm(ArmType arm, const char* kind)
+      : arm_(std::move(arm)),
+        workspace_(arm_),
+        jacobian_(6, arm_.num_joints()),
+        joints_(arm_.num_joints()),
+        kind_(kind) {}
 
   const char* kind() const noexcept override { return kind_; }
   std::string model() const override { return model_name<Model>(); }
@@ -55,6 +59,8 @@ class BoundArm final : public AnyArm {
   std::string diagnose(const Vector& q, double xi) const override { return modalkin::diagnose(arm_, q, xi); }
   Eigen::Isometry3d joint_offset(int k) const override { return chain_of(arm_).joint_offset(k); }
   Eigen::Isometry3d base() const override { return chain_of(arm_).base(); }
+
+  Vector& joints_scratch() const noexcept override { return joints_; }
 
   Status pose(const Vector& q, double xi, JointFrame frame, double* out) const noexcept override {
     typename ArmType::Transform T;
@@ -79,7 +85,7 @@ class BoundArm final : public AnyArm {
     } catch (...) {  // std::bad_alloc: a count the caller checked, so this is out of memory
       return Status::invalid_input;
     }
-    const Status s = modalkin::try_backbone(arm_, workspace_, q, frames.data(), count);
+    const Status s = modalkin::try_backbone(arm_, q, frames.data(), count);  // batches call it without the GIL
     if (s != Status::ok) return s;
     for (int i = 0; i < count; ++i) write_rows(frames[static_cast<std::size_t>(i)].matrix(), out + 16 * i);
     return s;
@@ -92,9 +98,8 @@ class BoundArm final : public AnyArm {
     return modalkin::batch_pose(arm_, Q, M, xi, out, status, frame);
   }
 
-  std::size_t batch_jacobian(Workers* workers, BatchArray<const double> Q, std::size_t M, BatchXi xi,
-                             JointFrame frame, double* jacobians, double* poses,
-                             Status* status) const noexcept override {
+  std::size_t batch_jacobian(Workers* workers, BatchArray<const double> Q, std::size_t M, BatchXi xi, JointFrame frame,
+                             double* jacobians, double* poses, Status* status) const noexcept override {
     const BatchArray<double> J = BatchArray<double>::rows(jacobians, 6 * static_cast<std::size_t>(arm_.num_joints()));
     const BatchArray<double> P = BatchArray<double>::rows(poses, 16);
     const BatchArray<double>* with_poses = poses != nullptr ? &P : nullptr;
@@ -127,6 +132,17 @@ class BoundArm final : public AnyArm {
     return modalkin::solve_pose(arm_, position, rotation, q0, options);
   }
 
+  std::size_t batch_solve_pose(Workers* workers, PoseTask task, BatchArray<const double> positions,
+                               BatchArray<const double> rotations, std::size_t M, BatchArray<const double> q0,
+                               double* Q, BatchSolution* solutions,
+                               const PoseOptions& options) const noexcept override {
+    const BatchArray<double> out = BatchArray<double>::rows(Q, static_cast<std::size_t>(arm_.num_joints()));
+    if (workers != nullptr) {
+      return modalkin::batch_solve_pose(*workers, arm_, task, positions, rotations, M, q0, out, solutions, options);
+    }
+    return modalkin::batch_solve_pose(arm_, task, positions, rotations, M, q0, out, solutions, options);
+  }
+
  private:
   template <class Matrix>
   static void write_rows(const Matrix& A, double* out) noexcept {
@@ -139,10 +155,11 @@ class BoundArm final : public AnyArm {
   // use none of it): sized once, so pose and jacobian allocate nothing.
   mutable Workspace<ArmType> workspace_;
   mutable typename ArmType::Jacobian jacobian_;
+  mutable Vector joints_;
   const char* kind_;
 };
 
-// The arm of kind Kind with the model of that name, from sections and offsets (any_arm.hpp's factories).
+// The arm of kind Kind with the model of that name, from sections and offsets (arm_interface.hpp's factories).
 template <class Kind, bool Routed = false, class Parameters>
 std::unique_ptr<AnyArm> make_arm(const char* kind, const std::string& model, const std::vector<Parameters>& sections,
                                  const ArmSpec& spec) {
@@ -152,9 +169,9 @@ std::unique_ptr<AnyArm> make_arm(const char* kind, const std::string& model, con
     typename Plain::OffsetList offsets(spec.joint_offsets.begin(), spec.joint_offsets.end());
     Plain arm(sections, offsets, spec.base);
     if constexpr (Routed) {
-      made = std::make_unique<BoundArm<RoutedArm<Plain>>>(RoutedArm<Plain>(std::move(arm)), kind);
+      made = std::make_unique<TypedArm<RoutedArm<Plain>>>(RoutedArm<Plain>(std::move(arm)), kind);
     } else {
-      made = std::make_unique<BoundArm<Plain>>(std::move(arm), kind);
+      made = std::make_unique<TypedArm<Plain>>(std::move(arm), kind);
     }
   });
   if (!known) throw std::invalid_argument("modalkin: unknown model '" + model + "'");

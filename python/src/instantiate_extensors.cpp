@@ -1,5 +1,5 @@
-// The paper's extensor sections, every model (bound_arm.hpp).
-#include "bound_arm.hpp"
+// The paper's extensor sections, every model (typed_arm.hpp).
+#include "typed_arm.hpp"
 
 namespace modalkin::python {
 

@@ -1,5 +1,5 @@
-// The paper's segmented sections (eq. A.12-A.13), every model (bound_arm.hpp).
-#include "bound_arm.hpp"
+// The paper's segmented sections (eq. A.12-A.13), every model (typed_arm.hpp).
+#include "typed_arm.hpp"
 
 namespace modalkin::python {
 

@@ -1,5 +1,5 @@
-// Tendon-pair sections, every model, the pairs' pulls as joints (bound_arm.hpp).
-#include "bound_arm.hpp"
+// Tendon-pair sections, every model, the pairs' pulls as joints (typed_arm.hpp).
+#include "typed_arm.hpp"
 
 namespace modalkin::python {
 

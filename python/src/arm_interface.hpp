@@ -1,6 +1,6 @@
 #pragma once
 // The Python module's one arm type: an arm of any section kind and model behind virtual calls, so that
-// the model is chosen by name at run time over compiled instantiations (bound_arm.hpp implements it
+// the model is chosen by name at run time over compiled instantiations (typed_arm.hpp implements it
 // for each). Plain C++ and Eigen here; numpy and the GIL are module.cpp's business.
 //
 // Arrays cross this interface as raw row-major storage (numpy's C order): a pose as 16 doubles,
@@ -15,6 +15,7 @@
 #include <Eigen/Geometry>
 
 #include "modalkin/batch/batch.hpp"
+#include "modalkin/batch/pose_solves.hpp"
 #include "modalkin/ik/pose.hpp"
 #include "modalkin/ik/position.hpp"
 #include "modalkin/kinds/extensible_bending.hpp"
@@ -47,6 +48,8 @@ class AnyArm {
   virtual Eigen::Isometry3d joint_offset(int k) const = 0;
   virtual Eigen::Isometry3d base() const = 0;
 
+  // Scratch joints of the arm's size for the single-configuration calls, which hold the GIL.
+  virtual Vector& joints_scratch() const noexcept = 0;
   virtual Status pose(const Vector& q, double xi, JointFrame frame, double* T) const noexcept = 0;
   virtual Status jacobian(const Vector& q, double xi, JointFrame frame, double* J, double* T) const noexcept = 0;
   virtual Status backbone(const Vector& q, int count, double* frames) const noexcept = 0;
@@ -66,6 +69,11 @@ class AnyArm {
   // position is ignored for orientation; for aim, column 2 of rotation is the direction.
   virtual Result solve_pose(PoseTask task, const Eigen::Vector3d& position, const Eigen::Matrix3d& rotation,
                             const Vector& q0, const PoseOptions& options) const noexcept = 0;
+  // batch_solve_pose of batch/pose_solves.hpp: positions M x 3, rotations M x 9 row-major, Q M x n.
+  virtual std::size_t batch_solve_pose(Workers* workers, PoseTask task, BatchArray<const double> positions,
+                                       BatchArray<const double> rotations, std::size_t M, BatchArray<const double> q0,
+                                       double* Q, BatchSolution* solutions,
+                                       const PoseOptions& options) const noexcept = 0;
 };
 
 // What every kind's factory takes besides the sections: the joint offsets and the base mount.
@@ -74,7 +82,7 @@ struct ArmSpec {
   Eigen::Isometry3d base = Eigen::Isometry3d::Identity();
 };
 
-// Factories, one per kind (each in a file of its own: arms_<kind>.cpp). `model` is a name from
+// Factories, one per kind (each in a file of its own: instantiate_<kind>.cpp). `model` is a name from
 // model_names(); they throw std::invalid_argument for an unknown model or invalid parameters.
 std::unique_ptr<AnyArm> make_extensors_arm(const std::string& model, const std::vector<SectionParameters<double>>& s,
                                            const ArmSpec& spec);
@@ -85,8 +93,7 @@ std::unique_ptr<AnyArm> make_inextensible_bending_arm(const std::string& model,
                                                       const std::vector<InextensibleBendingParameters<double>>& s,
                                                       const ArmSpec& spec);
 std::unique_ptr<AnyArm> make_tendon_pairs_arm(const std::string& model,
-                                              const std::vector<TendonPairsParameters<double>>& s,
-                                              const ArmSpec& spec);
+                                              const std::vector<TendonPairsParameters<double>>& s, const ArmSpec& spec);
 // Tendon pairs with their tendons routed through the proximal sections, motors as joints (RoutedArm).
 std::unique_ptr<AnyArm> make_routed_tendon_pairs_arm(const std::string& model,
                                                      const std::vector<TendonPairsParameters<double>>& s,

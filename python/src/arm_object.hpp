@@ -6,7 +6,7 @@
 #include <variant>
 #include <vector>
 
-#include "any_arm.hpp"
+#include "arm_interface.hpp"
 
 namespace modalkin::python {
 

@@ -1,5 +1,5 @@
-// Configuration-space sections, extensible (q = bx, by, s), every model (bound_arm.hpp).
-#include "bound_arm.hpp"
+// Configuration-space sections, extensible (q = bx, by, s), every model (typed_arm.hpp).
+#include "typed_arm.hpp"
 
 namespace modalkin::python {
 
