@@ -36,7 +36,8 @@ int main(int argc, char** argv) {
   mk::Workers workers(2);  // started once, reused by every call
   const auto started = std::chrono::steady_clock::now();
   const std::size_t ok = mk::batch_pose(arm, Q.data(), M, 4.0, poses.data(), status.data());
-  const double pose_ns = std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - started).count() / M;
+  const double pose_ns =
+      std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - started).count() / M;
   mk::batch_pose(workers, arm, Q.data(), M, 4.0, threaded.data());
   mk::batch_jacobian(workers, arm, Q.data(), M, 4.0, jacobians.data(), status.data());
 
@@ -67,7 +68,8 @@ int main(int argc, char** argv) {
   }
   const bool ok_all = ok == M && threaded == poses && worst <= 2e-15 && converged == targets_count;
   return example::verdict("batch", ok_all,
-                          std::to_string(M) + " poses (" + std::to_string(pose_ns) + " ns each), threads bit-identical, " +
-                              "worst row against the scalar call " + example::sci(worst) + " m; " +
-                              std::to_string(converged) + "/" + std::to_string(targets_count) + " IK targets converged");
+                          std::to_string(M) + " poses (" + std::to_string(pose_ns) +
+                              " ns each), threads bit-identical, " + "worst row against the scalar call " +
+                              example::sci(worst) + " m; " + std::to_string(converged) + "/" +
+                              std::to_string(targets_count) + " IK targets converged");
 }

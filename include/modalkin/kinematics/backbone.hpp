@@ -14,8 +14,8 @@
 namespace modalkin {
 
 template <class A>
-Status try_backbone(const A& arm, Workspace<A>& ws, const typename A::Joints& q, typename A::Transform* frames,
-                    int count) noexcept {
+inline Status try_backbone(const A& arm, Workspace<A>& ws, const typename A::Joints& q, typename A::Transform* frames,
+                           int count) noexcept {
   if constexpr (kMapsJoints<A>) {
     if (q.size() != arm.num_joints()) return Status::invalid_input;
     arm.chain_joints(q, ws.q);
@@ -27,7 +27,8 @@ Status try_backbone(const A& arm, Workspace<A>& ws, const typename A::Joints& q,
 }
 
 template <class A>
-Status try_backbone(const A& arm, const typename A::Joints& q, typename A::Transform* frames, int count) noexcept {
+inline Status try_backbone(const A& arm, const typename A::Joints& q, typename A::Transform* frames,
+                           int count) noexcept {
   if constexpr (kMapsJoints<A>) {
     if (q.size() != arm.num_joints()) return Status::invalid_input;
     typename A::Chain::Joints chain_q(arm.num_joints());

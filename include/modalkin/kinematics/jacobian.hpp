@@ -16,10 +16,25 @@
 
 namespace modalkin {
 
+namespace detail {
+// The chain's Jacobian into J, flattened (core/detail/hot_path.hpp), with dT the per-joint scratch.
 template <class A>
-Status try_jacobian(const A& arm, Workspace<A>& ws, const typename A::Joints& q, const typename A::Scalar& xi,
-                    typename A::Jacobian& J, typename A::Transform* pose = nullptr,
-                    JointFrame frame = JointFrame::after_offset) noexcept {
+inline Status chain_jacobian(const A& arm, typename A::template PerJoint<Frame<typename A::Scalar>>& dT,
+                             const typename A::Joints& q, const typename A::Scalar& xi, typename A::Jacobian& J,
+                             typename A::Transform* pose, JointFrame frame) noexcept {
+  using Scalar = typename A::Scalar;
+  return run_hot<Scalar>([&] {
+    return chain_derivatives<0>(arm, dT, q, xi, frame, J, pose, [&J](int j, const auto& D, const auto& Theta) {
+      angular_column<Scalar>(J, j, D, Theta);
+    });
+  });
+}
+}  // namespace detail
+
+template <class A>
+inline Status try_jacobian(const A& arm, Workspace<A>& ws, const typename A::Joints& q, const typename A::Scalar& xi,
+                           typename A::Jacobian& J, typename A::Transform* pose = nullptr,
+                           JointFrame frame = JointFrame::after_offset) noexcept {
   if constexpr (kMapsJoints<A>) {
     if (q.size() != arm.num_joints()) return Status::invalid_input;
     arm.chain_joints(q, ws.q);
@@ -27,20 +42,22 @@ Status try_jacobian(const A& arm, Workspace<A>& ws, const typename A::Joints& q,
     if (s == Status::ok) J.noalias() = ws.J.lazyProduct(arm.chain_joint_map());  // dT/dq_chain dq_chain/dq
     return s;
   } else {
-    using Scalar = typename A::Scalar;
-    return detail::run_hot<Scalar>([&] {
-      return detail::chain_derivatives<0>(
-          arm, ws, q, xi, frame, J, pose,
-          [&J](int j, const auto& D, const auto& Theta) { detail::angular_column<Scalar>(J, j, D, Theta); });
-    });
+    return detail::chain_jacobian(arm, ws.dT, q, xi, J, pose, frame);
   }
 }
 
 template <class A>
-Status try_jacobian(const A& arm, const typename A::Joints& q, const typename A::Scalar& xi, typename A::Jacobian& J,
-                    typename A::Transform* pose = nullptr, JointFrame frame = JointFrame::after_offset) noexcept {
-  Workspace<A> ws(arm);
-  return try_jacobian(arm, ws, q, xi, J, pose, frame);
+inline Status try_jacobian(const A& arm, const typename A::Joints& q, const typename A::Scalar& xi,
+                           typename A::Jacobian& J, typename A::Transform* pose = nullptr,
+                           JointFrame frame = JointFrame::after_offset) noexcept {
+  if constexpr (kMapsJoints<A>) {
+    Workspace<A> ws(arm);
+    return try_jacobian(arm, ws, q, xi, J, pose, frame);
+  } else {  // only the scratch the Jacobian uses
+    typename A::template PerJoint<detail::Frame<typename A::Scalar>> dT;
+    detail::size_scratch<A>(dT, arm.num_joints());
+    return detail::chain_jacobian(arm, dT, q, xi, J, pose, frame);
+  }
 }
 
 template <class A>
@@ -52,9 +69,10 @@ typename A::Jacobian jacobian(const A& arm, const typename A::Joints& q, const t
 }
 
 template <class A>
-Status try_position_jacobian(const A& arm, Workspace<A>& ws, const typename A::Joints& q, const typename A::Scalar& xi,
-                             typename A::PositionJacobian& Jp, typename A::Transform* pose = nullptr,
-                             JointFrame frame = JointFrame::after_offset) noexcept {
+inline Status try_position_jacobian(const A& arm, Workspace<A>& ws, const typename A::Joints& q,
+                                    const typename A::Scalar& xi, typename A::PositionJacobian& Jp,
+                                    typename A::Transform* pose = nullptr,
+                                    JointFrame frame = JointFrame::after_offset) noexcept {
   if constexpr (kMapsJoints<A>) {
     if (q.size() != arm.num_joints()) return Status::invalid_input;
     arm.chain_joints(q, ws.q);
@@ -63,16 +81,28 @@ Status try_position_jacobian(const A& arm, Workspace<A>& ws, const typename A::J
     return s;
   } else {
     return detail::run_hot<typename A::Scalar>(
-        [&] { return detail::chain_position_jacobian(arm, ws, q, xi, frame, Jp, pose); });
+        [&] { return detail::chain_position_jacobian(arm, ws.L, ws.dL, ws.before, q, xi, frame, Jp, pose); });
   }
 }
 
 template <class A>
-Status try_position_jacobian(const A& arm, const typename A::Joints& q, const typename A::Scalar& xi,
-                             typename A::PositionJacobian& Jp, typename A::Transform* pose = nullptr,
-                             JointFrame frame = JointFrame::after_offset) noexcept {
-  Workspace<A> ws(arm);
-  return try_position_jacobian(arm, ws, q, xi, Jp, pose, frame);
+inline Status try_position_jacobian(const A& arm, const typename A::Joints& q, const typename A::Scalar& xi,
+                                    typename A::PositionJacobian& Jp, typename A::Transform* pose = nullptr,
+                                    JointFrame frame = JointFrame::after_offset) noexcept {
+  if constexpr (kMapsJoints<A>) {
+    Workspace<A> ws(arm);
+    return try_position_jacobian(arm, ws, q, xi, Jp, pose, frame);
+  } else {  // only the scratch the position Jacobian uses
+    using Scalar = typename A::Scalar;
+    typename A::template PerSection<detail::LocalTransform<Scalar>> L;
+    typename A::template PerJoint<detail::LocalTransform<Scalar>> dL;
+    typename A::template PerSection<detail::Frame<Scalar>> before;
+    detail::size_scratch<A>(L, arm.num_sections());
+    detail::size_scratch<A>(dL, arm.num_joints());
+    detail::size_scratch<A>(before, arm.num_sections());
+    return detail::run_hot<Scalar>(
+        [&] { return detail::chain_position_jacobian(arm, L, dL, before, q, xi, frame, Jp, pose); });
+  }
 }
 
 template <class A>

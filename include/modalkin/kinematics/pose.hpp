@@ -18,8 +18,8 @@
 namespace modalkin {
 
 template <class A>
-Status try_pose(const A& arm, Workspace<A>& ws, const typename A::Joints& q, const typename A::Scalar& xi,
-                typename A::Transform& out, JointFrame frame = JointFrame::after_offset) noexcept {
+inline Status try_pose(const A& arm, Workspace<A>& ws, const typename A::Joints& q, const typename A::Scalar& xi,
+                       typename A::Transform& out, JointFrame frame = JointFrame::after_offset) noexcept {
   if constexpr (kMapsJoints<A>) {
     if (q.size() != arm.num_joints()) return Status::invalid_input;
     arm.chain_joints(q, ws.q);
@@ -31,8 +31,8 @@ Status try_pose(const A& arm, Workspace<A>& ws, const typename A::Joints& q, con
 }
 
 template <class A>
-Status try_pose(const A& arm, const typename A::Joints& q, const typename A::Scalar& xi, typename A::Transform& out,
-                JointFrame frame = JointFrame::after_offset) noexcept {
+inline Status try_pose(const A& arm, const typename A::Joints& q, const typename A::Scalar& xi,
+                       typename A::Transform& out, JointFrame frame = JointFrame::after_offset) noexcept {
   if constexpr (kMapsJoints<A>) {
     if (q.size() != arm.num_joints()) return Status::invalid_input;
     typename A::Chain::Joints chain_q(arm.num_joints());

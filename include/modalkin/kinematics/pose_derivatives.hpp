@@ -13,10 +13,26 @@
 
 namespace modalkin {
 
+namespace detail {
+// The chain's pose derivatives into D, flattened (core/detail/hot_path.hpp), with dT the per-joint scratch.
 template <class A>
-Status try_pose_derivatives(const A& arm, Workspace<A>& ws, const typename A::Joints& q, const typename A::Scalar& xi,
-                            typename A::PoseDerivatives& D, typename A::Transform* pose = nullptr,
-                            JointFrame frame = JointFrame::after_offset) noexcept {
+inline Status chain_pose_derivatives(const A& arm, typename A::template PerJoint<Frame<typename A::Scalar>>& dT,
+                                     const typename A::Joints& q, const typename A::Scalar& xi,
+                                     typename A::PoseDerivatives& D, typename A::Transform* pose,
+                                     JointFrame frame) noexcept {
+  return run_hot<typename A::Scalar>([&] {
+    return chain_derivatives<9>(arm, dT, q, xi, frame, D, pose, [&D](int j, const auto& dTj, const auto&) {
+      for (int c = 0; c < 3; ++c) D.template block<3, 1>(3 * c, j) = dTj.template block<3, 1>(0, c);
+    });
+  });
+}
+}  // namespace detail
+
+template <class A>
+inline Status try_pose_derivatives(const A& arm, Workspace<A>& ws, const typename A::Joints& q,
+                                   const typename A::Scalar& xi, typename A::PoseDerivatives& D,
+                                   typename A::Transform* pose = nullptr,
+                                   JointFrame frame = JointFrame::after_offset) noexcept {
   if constexpr (kMapsJoints<A>) {
     if (q.size() != arm.num_joints()) return Status::invalid_input;
     arm.chain_joints(q, ws.q);
@@ -24,20 +40,22 @@ Status try_pose_derivatives(const A& arm, Workspace<A>& ws, const typename A::Jo
     if (s == Status::ok) D.noalias() = ws.D.lazyProduct(arm.chain_joint_map());
     return s;
   } else {
-    return detail::run_hot<typename A::Scalar>([&] {
-      return detail::chain_derivatives<9>(arm, ws, q, xi, frame, D, pose, [&D](int j, const auto& dT, const auto&) {
-        for (int c = 0; c < 3; ++c) D.template block<3, 1>(3 * c, j) = dT.template block<3, 1>(0, c);
-      });
-    });
+    return detail::chain_pose_derivatives(arm, ws.dT, q, xi, D, pose, frame);
   }
 }
 
 template <class A>
-Status try_pose_derivatives(const A& arm, const typename A::Joints& q, const typename A::Scalar& xi,
-                            typename A::PoseDerivatives& D, typename A::Transform* pose = nullptr,
-                            JointFrame frame = JointFrame::after_offset) noexcept {
-  Workspace<A> ws(arm);
-  return try_pose_derivatives(arm, ws, q, xi, D, pose, frame);
+inline Status try_pose_derivatives(const A& arm, const typename A::Joints& q, const typename A::Scalar& xi,
+                                   typename A::PoseDerivatives& D, typename A::Transform* pose = nullptr,
+                                   JointFrame frame = JointFrame::after_offset) noexcept {
+  if constexpr (kMapsJoints<A>) {
+    Workspace<A> ws(arm);
+    return try_pose_derivatives(arm, ws, q, xi, D, pose, frame);
+  } else {  // only the scratch the derivatives use
+    typename A::template PerJoint<detail::Frame<typename A::Scalar>> dT;
+    detail::size_scratch<A>(dT, arm.num_joints());
+    return detail::chain_pose_derivatives(arm, dT, q, xi, D, pose, frame);
+  }
 }
 
 template <class A>

@@ -7,6 +7,8 @@
 
 #include <cstddef>
 
+#include <Eigen/Core>
+
 #include "modalkin/arm/arm_traits.hpp"
 #include "modalkin/core/detail/frame_product.hpp"
 
@@ -30,14 +32,15 @@ class Workspace<A, false> {
     return static_cast<int>(before.size()) >= arm.num_sections() && static_cast<int>(dT.size()) >= arm.num_joints();
   }
 
-  typename A::template PerJoint<Frame> dT{};        // dT/dq_j for the joints so far, [dTheta dPsi; 0 0]
-  typename A::template PerSection<Local> L{};       // each section's transform, its offset folded in
-  typename A::template PerJoint<Local> dL{};        // and its partials
-  typename A::template PerSection<Frame> before{};  // the product of the sections before each
+  // Scratch, left uninitialised: every entry is written before it is read.
+  typename A::template PerJoint<Frame> dT;        // dT/dq_j for the joints so far, [dTheta dPsi; 0 0]
+  typename A::template PerSection<Local> L;       // each section's transform, its offset folded in
+  typename A::template PerJoint<Local> dL;        // and its partials
+  typename A::template PerSection<Frame> before;  // the product of the sections before each
 
  private:
   void resize(int sections, int joints) {
-    if constexpr (A::kSections == -1) {  // Eigen::Dynamic
+    if constexpr (A::kSections == Eigen::Dynamic) {
       dT.resize(static_cast<std::size_t>(joints));
       L.resize(static_cast<std::size_t>(sections));
       dL.resize(static_cast<std::size_t>(joints));

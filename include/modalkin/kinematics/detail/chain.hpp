@@ -16,6 +16,12 @@
 
 namespace modalkin::detail {
 
+// Per-section or per-joint scratch of a runtime-sized arm sized to it (nothing for a compile-time one).
+template <class A, class Container>
+void size_scratch(Container& c, int count) {
+  if constexpr (A::kSections == Eigen::Dynamic) c.resize(static_cast<std::size_t>(count));
+}
+
 template <class A>
 bool valid_joints(const A& arm, const typename A::Joints& q) noexcept {
   return q.size() == arm.num_joints() && q.allFinite();
@@ -63,7 +69,7 @@ Status chain_pose(const A& arm, const typename A::Joints& q, const typename A::S
   // one pass lets the CPU overlap their polynomial chains instead of waiting on each product.
   // (A runtime section count interleaves them: it must not allocate the elements.)
   Frame<Scalar> T = Frame<Scalar>::Identity();
-  if constexpr (A::kSections == -1) {
+  if constexpr (A::kSections == Eigen::Dynamic) {
     ElementVector<Scalar> e;
     for (int k = 0; k <= at.section; ++k) {
       A::Model::evaluate(configuration_of(arm, q, k), k < at.section ? Scalar(1) : at.local, e);
@@ -90,17 +96,17 @@ Status chain_pose(const A& arm, const typename A::Joints& q, const typename A::S
 // Out holds dPsi/dq_j in rows LinearRow..LinearRow+2; finish(j, dT/dq_j, T) fills the rest of
 // column j (the Jacobian's angular velocity, or vec(dTheta_j)).
 template <int LinearRow, class A, class Out, class FinishColumn>
-Status chain_derivatives(const A& arm, Workspace<A>& ws, const typename A::Joints& q, const typename A::Scalar& xi,
-                         JointFrame frame, Out& out, typename A::Transform* pose, FinishColumn&& finish) noexcept {
+Status chain_derivatives(const A& arm, typename A::template PerJoint<Frame<typename A::Scalar>>& dT,
+                         const typename A::Joints& q, const typename A::Scalar& xi, JointFrame frame, Out& out,
+                         typename A::Transform* pose, FinishColumn&& finish) noexcept {
   using Scalar = typename A::Scalar;
   constexpr int kDof = A::kDof;
   XiLocation<Scalar> at;
   if (!valid_joints(arm, q) || !locate_xi(xi, arm.num_sections(), at)) return Status::invalid_input;
-  if constexpr (A::kJoints == -1) {
+  if constexpr (A::kJoints == Eigen::Dynamic) {
     if (out.cols() != arm.num_joints()) out.resize(Out::RowsAtCompileTime, arm.num_joints());  // a runtime count only
   }
   out.setZero();
-  auto& dT = ws.dT;
   Frame<Scalar> T = Frame<Scalar>::Identity();
   ElementVector<Scalar> e;
   ElementPartials<Scalar, kDof> de;
@@ -146,19 +152,19 @@ void angular_column(Jacobian& J, int j, const Frame<Scalar>& D, const Frame<Scal
 // One pass out (the sections, their partials and the prefixes) and one back (the tip seen from each
 // section's end): dPsi/dq_j = Theta_(k-1) (dR_k s_k + dp_k), no rotation derivative carried.
 template <class A>
-Status chain_position_jacobian(const A& arm, Workspace<A>& ws, const typename A::Joints& q,
-                               const typename A::Scalar& xi, JointFrame frame, typename A::PositionJacobian& Jp,
-                               typename A::Transform* pose) noexcept {
+Status chain_position_jacobian(const A& arm, typename A::template PerSection<LocalTransform<typename A::Scalar>>& L,
+                               typename A::template PerJoint<LocalTransform<typename A::Scalar>>& dL,
+                               typename A::template PerSection<Frame<typename A::Scalar>>& before,
+                               const typename A::Joints& q, const typename A::Scalar& xi, JointFrame frame,
+                               typename A::PositionJacobian& Jp, typename A::Transform* pose) noexcept {
   using Scalar = typename A::Scalar;
   constexpr int kDof = A::kDof;
   XiLocation<Scalar> at;
   if (!valid_joints(arm, q) || !locate_xi(xi, arm.num_sections(), at)) return Status::invalid_input;
-  if constexpr (A::kJoints == -1) {
+  if constexpr (A::kJoints == Eigen::Dynamic) {
     if (Jp.cols() != arm.num_joints()) Jp.resize(3, arm.num_joints());  // a runtime count only
   }
   Jp.setZero();
-  auto &L = ws.L, &dL = ws.dL;
-  auto& before = ws.before;
   Frame<Scalar> T = Frame<Scalar>::Identity();
   ElementVector<Scalar> e;
   ElementPartials<Scalar, kDof> de;
