@@ -14,26 +14,28 @@ void section_limits(const A& arm, int k, typename A::SectionJoints& lower, typen
   A::Kind::limits(chain_of(arm).sections()[static_cast<std::size_t>(k)], lower, upper);
 }
 
+namespace detail {
+// The lower (or upper) corners of every section's box of limits, stacked.
 template <class A>
-typename A::Joints lower_limits(const A& arm) {
+typename A::Joints stacked_limits(const A& arm, bool lower) {
   typename A::Joints q(arm.num_joints());
   typename A::SectionJoints lo, hi;
   for (int k = 0; k < arm.num_sections(); ++k) {
     section_limits(arm, k, lo, hi);
-    q.template segment<A::kDof>(A::kDof * k) = lo;
+    q.template segment<A::kDof>(A::kDof * k) = lower ? lo : hi;
   }
   return q;
+}
+}  // namespace detail
+
+template <class A>
+typename A::Joints lower_limits(const A& arm) {
+  return detail::stacked_limits(arm, true);
 }
 
 template <class A>
 typename A::Joints upper_limits(const A& arm) {
-  typename A::Joints q(arm.num_joints());
-  typename A::SectionJoints lo, hi;
-  for (int k = 0; k < arm.num_sections(); ++k) {
-    section_limits(arm, k, lo, hi);
-    q.template segment<A::kDof>(A::kDof * k) = hi;
-  }
-  return q;
+  return detail::stacked_limits(arm, false);
 }
 
 // True when q has the arm's size, is finite and within every section's feasible set.

@@ -36,11 +36,9 @@ inline Status try_jacobian(const A& arm, Workspace<A>& ws, const typename A::Joi
                            typename A::Jacobian& J, typename A::Transform* pose = nullptr,
                            JointFrame frame = JointFrame::after_offset) noexcept {
   if constexpr (kMapsJoints<A>) {
-    if (q.size() != arm.num_joints()) return Status::invalid_input;
-    arm.chain_joints(q, ws.q);
-    const Status s = try_jacobian(arm.chain(), ws.chain, ws.q, xi, ws.J, pose, frame);
-    if (s == Status::ok) J.noalias() = ws.J.lazyProduct(arm.chain_joint_map());  // dT/dq_chain dq_chain/dq
-    return s;
+    return detail::through_joint_map(arm, ws, q, ws.J, J, [&](const auto& qc) {
+      return try_jacobian(arm.chain(), ws.chain, qc, xi, ws.J, pose, frame);
+    });
   } else {
     return detail::chain_jacobian(arm, ws.dT, q, xi, J, pose, frame);
   }
@@ -74,11 +72,9 @@ inline Status try_position_jacobian(const A& arm, Workspace<A>& ws, const typena
                                     typename A::Transform* pose = nullptr,
                                     JointFrame frame = JointFrame::after_offset) noexcept {
   if constexpr (kMapsJoints<A>) {
-    if (q.size() != arm.num_joints()) return Status::invalid_input;
-    arm.chain_joints(q, ws.q);
-    const Status s = try_position_jacobian(arm.chain(), ws.chain, ws.q, xi, ws.Jp, pose, frame);
-    if (s == Status::ok) Jp.noalias() = ws.Jp.lazyProduct(arm.chain_joint_map());
-    return s;
+    return detail::through_joint_map(arm, ws, q, ws.Jp, Jp, [&](const auto& qc) {
+      return try_position_jacobian(arm.chain(), ws.chain, qc, xi, ws.Jp, pose, frame);
+    });
   } else {
     return detail::run_hot<typename A::Scalar>(
         [&] { return detail::chain_position_jacobian(arm, ws.L, ws.dL, ws.before, q, xi, frame, Jp, pose); });

@@ -34,11 +34,9 @@ inline Status try_pose_derivatives(const A& arm, Workspace<A>& ws, const typenam
                                    typename A::Transform* pose = nullptr,
                                    JointFrame frame = JointFrame::after_offset) noexcept {
   if constexpr (kMapsJoints<A>) {
-    if (q.size() != arm.num_joints()) return Status::invalid_input;
-    arm.chain_joints(q, ws.q);
-    const Status s = try_pose_derivatives(arm.chain(), ws.chain, ws.q, xi, ws.D, pose, frame);
-    if (s == Status::ok) D.noalias() = ws.D.lazyProduct(arm.chain_joint_map());
-    return s;
+    return detail::through_joint_map(arm, ws, q, ws.D, D, [&](const auto& qc) {
+      return try_pose_derivatives(arm.chain(), ws.chain, qc, xi, ws.D, pose, frame);
+    });
   } else {
     return detail::chain_pose_derivatives(arm, ws.dT, q, xi, D, pose, frame);
   }

@@ -11,6 +11,7 @@
 
 #include "modalkin/arm/arm_traits.hpp"
 #include "modalkin/core/detail/frame_product.hpp"
+#include "modalkin/core/status.hpp"
 
 namespace modalkin {
 
@@ -71,5 +72,19 @@ class Workspace<A, true> {
   typename Chain::PositionJacobian Jp;
   typename Chain::PoseDerivatives D;
 };
+
+namespace detail {
+// A derivative of a joint-mapped arm through its chain: q_chain = A q into the workspace, then
+// chain_call(q_chain) fills chain_out (the derivative along q_chain), and out = chain_out A.
+template <class A, class ChainOut, class Out, class ChainCall>
+Status through_joint_map(const A& arm, Workspace<A>& ws, const typename A::Joints& q, const ChainOut& chain_out,
+                         Out& out, ChainCall&& chain_call) noexcept {
+  if (q.size() != arm.num_joints()) return Status::invalid_input;
+  arm.chain_joints(q, ws.q);
+  const Status s = chain_call(ws.q);
+  if (s == Status::ok) out.noalias() = chain_out.lazyProduct(arm.chain_joint_map());
+  return s;
+}
+}  // namespace detail
 
 }  // namespace modalkin
