@@ -226,3 +226,39 @@ TEST(Contract, EulerAnglesNeverNaN) {
 }
 
 }  // namespace
+
+// A workspace is sized for one arm: given a runtime-sized arm larger than the one it was made for,
+// every function that takes it returns invalid_input and writes nothing out of its storage.
+TEST(Contract, AWorkspaceMadeForASmallerArmIsRejected) {
+  using Arm = mk::Arm<double, Eigen::Dynamic, mk::Modal<11>>;
+  const Arm small = mk::paper::prototype_arm_dynamic<double, mk::Modal<11>>(2);
+  const Arm large = mk::paper::prototype_arm_dynamic<double, mk::Modal<11>>(4);
+  mk::Workspace<Arm> ws(small);
+  mk::PositionWorkspace<Arm> solver(small);
+  EXPECT_TRUE(ws.fits(small));
+  EXPECT_FALSE(ws.fits(large));
+  const Arm::Joints q = Arm::Joints::Constant(large.num_joints(), 0.02);
+  Arm::Jacobian J(6, large.num_joints());
+  Arm::PositionJacobian Jp(3, large.num_joints());
+  Arm::PoseDerivatives D(12, large.num_joints());
+  Arm::Transform T;
+  EXPECT_EQ(mk::try_jacobian(large, ws, q, 4.0, J), mk::Status::invalid_input);
+  EXPECT_EQ(mk::try_position_jacobian(large, ws, q, 4.0, Jp), mk::Status::invalid_input);
+  EXPECT_EQ(mk::try_pose_derivatives(large, ws, q, 4.0, D), mk::Status::invalid_input);
+  EXPECT_EQ(mk::try_pose(large, ws, q, 4.0, T), mk::Status::ok);  // the pose needs no scratch
+  const auto& r = mk::solve_position(large, solver, Eigen::Vector3d(0.1, 0.05, 0.5), q);
+  EXPECT_EQ(r.status, mk::SolveStatus::invalid_input);
+  EXPECT_STRNE(r.detail, "");
+  // A workspace made for the larger arm serves the smaller one.
+  mk::Workspace<Arm> big(large);
+  Arm::Jacobian Js(6, small.num_joints());
+  EXPECT_EQ(mk::try_jacobian(small, big, Arm::Joints::Constant(small.num_joints(), 0.02), 2.0, Js), mk::Status::ok);
+  // The routed arm's workspace holds its chain's.
+  using Pairs = mk::Arm<double, Eigen::Dynamic, mk::Modal<11>, mk::TendonPairs>;
+  const auto t = mk::TendonPairsParametersd{}.with_length(0.12).with_radius(0.008).with_max_pull(0.012);
+  const mk::RoutedArm<Pairs> routed2(Pairs(Pairs::SectionList{t, t})), routed3(Pairs(Pairs::SectionList{t, t, t}));
+  mk::Workspace<mk::RoutedArm<Pairs>> routed_ws(routed2);
+  Pairs::Jacobian Jr(6, routed3.num_joints());
+  EXPECT_EQ(mk::try_jacobian(routed3, routed_ws, Pairs::Joints::Zero(routed3.num_joints()), 3.0, Jr),
+            mk::Status::invalid_input);
+}

@@ -34,6 +34,13 @@ const SolveResult<typename Arm::Joints, typename Arm::Scalar>& solve_position(
     const typename Arm::Joints& q0, const PositionOptions& options = {}) noexcept {
   using Scalar = typename Arm::Scalar;
   auto& result = ws.result;
+  if (!ws.fits(arm)) {  // made for another arm: nothing can be written safely but the status
+    result.status = SolveStatus::invalid_input;
+    result.position_error = result.orientation_error = Scalar(INFINITY);
+    result.iterations = result.restarts = 0;
+    result.detail = "the workspace was made for an arm of another size";
+    return result;
+  }
   // Every field reset but q, whose storage is kept (and written below).
   result.status = SolveStatus::invalid_input;
   result.position_error = result.orientation_error = Scalar(INFINITY);

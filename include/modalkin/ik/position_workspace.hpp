@@ -26,6 +26,9 @@ struct PositionWorkspace {
     result.q.resize(arm.num_joints());
   }
 
+  // Whether it was made for an arm of arm's size.
+  bool fits(const Arm& arm) const noexcept { return kinematics.fits(arm) && q.size() == arm.num_joints(); }
+
   Workspace<Arm> kinematics;
   Jacobian J, J_try, Jf;  // dp/dq at q, at the trial point, and with the held joints' columns removed
   Joints q, q_try, dq, q_best, gradient;

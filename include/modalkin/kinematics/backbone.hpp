@@ -17,7 +17,7 @@ template <class A>
 inline Status try_backbone(const A& arm, Workspace<A>& ws, const typename A::Joints& q, typename A::Transform* frames,
                            int count) noexcept {
   if constexpr (kMapsJoints<A>) {
-    if (q.size() != arm.num_joints()) return Status::invalid_input;
+    if (q.size() != arm.num_joints() || !ws.fits(arm)) return Status::invalid_input;
     arm.chain_joints(q, ws.q);
     return try_backbone(arm.chain(), ws.chain, ws.q, frames, count);
   } else {

@@ -40,6 +40,7 @@ inline Status try_jacobian(const A& arm, Workspace<A>& ws, const typename A::Joi
       return try_jacobian(arm.chain(), ws.chain, qc, xi, ws.J, pose, frame);
     });
   } else {
+    if (!ws.fits(arm)) return Status::invalid_input;  // a workspace made for a smaller arm
     return detail::chain_jacobian(arm, ws.dT, q, xi, J, pose, frame);
   }
 }
@@ -76,6 +77,7 @@ inline Status try_position_jacobian(const A& arm, Workspace<A>& ws, const typena
       return try_position_jacobian(arm.chain(), ws.chain, qc, xi, ws.Jp, pose, frame);
     });
   } else {
+    if (!ws.fits(arm)) return Status::invalid_input;
     return detail::run_hot<typename A::Scalar>(
         [&] { return detail::chain_position_jacobian(arm, ws.L, ws.dL, ws.before, q, xi, frame, Jp, pose); });
   }

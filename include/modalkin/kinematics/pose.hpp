@@ -21,7 +21,7 @@ template <class A>
 inline Status try_pose(const A& arm, Workspace<A>& ws, const typename A::Joints& q, const typename A::Scalar& xi,
                        typename A::Transform& out, JointFrame frame = JointFrame::after_offset) noexcept {
   if constexpr (kMapsJoints<A>) {
-    if (q.size() != arm.num_joints()) return Status::invalid_input;
+    if (q.size() != arm.num_joints() || !ws.fits(arm)) return Status::invalid_input;
     arm.chain_joints(q, ws.q);
     return try_pose(arm.chain(), ws.chain, ws.q, xi, out, frame);
   } else {

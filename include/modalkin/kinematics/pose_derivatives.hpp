@@ -38,6 +38,7 @@ inline Status try_pose_derivatives(const A& arm, Workspace<A>& ws, const typenam
       return try_pose_derivatives(arm.chain(), ws.chain, qc, xi, ws.D, pose, frame);
     });
   } else {
+    if (!ws.fits(arm)) return Status::invalid_input;
     return detail::chain_pose_derivatives(arm, ws.dT, q, xi, D, pose, frame);
   }
 }

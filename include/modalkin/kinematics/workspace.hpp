@@ -29,8 +29,10 @@ class Workspace<A, false> {
   Workspace() = default;  // for a compile-time section count
   explicit Workspace(const A& arm) { resize(arm.num_sections(), arm.num_joints()); }
 
+  // Whether it is large enough for arm (always, for a compile-time section count).
   bool fits(const A& arm) const noexcept {
-    return static_cast<int>(before.size()) >= arm.num_sections() && static_cast<int>(dT.size()) >= arm.num_joints();
+    return static_cast<int>(before.size()) >= arm.num_sections() && static_cast<int>(dT.size()) >= arm.num_joints() &&
+        static_cast<int>(L.size()) >= arm.num_sections() && static_cast<int>(dL.size()) >= arm.num_joints();
   }
 
   // Scratch, left uninitialised: every entry is written before it is read.
@@ -64,7 +66,10 @@ class Workspace<A, true> {
         Jp(3, arm.num_joints()),
         D(12, arm.num_joints()) {}
 
-  bool fits(const A& arm) const noexcept { return chain.fits(arm.chain()) && q.size() == arm.num_joints(); }
+  bool fits(const A& arm) const noexcept {
+    return chain.fits(arm.chain()) && q.size() == arm.num_joints() && J.cols() == arm.num_joints() &&
+        Jp.cols() == arm.num_joints() && D.cols() == arm.num_joints();
+  }
 
   Workspace<Chain> chain;
   typename Chain::Joints q;  // the chain's joints
@@ -79,7 +84,7 @@ namespace detail {
 template <class A, class ChainOut, class Out, class ChainCall>
 Status through_joint_map(const A& arm, Workspace<A>& ws, const typename A::Joints& q, const ChainOut& chain_out,
                          Out& out, ChainCall&& chain_call) noexcept {
-  if (q.size() != arm.num_joints()) return Status::invalid_input;
+  if (q.size() != arm.num_joints() || !ws.fits(arm)) return Status::invalid_input;
   arm.chain_joints(q, ws.q);
   const Status s = chain_call(ws.q);
   if (s == Status::ok) out.noalias() = chain_out.lazyProduct(arm.chain_joint_map());
