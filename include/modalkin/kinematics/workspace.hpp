@@ -80,10 +80,11 @@ class Workspace<A, true> {
 
 namespace detail {
 // A derivative of a joint-mapped arm through its chain: q_chain = A q into the workspace, then
-// chain_call(q_chain) fills chain_out (the derivative along q_chain), and out = chain_out A.
+// chain_call(q_chain) fills chain_out (the derivative along q_chain), and out = chain_out A. chain_out is
+// taken by non-const reference: it is scratch that chain_call writes, not an input.
 template <class A, class ChainOut, class Out, class ChainCall>
-Status through_joint_map(const A& arm, Workspace<A>& ws, const typename A::Joints& q, const ChainOut& chain_out,
-                         Out& out, ChainCall&& chain_call) noexcept {
+Status through_joint_map(const A& arm, Workspace<A>& ws, const typename A::Joints& q, ChainOut& chain_out, Out& out,
+                         ChainCall&& chain_call) noexcept {
   if (q.size() != arm.num_joints() || !ws.fits(arm)) return Status::invalid_input;
   arm.chain_joints(q, ws.q);
   const Status s = chain_call(ws.q);
