@@ -45,8 +45,11 @@ endif()
 # Warnings for everything built here (not part of the exported targets).
 add_library(modalkin_warnings INTERFACE)
 target_compile_options(modalkin_warnings INTERFACE -Wall -Wextra -Wpedantic $<$<BOOL:${MODALKIN_WERROR}>:-Werror>)
-# What a controller build would use on its target; the benchmark report states it.
+# What a controller build would use on its target; the benchmark report states it. GCC's unit-growth
+# budget is raised so that the flattened kinematics inline into their callers in a unit that holds
+# many arm types, as they do in a unit with one (docs/implementation_notes.md).
 add_library(modalkin_native INTERFACE)
+target_compile_options(modalkin_native INTERFACE $<$<CXX_COMPILER_ID:GNU>:--param=inline-unit-growth=80>)
 if(MODALKIN_NATIVE)
   target_compile_options(modalkin_native INTERFACE -march=native)
 endif()

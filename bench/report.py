@@ -36,6 +36,20 @@ def run(cmd: list[str], **kw) -> subprocess.CompletedProcess:
     return subprocess.run(cmd, check=True, **kw)
 
 
+def benchmark_flags(build: pathlib.Path) -> str:
+    """The compile line of the benchmarks as the build runs it (Ninja), warnings left out."""
+    try:
+        lines = (build / "build.ninja").read_text().splitlines()
+    except OSError:
+        return ""
+    for i, line in enumerate(lines):
+        if line.startswith("build bench/CMakeFiles/modalkin_benchmarks.dir/bench_kinematics.cpp.o"):
+            for follow in lines[i + 1:i + 12]:
+                if follow.strip().startswith("FLAGS ="):
+                    return " ".join(f for f in follow.split("=", 1)[1].split() if not f.startswith("-W"))
+    return ""
+
+
 def machine(build: pathlib.Path) -> list[str]:
     cpu = "unknown"
     try:
@@ -52,8 +66,9 @@ def machine(build: pathlib.Path) -> list[str]:
             cache[m.group(1)] = m.group(2)
     compiler = cache.get("CMAKE_CXX_COMPILER", "c++")
     version = subprocess.run([compiler, "--version"], capture_output=True, text=True).stdout.splitlines()[0]
-    flags = " ".join(f for f in (cache.get("CMAKE_CXX_FLAGS", ""), cache.get("CMAKE_CXX_FLAGS_RELEASE", ""),
-                                 "-march=native" if cache.get("MODALKIN_NATIVE") == "ON" else "") if f)
+    flags = benchmark_flags(build) or " ".join(
+        f for f in (cache.get("CMAKE_CXX_FLAGS", ""), cache.get("CMAKE_CXX_FLAGS_RELEASE", ""),
+                    "-march=native" if cache.get("MODALKIN_NATIVE") == "ON" else "") if f)
     return [f"CPU: {cpu}, {os.cpu_count()} cores, {platform.system()} {platform.release()}",
             f"Compiler: {version}; flags: {flags}"]
 
