@@ -5,3 +5,6 @@ target_link_libraries(modalkin_benchmarks PRIVATE modalkin::nlopt modalkin_warni
 
 add_executable(fig18_spiral_times fig18_spiral_times.cpp)
 target_link_libraries(fig18_spiral_times PRIVATE modalkin::modalkin modalkin_warnings modalkin_native)
+
+add_executable(ik_suites ik_suites.cpp)
+target_link_libraries(ik_suites PRIVATE modalkin::nlopt modalkin_warnings modalkin_native)

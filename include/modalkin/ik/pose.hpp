@@ -4,10 +4,12 @@
 // bending disk) is met by projection inside the objective (PoseProblem::evaluate). Link modalkin::nlopt.
 //
 // Objective, singularity-free (no Euler angles): f(q) = |p(q) - p*|^2 + w^2 |R(q) - R*|_F^2 / 2,
-// where |R - R*|_F^2 / 2 = 2 (1 - cos theta) ~ theta^2 for the angle theta of R*^T R. NLopt descends
-// with the analytic gradient from the geometric Jacobian; a Levenberg-Marquardt polish on the residual
-// vector with the exact pose derivatives finishes what it leaves near a solution, and the same exact
-// derivatives decide whether an unconverged point is a real (stationary) minimum: "unreachable".
+// where |R - R*|_F^2 / 2 = 2 (1 - cos theta) ~ theta^2 for the angle theta of R*^T R. Each attempt runs
+// Levenberg-Marquardt on the six residuals [p - p*; w 2 sin(theta / 2) axis] with the exact pose
+// derivatives first (options.lm_iterations); where it stalls, NLopt descends on f with the analytic
+// gradient from the geometric Jacobian, and the same Levenberg-Marquardt finishes what it leaves near
+// a solution. A target is called unreachable only where the arm's reach bound shows it (arm/reach.hpp);
+// a search that ends above tolerance otherwise says so (search_exhausted, time_limit) with the reason.
 // NLopt's C API is used so nothing throws; the solver keeps the best point it evaluated itself,
 // re-checks the residuals against the tolerances rather than trusting NLopt's status, clamps the
 // start into the bounds and bounds every run by evaluations and wall time. Deterministic restarts

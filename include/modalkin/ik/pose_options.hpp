@@ -24,7 +24,8 @@ struct PoseOptions {
   double orientation_tolerance = 1e-6;  // rad
   double orientation_weight = 0.1;      // m per rad: how much one radian of error weighs against a metre
   PoseAlgorithm algorithm = PoseAlgorithm::lbfgs;
-  int max_evaluations = 300;                    // per attempt
+  int lm_iterations = 50;                       // per attempt, Levenberg-Marquardt before NLopt (0: none)
+  int max_evaluations = 300;                    // per attempt, NLopt's
   double max_time = 0.05;                       // s, for the whole solve including restarts
   int restarts = 20;                            // further attempts from Halton start points
   double xi = -1.0;                             // point along the arm; negative means the tip
@@ -55,6 +56,7 @@ inline const char* option_error(const PoseOptions& o) noexcept {
     return "options.orientation_weight must be finite and > 0";
   }
   if (o.max_evaluations < 1) return "options.max_evaluations must be >= 1";
+  if (o.lm_iterations < 0) return "options.lm_iterations must be >= 0";
   if (!(o.max_time > 0)) return "options.max_time must be > 0";
   if (o.restarts < 0) return "options.restarts must be >= 0";
   if (!std::isfinite(o.xi)) return "options.xi must be finite (negative for the tip)";

@@ -7,13 +7,15 @@
 namespace modalkin {
 
 enum class SolveStatus : std::uint8_t {
-  converged,        // residuals within tolerance
-  iteration_limit,  // iteration or evaluation budget spent before convergence
-  time_limit,       // wall-time budget spent before convergence
-  unreachable,      // the best point is a realizable local minimum above tolerance (first-order
-                    // stationary within the limits), not a near miss of an unfinished descent
-  invalid_input,    // non-finite or wrongly sized target or start point, invalid options: q is the
-                    // clamped start (or 0), both errors +infinity, `detail` says which input
+  converged,         // residuals within tolerance
+  iteration_limit,   // position IK: an attempt's iteration budget spent while it still descended
+  time_limit,        // options.max_time spent before convergence
+  unreachable,       // shown: the target lies beyond what the arm's geometry can reach (arm/reach.hpp);
+                     // `detail` says which bound
+  invalid_input,     // non-finite or wrongly sized target or start point, invalid options: q is the
+                     // clamped start (or 0), both errors +infinity, `detail` says which input
+  search_exhausted,  // every start (q0 and options.restarts more) ended above tolerance, and the target
+                     // is not shown unreachable: a local minimum or an unfinished descent (`detail`)
 };
 
 constexpr const char* to_string(SolveStatus s) {
@@ -23,6 +25,7 @@ constexpr const char* to_string(SolveStatus s) {
     case SolveStatus::time_limit: return "time_limit";
     case SolveStatus::unreachable: return "unreachable";
     case SolveStatus::invalid_input: return "invalid_input";
+    case SolveStatus::search_exhausted: return "search_exhausted";
   }
   return "unknown";
 }
@@ -35,7 +38,8 @@ struct SolveResult {
   Scalar orientation_error = Scalar(INFINITY);  // angle of R_target^T R(q), rad (0 when not asked for)
   int iterations = 0;                           // over all attempts
   int restarts = 0;                             // attempts after the first
-  const char* detail = "";                      // for invalid_input: the input at fault (a static string)
+  double seconds = 0;                           // wall time spent
+  const char* detail = "";                      // unless converged: why, or the input at fault (static)
   bool ok() const { return status == SolveStatus::converged; }
 };
 

@@ -64,4 +64,15 @@ struct HasKindContract<
 template <class Kind>
 inline constexpr bool IsKind = detail::HasKindContract<Kind>::value;
 
+namespace detail {
+template <class Kind, class = void>
+struct HasLinearMap : std::false_type {};
+template <class Kind>
+struct HasLinearMap<Kind, std::void_t<decltype(Kind::kLinearMap)>> : std::bool_constant<Kind::kLinearMap> {};
+}  // namespace detail
+
+// True when Kind declares its map q -> (b, s) linear (affine): kLinearMap.
+template <class Kind>
+inline constexpr bool kHasLinearMap = detail::HasLinearMap<Kind>::value;
+
 }  // namespace modalkin

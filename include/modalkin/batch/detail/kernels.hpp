@@ -20,13 +20,9 @@
 #include "modalkin/batch/lanes.hpp"
 #include "modalkin/core/status.hpp"
 #include "modalkin/core/xi.hpp"
+#include "modalkin/kinds/kind.hpp"
 
 namespace modalkin::detail {
-
-template <class Kind, class = void>
-struct HasLinearMap : std::false_type {};
-template <class Kind>
-struct HasLinearMap<Kind, std::void_t<decltype(Kind::kLinearMap)>> : std::bool_constant<Kind::kLinearMap> {};
 
 template <class Arm, int W>
 class BatchKernel {
@@ -35,7 +31,7 @@ class BatchKernel {
   static constexpr int kDof = Arm::kDof;
   using Model = typename Arm::Model;
   using Kind = typename Arm::Kind;
-  static constexpr bool kLinearMap = HasLinearMap<Kind>::value;
+  static constexpr bool kLinearMap = kHasLinearMap<Kind>;
   using Local = LaneLocal<W>;
   using Frame = LaneFrame<W>;
   static void frame_finite(const Frame& T, bool (&finite)[W]) noexcept { lane_frame_finite(T, finite); }

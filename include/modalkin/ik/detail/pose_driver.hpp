@@ -1,7 +1,8 @@
 #pragma once
-// The pose solvers' driver (ik/pose.hpp): NLopt's C API on the objective (ik/detail/pose_objective.hpp)
-// from the start and from Halton restarts while the budget lasts, the best point kept, the polish, and
-// the status decided from the residuals and the stationarity test rather than from NLopt's status.
+// The pose solvers' driver (ik/pose.hpp): from the start and from Halton restarts while the budget
+// lasts, Levenberg-Marquardt on the residuals, then NLopt's C API on the objective
+// (ik/detail/pose_objective.hpp) and the polish; the best point kept, and the status decided from the
+// residuals, the reach bound and the stationarity test rather than from NLopt's status.
 
 #include <chrono>
 #include <cmath>
@@ -12,6 +13,7 @@
 
 #include "modalkin/arm/feasible_set.hpp"
 #include "modalkin/ik/detail/pose_objective.hpp"
+#include "modalkin/ik/detail/unreachable.hpp"
 #include "modalkin/ik/pose_options.hpp"
 #include "modalkin/ik/result.hpp"
 #include "modalkin/ik/start_points.hpp"
@@ -61,6 +63,7 @@ SolveResult<typename Arm::Joints, typename Arm::Scalar> solve_pose_task(
   if (invalid != nullptr) {
     result.status = SolveStatus::invalid_input;
     result.detail = invalid;
+    result.seconds = std::chrono::duration<double>(Clock::now() - started).count();
     return result;
   }
   const Eigen::Matrix<Scalar, 3, 3>& target_rotation = rotation;
@@ -100,6 +103,10 @@ SolveResult<typename Arm::Joints, typename Arm::Scalar> solve_pose_task(
     return dp <= Scalar(options.position_tolerance) && dtheta <= Scalar(options.orientation_tolerance);
   };
 
+  // f at the tolerances, with margin: stop as soon as both residuals are surely met
+  const double stop = 0.01 *
+      std::min(options.position_tolerance * options.position_tolerance,
+               problem.weight2 * options.orientation_tolerance * options.orientation_tolerance);
   bool out_of_time = false, out_of_evaluations = true;
   Joints start = result.q;
   for (int attempt = 0; attempt <= options.restarts; ++attempt) {
@@ -112,6 +119,14 @@ SolveResult<typename Arm::Joints, typename Arm::Scalar> solve_pose_task(
       halton_start(arm, attempt, start, joints_up_to(arm, double(xi)));
       ++result.restarts;
     }
+    // Levenberg-Marquardt on the six residuals first: from most starts it converges in a few dozen
+    // evaluations, a fraction of NLopt's; NLopt's descent takes the starts it leaves (docs/ik.md).
+    if (options.lm_iterations > 0) {
+      problem.polish(start, stop, options.lm_iterations);
+      Scalar dp, dtheta;
+      residuals(problem.best_q, dp, dtheta);
+      if (within_tolerance(dp, dtheta)) break;
+    }
     nlopt_opt opt = nlopt_create(to_nlopt(options.algorithm), n);
     if (opt == nullptr) break;
     nlopt_set_lower_bounds(opt, lower.data());
@@ -121,10 +136,6 @@ SolveResult<typename Arm::Joints, typename Arm::Scalar> solve_pose_task(
     nlopt_set_maxtime(opt, options.max_time - elapsed);
     nlopt_set_xtol_abs1(opt, 1e-15);
     nlopt_set_ftol_abs(opt, 1e-30);
-    // f at the tolerances, with margin: stop as soon as both residuals are surely met
-    const double stop = 0.01 *
-        std::min(options.position_tolerance * options.position_tolerance,
-                 problem.weight2 * options.orientation_tolerance * options.orientation_tolerance);
     nlopt_set_stopval(opt, stop);
     for (unsigned j = 0; j < n; ++j) x[j] = std::min(upper[j], std::max(lower[j], double(start[j])));
     double minf = HUGE_VAL;
@@ -150,14 +161,22 @@ SolveResult<typename Arm::Joints, typename Arm::Scalar> solve_pose_task(
   project_to_limits(arm, result.q);  // every recorded point is feasible; this makes it a guarantee
   residuals(result.q, result.position_error, result.orientation_error);
   result.iterations = problem.evaluations;
+  result.seconds = std::chrono::duration<double>(Clock::now() - started).count();
+  const char* beyond = nullptr;
   if (within_tolerance(result.position_error, result.orientation_error)) {
     result.status = SolveStatus::converged;
+  } else if ((beyond = shown_unreachable(arm, position, &target_rotation, task)) != nullptr) {
+    result.status = SolveStatus::unreachable;
+    result.detail = beyond;
   } else if (out_of_time) {
     result.status = SolveStatus::time_limit;
-  } else if (!out_of_evaluations && problem.stationary(result.q)) {
-    result.status = SolveStatus::unreachable;
+    result.detail = "options.max_time was spent before the residuals met the tolerances";
   } else {
-    result.status = SolveStatus::iteration_limit;  // budget spent, or a descent left unfinished
+    result.status = SolveStatus::search_exhausted;
+    result.detail = !out_of_evaluations && problem.stationary(result.q)
+        ? "every start ended above tolerance; the best point is a local minimum within the limits "
+          "(more restarts, or another start, may find the target)"
+        : "every start ended above tolerance; the last descent was cut by options.max_evaluations";
   }
   return result;
 }

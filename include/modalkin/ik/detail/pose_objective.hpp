@@ -123,11 +123,11 @@ struct PoseProblem {
   // direction.
   bool stationary(const Joints& q) noexcept {
     Residual r;
-    ResidualJacobian Jr(12, arm.num_joints());
+    ResidualJacobian Jr(6, arm.num_joints());
     if (!residual(q, r, &Jr)) return false;
     Scalar size2(0);  // |dr/dq|_F, by a plain loop (Eigen's packet reduction trips GCC 12 under AVX-512)
     for (int j = 0; j < arm.num_joints(); ++j) {
-      for (int i = 0; i < 12; ++i) size2 += Jr(i, j) * Jr(i, j);
+      for (int i = 0; i < 6; ++i) size2 += Jr(i, j) * Jr(i, j);
     }
     const Scalar size = std::sqrt(size2);
     Joints g = Scalar(2) * Jr.transpose().lazyProduct(r);
@@ -136,29 +136,41 @@ struct PoseProblem {
     return double(g.norm()) <= 1e-4 * 2.0 * double(size) * double(r.norm());
   }
 
-  // The residual vector r with f = |r|^2 and its exact Jacobian dr/dq: [p - p*; w vec(R - R*) / sqrt 2]
-  // for a pose, [p - p*; w (z - z*)] for an aim, [0; w vec(R - R*) / sqrt 2] for an orientation.
-  using Residual = Eigen::Matrix<Scalar, 12, 1>;
-  using ResidualJacobian = typename Arm::PoseDerivatives;
+  // The residual vector r with f = |r|^2 and its exact Jacobian dr/dq: [p - p*; w rho] for a pose,
+  // [p - p*; w (z - z*)] for an aim, [0; w rho] for an orientation, where rho = 2 sin(theta / 2) times
+  // the axis of M = R*^T R (vee(M - M^T) / (2 c), c = sqrt(1 + tr M) / 2 = cos(theta / 2)): six
+  // residuals, zero only where the angle the solvers judge is zero (a truncated MSF's R is not
+  // orthonormal, and the nine of R - R* cannot all vanish near the target), and no false zero at
+  // theta = pi (sin theta has one). |w rho|^2 = w^2 |R - R*|_F^2 / 2 for a rotation.
+  using Residual = Eigen::Matrix<Scalar, 6, 1>;
+  using ResidualJacobian = Eigen::Matrix<Scalar, 6, Arm::kJoints>;
   bool residual(const Joints& q, Residual& r, ResidualJacobian* Jr) noexcept {
+    using std::sqrt;
     typename Arm::Transform T;
     if (try_pose_derivatives(arm, q, xi, D, &T, frame) != Status::ok) return false;
-    const Scalar w(std::sqrt(weight2)), half(std::sqrt(0.5));
+    const Scalar w(std::sqrt(weight2));
     r.setZero();
-    if (task != PoseTask::orientation) r.template head<3>() = T.translation() - position;
-    const Eigen::Matrix<Scalar, 3, 3> E = T.linear() - rotation;
-    if (task == PoseTask::aim) {
-      r.template segment<3>(3) = w * E.col(2);
-    } else {
-      r.template tail<9>() = w * half * Eigen::Map<const Eigen::Matrix<Scalar, 9, 1>>(E.data());
+    if (Jr != nullptr) Jr->setZero(6, arm.num_joints());
+    if (task != PoseTask::orientation) {
+      r.template head<3>() = T.translation() - position;
+      if (Jr != nullptr) Jr->template topRows<3>() = D.template bottomRows<3>();
     }
+    if (task == PoseTask::aim) {
+      r.template tail<3>() = w * (T.linear().col(2) - rotation.col(2));
+      if (Jr != nullptr) Jr->template bottomRows<3>() = w * D.template middleRows<3>(6);  // dR/dq's column 2
+      return r.allFinite();
+    }
+    const Eigen::Matrix<Scalar, 3, 3> M = rotation.transpose() * T.linear();
+    const Eigen::Matrix<Scalar, 3, 1> a(M(2, 1) - M(1, 2), M(0, 2) - M(2, 0), M(1, 0) - M(0, 1));
+    const Scalar c = sqrt(std::max(Scalar(1) + M.trace(), Scalar(1e-24))) / Scalar(2);
+    r.template tail<3>() = w * a / (Scalar(2) * c);
     if (Jr != nullptr) {
-      Jr->setZero(12, arm.num_joints());
-      if (task != PoseTask::orientation) Jr->template topRows<3>() = D.template bottomRows<3>();
-      if (task == PoseTask::aim) {
-        Jr->template middleRows<3>(3) = w * D.template middleRows<3>(6);  // rows of dR/dq's column 2
-      } else {
-        Jr->template bottomRows<9>() = w * half * D.template topRows<9>();
+      for (int j = 0; j < arm.num_joints(); ++j) {
+        const Eigen::Matrix<Scalar, 3, 3> dM =
+            rotation.transpose() * Eigen::Map<const Eigen::Matrix<Scalar, 3, 3>>(D.col(j).data());
+        const Eigen::Matrix<Scalar, 3, 1> da(dM(2, 1) - dM(1, 2), dM(0, 2) - dM(2, 0), dM(1, 0) - dM(0, 1));
+        const Scalar dc = dM.trace() / (Scalar(8) * c);
+        Jr->col(j).template tail<3>() = w * (da / (Scalar(2) * c) - a * dc / (Scalar(2) * c * c));
       }
     }
     return r.allFinite();
@@ -170,17 +182,18 @@ struct PoseProblem {
   // end point is a minimum the stationarity test can trust. Updates best_q / best_f.
   void polish(Joints q, double stop, int max_iterations) noexcept {
     Residual r, r_try;
-    ResidualJacobian Jr(12, arm.num_joints());
+    ResidualJacobian Jr(6, arm.num_joints()), Jr_try(6, arm.num_joints()), held(6, arm.num_joints());
     if (!residual(q, r, &Jr)) return;
     ++evaluations;
     double f = double(r.squaredNorm()), mu = 1e-6;
     record(q, f);
     using Square = Eigen::Matrix<Scalar, Arm::kJoints, Arm::kJoints>;
     for (int it = 0; it < max_iterations && f > stop; ++it) {
-      Joints g = Jr.transpose().lazyProduct(r);
-      detail::hold_at_limits(arm, q, Joints(-g), Jr);  // held by a limit: out of the step
-      g = Jr.transpose().lazyProduct(r);
-      Square A = Jr.transpose().lazyProduct(Jr);  // small: coefficient-based, no GEMM
+      held = Jr;
+      Joints g = held.transpose().lazyProduct(r);
+      detail::hold_at_limits(arm, q, Joints(-g), held);  // held by a limit: out of the step
+      g = held.transpose().lazyProduct(r);
+      Square A = held.transpose().lazyProduct(held);  // small: coefficient-based, no GEMM
       const Scalar damping = Scalar(mu) * (A.diagonal().maxCoeff() + Scalar(1e-30));
       A.diagonal().array() += damping;
       Joints dq = -g;
@@ -188,18 +201,16 @@ struct PoseProblem {
       Joints q_try = q + dq;
       project_to_limits(arm, q_try);
       ++evaluations;
-      if (solved && dq.allFinite() && residual(q_try, r_try, nullptr) && double(r_try.squaredNorm()) < f) {
+      if (solved && dq.allFinite() && residual(q_try, r_try, &Jr_try) && double(r_try.squaredNorm()) < f) {
         q = q_try;
-        f = double(r_try.squaredNorm());
+        r = r_try;
+        Jr = Jr_try;
+        f = double(r.squaredNorm());
         record(q, f);
-        if (!residual(q, r, &Jr)) return;
-        ++evaluations;
         mu = std::max(mu * 0.1, 1e-15);
       } else {
         mu *= 10;
         if (mu > 1e6) return;  // no descent left here
-        residual(q, r, &Jr);   // Jr's held directions were projected out: restore them
-        ++evaluations;
       }
     }
   }
