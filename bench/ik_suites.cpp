@@ -101,8 +101,8 @@ SuiteResult run_suite(const std::string& name, const Arm& arm, int targets, unsi
     out.pose.add(microseconds(t0, t1));
     out.position.add(microseconds(t1, t2));
     const auto at_pose = mk::tip_pose(arm, pose.q);
-    const bool pose_ok = (at_pose.translation() - p).norm() <= 1e-6 &&
-                         mk::rotation_angle_between<double>(R, at_pose.linear()) <= 1e-5;
+    const bool pose_ok =
+        (at_pose.translation() - p).norm() <= 1e-6 && mk::rotation_angle_between<double>(R, at_pose.linear()) <= 1e-5;
     const bool position_ok = (mk::tip_pose(arm, position.q).translation() - p).norm() <= 1e-6;
     out.pose_reached += pose_ok;
     out.position_reached += position_ok;
@@ -132,7 +132,11 @@ mk::TendonPairsParametersd kind_section<mk::TendonPairs>() {
 }
 template <>
 mk::SegmentedSectionParametersd kind_section<mk::SegmentedExtensors>() {
-  return mk::SegmentedSectionParametersd{}.with_rest_length(0.15).with_radius(0.0125).with_limits(0.0, 0.06).with_segments(4);
+  return mk::SegmentedSectionParametersd{}
+      .with_rest_length(0.15)
+      .with_radius(0.0125)
+      .with_limits(0.0, 0.06)
+      .with_segments(4);
 }
 
 // Sections of one kind, each mounted turned by 60 degrees about z on the one before.
@@ -174,7 +178,8 @@ int main(int argc, char** argv) {
     if (std::strcmp(argv[i], "--csv") == 0) csv = argv[i + 1];
   }
   std::vector<SuiteResult> results;
-  results.push_back(run_suite("paper prototype (msf11)", mk::paper::prototype_arm<double, mk::Modal<11>>(), targets, 1));
+  results.push_back(
+      run_suite("paper prototype (msf11)", mk::paper::prototype_arm<double, mk::Modal<11>>(), targets, 1));
   results.push_back(run_suite("paper prototype (exact)", mk::paper::prototype_arm<double, mk::Exact>(), targets, 1));
   run_kind<mk::Extensors>(results, targets);
   run_kind<mk::ExtensibleBending>(results, targets);
@@ -182,23 +187,27 @@ int main(int argc, char** argv) {
   run_kind<mk::TendonPairs>(results, targets);
   run_kind<mk::SegmentedExtensors>(results, targets);
   using Pairs = mk::Arm<double, 2, mk::Exact, mk::TendonPairs>;
-  results.push_back(run_suite("tendon_pairs x2 routed", mk::RoutedArm<Pairs>(kind_arm<mk::TendonPairs, 2>()), targets, 4));
+  results.push_back(
+      run_suite("tendon_pairs x2 routed", mk::RoutedArm<Pairs>(kind_arm<mk::TendonPairs, 2>()), targets, 4));
   const double unit = section_htm_cp_us();
 
   std::printf("One curve-parametric section transform (section_htm/cp): %.4f us\n\n", unit);
-  std::printf("| suite | solve | reached | not reached | mean | median | 99th pct | worst | worst / section_htm/cp |\n");
+  std::printf(
+      "| suite | solve | reached | not reached | mean | median | 99th pct | worst | worst / section_htm/cp |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|\n");
   FILE* out = csv != nullptr ? std::fopen(csv, "w") : nullptr;
-  if (out != nullptr) std::fprintf(out, "suite,solve,targets,reached,mean_us,median_us,p99_us,worst_us,section_htm_cp_us\n");
+  if (out != nullptr)
+    std::fprintf(out, "suite,solve,targets,reached,mean_us,median_us,p99_us,worst_us,section_htm_cp_us\n");
   for (auto& r : results) {
     for (int which = 0; which < 2; ++which) {
       Times& t = which == 0 ? r.pose : r.position;
       const int reached = which == 0 ? r.pose_reached : r.position_reached;
       const char* solve = which == 0 ? "pose" : "position";
       const double mean = t.mean(), median = t.quantile(0.5), p99 = t.quantile(0.99), worst = t.quantile(1.0);
-      std::printf("| %s | %s | %d/%d | %s | %.1f us (%.0f x) | %.1f us (%.0f x) | %.1f us (%.0f x) | %.1f us | %.0f x |\n",
-                  r.name.c_str(), solve, reached, r.targets, misses(which == 0 ? r.pose_misses : r.position_misses).c_str(),
-                  mean, mean / unit, median, median / unit, p99, p99 / unit, worst, worst / unit);
+      std::printf(
+          "| %s | %s | %d/%d | %s | %.1f us (%.0f x) | %.1f us (%.0f x) | %.1f us (%.0f x) | %.1f us | %.0f x |\n",
+          r.name.c_str(), solve, reached, r.targets, misses(which == 0 ? r.pose_misses : r.position_misses).c_str(),
+          mean, mean / unit, median, median / unit, p99, p99 / unit, worst, worst / unit);
       if (out != nullptr) {
         std::fprintf(out, "%s,%s,%d,%d,%.3f,%.3f,%.3f,%.3f,%.5f\n", r.name.c_str(), solve, r.targets, reached, mean,
                      median, p99, worst, unit);

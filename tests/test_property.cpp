@@ -78,7 +78,7 @@ TEST(Property, RandomInputsSolvers) {
   using Arm = std::decay_t<decltype(arm)>;
   std::mt19937_64 rng(77);
   const mk::test::Uniform u(-1.0, 1.0);
-  int counts[5] = {0, 0, 0, 0, 0};
+  int counts[6] = {0, 0, 0, 0, 0, 0};
   mk::PositionOptions options;
   options.restarts = 2;
   for (int i = 0; i < 20000; ++i) {
@@ -89,15 +89,17 @@ TEST(Property, RandomInputsSolvers) {
     if (i % 11 == 0) target[i % 3] = std::numeric_limits<double>::quiet_NaN();
     const auto r = mk::solve_position(arm, target, q0, options);
     ASSERT_TRUE(mk::within_limits(arm, r.q)) << r.q.transpose();
-    ASSERT_LE(static_cast<int>(r.status), 4);
+    ASSERT_LE(static_cast<int>(r.status), 5);
     ++counts[static_cast<int>(r.status)];
     if (r.status != mk::SolveStatus::invalid_input) {
       ASSERT_TRUE(std::isfinite(r.position_error));
       ASSERT_TRUE(q0.allFinite() && target.allFinite());
     }
   }
-  std::printf("position IK on 20000 random inputs: converged %d, iteration limit %d, unreachable %d, invalid %d\n",
-              counts[0], counts[1], counts[3], counts[4]);
+  std::printf(
+      "position IK on 20000 random inputs: converged %d, iteration limit %d, unreachable %d, search exhausted %d, "
+      "invalid %d\n",
+      counts[0], counts[1], counts[3], counts[5], counts[4]);
   for (int i = 0; i < 300; ++i) {
     Arm::Joints q0;
     for (int j = 0; j < 9; ++j) q0[j] = draw(rng, 0.03);

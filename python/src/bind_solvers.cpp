@@ -28,17 +28,19 @@ struct PySolveResult {
   double orientation_error = INFINITY;
   int iterations = 0;
   int restarts = 0;
+  double seconds = 0;
   std::string detail;
 };
 
 PySolveResult to_python(const Result& r) {
-  return {r.q, r.status, r.position_error, r.orientation_error, r.iterations, r.restarts, r.detail};
+  return {r.q, r.status, r.position_error, r.orientation_error, r.iterations, r.restarts, r.seconds, r.detail};
 }
 
 // The rows of a batch solve, as numpy arrays.
 struct PyBatchSolveResult {
   nb::object q, status, position_error, orientation_error, iterations, restarts;
   std::size_t size = 0;
+  std::vector<const char*> details;  // static strings, as SolveResult::detail
 };
 
 template <class T>
@@ -54,11 +56,14 @@ struct BatchColumns {
         position_error(M, DType::float64),
         orientation_error(M, DType::float64),
         iterations(M, DType::int32),
-        restarts(M, DType::int32) {}
+        restarts(M, DType::int32),
+        details(M, "") {}
   Column<std::uint8_t> status;
   Column<double> position_error, orientation_error;
   Column<std::int32_t> iterations, restarts;
+  std::vector<const char*> details;
   void set(std::size_t r, const Result& result) noexcept {
+    details[r] = result.detail;
     status[r] = static_cast<std::uint8_t>(result.status);
     position_error[r] = result.position_error;
     orientation_error[r] = result.orientation_error;
@@ -72,7 +77,8 @@ struct BatchColumns {
             orientation_error.array.object(),
             iterations.array.object(),
             restarts.array.object(),
-            M};
+            M,
+            std::move(details)};
   }
 };
 
@@ -147,8 +153,8 @@ bool targets(const InArray& a, const char* name, long d) {
 }
 
 nb::object solve_position(const PyArm& self, nb::handle target, nb::handle q0, double tolerance, int max_iterations,
-                          double gain, PositionMethod method, double max_step, int restarts, nb::handle xi,
-                          JointFrame frame, int threads) {
+                          double gain, PositionMethod method, double max_step, int restarts, double max_time,
+                          nb::handle xi, JointFrame frame, int threads) {
   const AnyArm& arm = *self.impl;
   PositionOptions options;
   options.tolerance = tolerance;
@@ -157,6 +163,7 @@ nb::object solve_position(const PyArm& self, nb::handle target, nb::handle q0, d
   options.method = method;
   options.max_step = max_step;
   options.restarts = restarts;
+  options.max_time = max_time;
   options.xi = xi_option(xi);
   options.frame = frame;
   check(option_error(options));
@@ -222,14 +229,15 @@ nb::object solve_pose_task(const AnyArm& arm, PoseTask task, const InArray* posi
 }
 
 PoseOptions pose_options(double position_tolerance, double orientation_tolerance, double orientation_weight,
-                         PoseAlgorithm algorithm, int max_evaluations, double max_time, int restarts, nb::handle xi,
-                         JointFrame frame) {
+                         PoseAlgorithm algorithm, int max_evaluations, int lm_iterations, double max_time, int restarts,
+                         nb::handle xi, JointFrame frame) {
   PoseOptions o;
   o.position_tolerance = position_tolerance;
   o.orientation_tolerance = orientation_tolerance;
   o.orientation_weight = orientation_weight;
   o.algorithm = algorithm;
   o.max_evaluations = max_evaluations;
+  o.lm_iterations = lm_iterations;
   o.max_time = max_time;
   o.restarts = restarts;
   o.xi = xi_option(xi);
@@ -273,7 +281,8 @@ void bind_solvers(nb::module_& m) {
               "rad: angle of R_target^T R(q) (0 when not asked for)")
       .def_ro("iterations", &PySolveResult::iterations, "over all attempts")
       .def_ro("restarts", &PySolveResult::restarts, "attempts after the first")
-      .def_ro("detail", &PySolveResult::detail, "for invalid_input: the input at fault")
+      .def_ro("seconds", &PySolveResult::seconds, "wall time the solve took, s (0 for a batch row)")
+      .def_ro("detail", &PySolveResult::detail, "unless converged: why the solve ended, or the input at fault")
       .def_prop_ro(
           "ok", [](const PySolveResult& r) { return r.status == SolveStatus::converged; }, "status == converged")
       .def("__bool__", [](const PySolveResult& r) { return r.status == SolveStatus::converged; })
@@ -300,6 +309,14 @@ void bind_solvers(nb::module_& m) {
           "restarts", [](const PyBatchSolveResult& r) { return r.restarts; },
           nb::sig("def restarts(self) -> numpy.typing.NDArray[numpy.int32]"), "(M,)")
       .def_prop_ro(
+          "detail",
+          [](const PyBatchSolveResult& r) {
+            nb::list out;
+            for (const char* d : r.details) out.append(nb::str(d));
+            return out;
+          },
+          nb::sig("def detail(self) -> list[str]"), "(M,) unless a row converged: why it ended, or its input at fault")
+      .def_prop_ro(
           "ok",
           [](const PyBatchSolveResult& r) { return r.status.attr("__eq__")(static_cast<int>(SolveStatus::converged)); },
           nb::sig("def ok(self) -> numpy.typing.NDArray[numpy.bool_]"), "(M,) bool: status == converged")
@@ -317,6 +334,7 @@ void bind_solvers(nb::module_& m) {
             row.orientation_error = nb::cast<double>(r.orientation_error[i]);
             row.iterations = nb::cast<int>(r.iterations[i]);
             row.restarts = nb::cast<int>(r.restarts[i]);
+            row.detail = r.details[static_cast<std::size_t>(i)];
             return row;
           },
           "i"_a, "Row i as a SolveResult.")
@@ -324,7 +342,7 @@ void bind_solvers(nb::module_& m) {
         std::ostringstream s;
         s << "BatchSolveResult(M=" << r.size;
         for (SolveStatus st : {SolveStatus::converged, SolveStatus::iteration_limit, SolveStatus::time_limit,
-                               SolveStatus::unreachable, SolveStatus::invalid_input}) {
+                               SolveStatus::search_exhausted, SolveStatus::unreachable, SolveStatus::invalid_input}) {
           const long count = nb::cast<long>(r.status.attr("__eq__")(static_cast<int>(st)).attr("sum")());
           if (count > 0) s << ", " << to_string(st) << "=" << count;
         }
@@ -335,41 +353,44 @@ void bind_solvers(nb::module_& m) {
   const PositionOptions po;
   m.def("solve_position", &solve_position, "arm"_a, "target"_a, "q0"_a.none() = nb::none(), nb::kw_only(),
         "tolerance"_a = po.tolerance, "max_iterations"_a = po.max_iterations, "gain"_a = po.gain,
-        "method"_a = po.method, "max_step"_a = po.max_step, "restarts"_a = po.restarts, "xi"_a.none() = nb::none(),
-        "frame"_a = po.frame, "threads"_a = 1,
+        "method"_a = po.method, "max_step"_a = po.max_step, "restarts"_a = po.restarts, "max_time"_a = po.max_time,
+        "xi"_a.none() = nb::none(), "frame"_a = po.frame, "threads"_a = 1,
         nb::sig(
             ("def solve_position(arm: Arm, target: " + array_like + ", q0: " + array_like +
              " | None = None, *, tolerance: float = 1e-09, max_iterations: int = 100, gain: float = 1.0, "
              "method: PositionMethod = modalkin._modalkin.PositionMethod.damped_least_squares, max_step: float = 0.01, "
-             "restarts: int = 8, xi: float | None = None, frame: JointFrame = "
+             "restarts: int = 8, max_time: float = float('inf'), xi: float | None = None, frame: JointFrame = "
              "modalkin._modalkin.JointFrame.after_offset, "
              "threads: int = 1) -> SolveResult | BatchSolveResult")
                 .c_str()),
         "Position IK (Newton-Raphson within the limits): the point at xi (None: the tip) at target (m).\n"
         "target (3,) gives a SolveResult; (M, 3) a BatchSolveResult, solved by the C++ batch function on\n"
         "`threads` threads with the GIL released. q0: the start (n,), or (M, n) one per row; None is q = 0\n"
-        "clamped into the limits. tolerance (m) on |p(q) - target|; max_step (m) per damped step.");
+        "clamped into the limits. tolerance (m) on |p(q) - target|; max_step (m) per damped step; max_time (s)\n"
+        "bounds the whole solve (checked every few iterations).");
 
   const PoseOptions pp;
   const std::string pose_kwargs =
       "*, position_tolerance: float = 1e-07, orientation_tolerance: float = 1e-06, orientation_weight: float = 0.1, "
-      "algorithm: PoseAlgorithm = modalkin._modalkin.PoseAlgorithm.lbfgs, max_evaluations: int = 300, max_time: float "
-      "= 0.05, "
+      "algorithm: PoseAlgorithm = modalkin._modalkin.PoseAlgorithm.lbfgs, max_evaluations: int = 300, lm_iterations: "
+      "int = 50, "
+      "max_time: float = 0.05, "
       "restarts: int = 20, xi: float | None = None, frame: JointFrame = modalkin._modalkin.JointFrame.after_offset, "
       "threads: int = 1";
   const char* pose_doc_tail =
       "\nOptions: tolerances in m and rad; orientation_weight (m per rad) weighs a radian against a metre;\n"
-      "max_evaluations per attempt and max_time (s) for the whole solve; restarts from deterministic\n"
-      "Halton points. A batch (M targets) runs on `threads` threads with the GIL released and returns\n"
+      "each attempt runs lm_iterations of Levenberg-Marquardt, then NLopt's `algorithm` for up to\n"
+      "max_evaluations; max_time (s) for the whole solve; restarts from deterministic Halton points. A batch (M "
+      "targets) runs on `threads` threads with the GIL released and returns\n"
       "a BatchSolveResult.";
 
   m.def(
       "solve_pose",
       [=](const PyArm& self, nb::handle position, nb::handle rotation, nb::handle q0, double position_tolerance,
           double orientation_tolerance, double orientation_weight, PoseAlgorithm algorithm, int max_evaluations,
-          double max_time, int restarts, nb::handle xi, JointFrame frame, int threads) {
+          int lm_iterations, double max_time, int restarts, nb::handle xi, JointFrame frame, int threads) {
         const PoseOptions o = pose_options(position_tolerance, orientation_tolerance, orientation_weight, algorithm,
-                                           max_evaluations, max_time, restarts, xi, frame);
+                                           max_evaluations, lm_iterations, max_time, restarts, xi, frame);
         const InArray P = as_float64(position, "position");
         if (rotation.is_none()) {  // position is the target transform, (4, 4) or (M, 4, 4)
           if (P.ndim() == 3) {
@@ -401,8 +422,8 @@ void bind_solvers(nb::module_& m) {
       "arm"_a, "position"_a, "rotation"_a.none() = nb::none(), "q0"_a.none() = nb::none(), nb::kw_only(),
       "position_tolerance"_a = pp.position_tolerance, "orientation_tolerance"_a = pp.orientation_tolerance,
       "orientation_weight"_a = pp.orientation_weight, "algorithm"_a = pp.algorithm,
-      "max_evaluations"_a = pp.max_evaluations, "max_time"_a = pp.max_time, "restarts"_a = pp.restarts,
-      "xi"_a.none() = nb::none(), "frame"_a = pp.frame, "threads"_a = 1,
+      "max_evaluations"_a = pp.max_evaluations, "lm_iterations"_a = pp.lm_iterations, "max_time"_a = pp.max_time,
+      "restarts"_a = pp.restarts, "xi"_a.none() = nb::none(), "frame"_a = pp.frame, "threads"_a = 1,
       nb::sig(("def solve_pose(arm: Arm, position: " + array_like + ", rotation: " + array_like +
                " | None = None, q0: " + array_like + " | None = None, " + pose_kwargs +
                ") -> SolveResult | BatchSolveResult")
@@ -417,9 +438,9 @@ void bind_solvers(nb::module_& m) {
       "solve_orientation",
       [=](const PyArm& self, nb::handle rotation, nb::handle q0, double position_tolerance,
           double orientation_tolerance, double orientation_weight, PoseAlgorithm algorithm, int max_evaluations,
-          double max_time, int restarts, nb::handle xi, JointFrame frame, int threads) {
+          int lm_iterations, double max_time, int restarts, nb::handle xi, JointFrame frame, int threads) {
         const PoseOptions o = pose_options(position_tolerance, orientation_tolerance, orientation_weight, algorithm,
-                                           max_evaluations, max_time, restarts, xi, frame);
+                                           max_evaluations, lm_iterations, max_time, restarts, xi, frame);
         const InArray R = as_float64(rotation, "rotation");
         const bool batch = R.ndim() == 3;
         const std::size_t M = batch ? R.shape(0) : 1;
@@ -428,8 +449,9 @@ void bind_solvers(nb::module_& m) {
       },
       "arm"_a, "rotation"_a, "q0"_a.none() = nb::none(), nb::kw_only(), "position_tolerance"_a = pp.position_tolerance,
       "orientation_tolerance"_a = pp.orientation_tolerance, "orientation_weight"_a = pp.orientation_weight,
-      "algorithm"_a = pp.algorithm, "max_evaluations"_a = pp.max_evaluations, "max_time"_a = pp.max_time,
-      "restarts"_a = pp.restarts, "xi"_a.none() = nb::none(), "frame"_a = pp.frame, "threads"_a = 1,
+      "algorithm"_a = pp.algorithm, "max_evaluations"_a = pp.max_evaluations, "lm_iterations"_a = pp.lm_iterations,
+      "max_time"_a = pp.max_time, "restarts"_a = pp.restarts, "xi"_a.none() = nb::none(), "frame"_a = pp.frame,
+      "threads"_a = 1,
       nb::sig(("def solve_orientation(arm: Arm, rotation: " + array_like + ", q0: " + array_like + " | None = None, " +
                pose_kwargs + ") -> SolveResult | BatchSolveResult")
                   .c_str()),
@@ -442,9 +464,9 @@ void bind_solvers(nb::module_& m) {
       "solve_aim",
       [=](const PyArm& self, nb::handle position, nb::handle direction, nb::handle q0, double position_tolerance,
           double orientation_tolerance, double orientation_weight, PoseAlgorithm algorithm, int max_evaluations,
-          double max_time, int restarts, nb::handle xi, JointFrame frame, int threads) {
+          int lm_iterations, double max_time, int restarts, nb::handle xi, JointFrame frame, int threads) {
         const PoseOptions o = pose_options(position_tolerance, orientation_tolerance, orientation_weight, algorithm,
-                                           max_evaluations, max_time, restarts, xi, frame);
+                                           max_evaluations, lm_iterations, max_time, restarts, xi, frame);
         const InArray P = as_float64(position, "position");
         const bool batch = targets(P, "position", 3);
         const std::size_t M = batch ? P.shape(0) : 1;
@@ -466,8 +488,8 @@ void bind_solvers(nb::module_& m) {
       "arm"_a, "position"_a, "direction"_a, "q0"_a.none() = nb::none(), nb::kw_only(),
       "position_tolerance"_a = pp.position_tolerance, "orientation_tolerance"_a = pp.orientation_tolerance,
       "orientation_weight"_a = pp.orientation_weight, "algorithm"_a = pp.algorithm,
-      "max_evaluations"_a = pp.max_evaluations, "max_time"_a = pp.max_time, "restarts"_a = pp.restarts,
-      "xi"_a.none() = nb::none(), "frame"_a = pp.frame, "threads"_a = 1,
+      "max_evaluations"_a = pp.max_evaluations, "lm_iterations"_a = pp.lm_iterations, "max_time"_a = pp.max_time,
+      "restarts"_a = pp.restarts, "xi"_a.none() = nb::none(), "frame"_a = pp.frame, "threads"_a = 1,
       nb::sig(("def solve_aim(arm: Arm, position: " + array_like + ", direction: " + array_like +
                ", q0: " + array_like + " | None = None, " + pose_kwargs + ") -> SolveResult | BatchSolveResult")
                   .c_str()),

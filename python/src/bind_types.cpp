@@ -57,11 +57,14 @@ void bind_types(nb::module_& m) {
       .value("invalid_input", Status::invalid_input, "non-finite q or xi, xi outside [0, N], or a wrong size");
   nb::enum_<SolveStatus>(m, "SolveStatus", "How a solve ended; the result holds the best point found in every case.")
       .value("converged", SolveStatus::converged, "residuals within tolerance")
-      .value("iteration_limit", SolveStatus::iteration_limit, "iteration or evaluation budget spent")
-      .value("time_limit", SolveStatus::time_limit, "wall-time budget spent")
+      .value("iteration_limit", SolveStatus::iteration_limit,
+             "position IK: an attempt's max_iterations spent while it still descended")
+      .value("time_limit", SolveStatus::time_limit, "max_time spent before convergence")
       .value("unreachable", SolveStatus::unreachable,
-             "the best point is a realizable local minimum above tolerance (the closest the arm gets)")
-      .value("invalid_input", SolveStatus::invalid_input, "a non-finite or wrongly sized input; `detail` says which");
+             "shown: the target lies beyond the arm's reach or bend (`detail` says which)")
+      .value("invalid_input", SolveStatus::invalid_input, "a non-finite or wrongly sized input; `detail` says which")
+      .value("search_exhausted", SolveStatus::search_exhausted,
+             "every start ended above tolerance and the target is not shown unreachable (`detail` says how)");
   nb::enum_<JointFrame>(m, "JointFrame", "At an integer xi = k: section k's tip before or after its joint offset.")
       .value("after_offset", JointFrame::after_offset, "section k's tip times T_k^J (the mount of section k + 1)")
       .value("before_offset", JointFrame::before_offset, "section k's tip itself");

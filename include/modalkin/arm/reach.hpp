@@ -22,7 +22,7 @@
 namespace modalkin {
 
 struct ReachBound {
-  bool known = false;        // false: the kind's map is not linear, or too many joints to enumerate
+  bool known = false;          // false: the kind's map is not linear, or too many joints to enumerate
   double distance = INFINITY;  // m, from the base mount's origin
   double angle = INFINITY;     // rad, from the base mount's frame
 };
@@ -40,20 +40,20 @@ ReachBound reach_bound(const A& arm) noexcept {
   } else {
     if (box_dims > 16) return bound;
     double distance = 0, angle = 0;
-    const typename A::Joints lower = lower_limits(arm), upper = upper_limits(arm);
     for (int k = 0; k < arm.num_sections(); ++k) {
       double longest = 0, widest = 0;
+      typename A::SectionJoints lower, upper;  // a chain's section box: no allocation for any section count
+      if constexpr (!kMapsJoints<A>) section_limits(arm, k, lower, upper);
       for (long corner = 0; corner < (1L << box_dims); ++corner) {
         typename A::SectionJoints qk;
         if constexpr (kMapsJoints<A>) {
+          const typename A::Joints low = lower_limits(arm), high = upper_limits(arm);
           typename A::Joints motors(arm.num_joints()), q(arm.num_joints());
-          for (int j = 0; j < arm.num_joints(); ++j) motors[j] = (corner >> j) & 1 ? upper[j] : lower[j];
+          for (int j = 0; j < arm.num_joints(); ++j) motors[j] = (corner >> j) & 1 ? high[j] : low[j];
           arm.chain_joints(motors, q);
           qk = q.template segment<kDof>(kDof * k);
         } else {
-          for (int m = 0; m < kDof; ++m) {
-            qk[m] = (corner >> m) & 1 ? upper[kDof * k + m] : lower[kDof * k + m];
-          }
+          for (int m = 0; m < kDof; ++m) qk[m] = (corner >> m) & 1 ? upper[m] : lower[m];
         }
         const auto c = Kind::configuration(chain.configuration_map(k), qk);
         longest = std::max(longest, double(c.arc_length()));

@@ -13,12 +13,14 @@
 // An attempt that stalls is restarted from deterministic, well-spread start points (a Halton sequence),
 // so the solver is deterministic. noexcept; no allocation for a compile-time section count.
 
+#include <chrono>
 #include <cmath>
 
 #include <Eigen/Core>
 
 #include "modalkin/arm/feasible_set.hpp"
 #include "modalkin/ik/detail/position_newton.hpp"
+#include "modalkin/ik/detail/unreachable.hpp"
 #include "modalkin/ik/position_options.hpp"
 #include "modalkin/ik/position_workspace.hpp"
 #include "modalkin/ik/result.hpp"
@@ -45,6 +47,7 @@ const SolveResult<typename Arm::Joints, typename Arm::Scalar>& solve_position(
   result.status = SolveStatus::invalid_input;
   result.position_error = result.orientation_error = Scalar(INFINITY);
   result.iterations = result.restarts = 0;
+  result.seconds = 0;
   result.detail = "";
   const bool start_ok = q0.size() == arm.num_joints() && q0.allFinite();
   if (start_ok) {
@@ -64,7 +67,12 @@ const SolveResult<typename Arm::Joints, typename Arm::Scalar>& solve_position(
     return result;
   }
   result.orientation_error = Scalar(0);  // not asked for
-  const detail::PositionProblem<Arm> problem{arm, target, xi, options, ws};
+  using Clock = std::chrono::steady_clock;
+  const auto started = Clock::now();
+  const auto deadline = std::isfinite(options.max_time)
+      ? started + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options.max_time))
+      : Clock::time_point::max();
+  const detail::PositionProblem<Arm> problem{arm, target, xi, options, ws, deadline};
   auto& q = ws.q;
   q = result.q;
   Scalar error(INFINITY);
@@ -72,6 +80,10 @@ const SolveResult<typename Arm::Joints, typename Arm::Scalar>& solve_position(
   detail::AttemptEnd end = detail::AttemptEnd::stalled;
   for (int attempt = 0; attempt <= options.restarts; ++attempt) {
     if (attempt > 0) {
+      if (problem.out_of_time(0)) {
+        end = detail::AttemptEnd::time_limit;
+        break;
+      }
       q = result.q;  // the clamped start: joints beyond xi keep it
       detail::halton_start(arm, attempt, q, detail::joints_up_to(arm, double(xi)));
       ++result.restarts;
@@ -81,13 +93,28 @@ const SolveResult<typename Arm::Joints, typename Arm::Scalar>& solve_position(
       result.position_error = error;
       result.q = q;
     }
-    if (end == detail::AttemptEnd::converged) break;
+    if (end == detail::AttemptEnd::converged || end == detail::AttemptEnd::time_limit) break;
   }
+  const char* beyond = nullptr;
   if (result.position_error <= Scalar(options.tolerance)) {
     result.status = SolveStatus::converged;
+  } else if ((beyond = detail::shown_unreachable(arm, target, static_cast<const Eigen::Matrix<Scalar, 3, 3>*>(nullptr),
+                                                 PoseTask::pose)) != nullptr) {
+    result.status = SolveStatus::unreachable;
+    result.detail = beyond;
+  } else if (end == detail::AttemptEnd::time_limit) {
+    result.status = SolveStatus::time_limit;
+    result.detail = "options.max_time was spent before the position met the tolerance";
+  } else if (end == detail::AttemptEnd::iteration_limit) {
+    result.status = SolveStatus::iteration_limit;
+    result.detail = "the last attempt spent options.max_iterations while still descending";
   } else {
-    result.status = end == detail::AttemptEnd::stalled ? SolveStatus::unreachable : SolveStatus::iteration_limit;
+    result.status = SolveStatus::search_exhausted;
+    result.detail =
+        "every start ended above tolerance at a local minimum within the limits (more restarts, "
+        "or another start, may find the target)";
   }
+  result.seconds = std::chrono::duration<double>(Clock::now() - started).count();
   if (!(result.position_error < Scalar(INFINITY))) result.position_error = Scalar(INFINITY);
   return result;
 }

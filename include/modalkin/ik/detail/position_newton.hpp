@@ -2,6 +2,7 @@
 // One attempt of the position solver (ik/position.hpp): the damped or the paper's Newton-Raphson
 // iteration from a feasible start, with the active set at the limits.
 
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 
@@ -25,7 +26,7 @@ typename Derived::Scalar distance(const Eigen::MatrixBase<Derived>& e) noexcept 
   return n < typename Derived::Scalar(INFINITY) ? n : e.stableNorm();
 }
 
-enum class AttemptEnd : std::uint8_t { converged, stalled, iteration_limit };
+enum class AttemptEnd : std::uint8_t { converged, stalled, iteration_limit, time_limit };
 
 template <class Arm>
 struct PositionProblem {
@@ -36,6 +37,15 @@ struct PositionProblem {
   Scalar xi;
   const PositionOptions& options;
   PositionWorkspace<Arm>& ws;
+  std::chrono::steady_clock::time_point deadline;  // max() for no budget
+
+  // The clock is read every kClockEvery iterations: a tenth of an iteration's cost, at most that many
+  // iterations past the budget.
+  static constexpr int kClockEvery = 4;
+  bool out_of_time(int iteration) const noexcept {
+    return iteration % kClockEvery == 0 && deadline != std::chrono::steady_clock::time_point::max() &&
+        std::chrono::steady_clock::now() >= deadline;
+  }
 
   // Residual e = target - p(q), and dp/dq when asked.
   bool residual(const Joints& q, Eigen::Matrix<Scalar, 3, 1>& e, typename Arm::PositionJacobian* J) const noexcept {
@@ -68,6 +78,13 @@ struct PositionProblem {
     int slow_steps = 0;  // consecutive accepted steps that gained under 1e-10 of the error
     for (int it = 0; it < options.max_iterations; ++it) {
       if (error <= tolerance) return AttemptEnd::converged;
+      if (out_of_time(it)) {
+        if (options.method == PositionMethod::pseudo_inverse) {
+          q = q_best;
+          error = error_best;
+        }
+        return AttemptEnd::time_limit;
+      }
       ++iterations;
       const auto& Jv = J;
       const bool damped = options.method == PositionMethod::damped_least_squares;
