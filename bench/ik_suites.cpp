@@ -4,9 +4,14 @@
 // suite, how many were reached (1e-6 m and 1e-5 rad for a pose, 1e-6 m for a position, judged by the
 // forward kinematics at the returned q), the statuses of the rest, and the mean, median, 99th
 // percentile and worst time per solve, also as multiples of one curve-parametric section transform
-// (section_htm/cp) timed in the same run.
+// (section_htm/cp) timed in the same run. Then position IK's time budget: 10^4 targets in the
+// prototype's reach (most of them outside its workspace, the slow case), with and without
+// options.max_time = 50 us. Exits non-zero unless every suite's targets are all reached.
 //
-//   build/release/bench/ik_suites [--targets N] [--csv out/ik_suites.csv]
+//   build/release/bench/ik_suites [--targets N] [--csv out/ik_suites.csv] [--untimed] [--no-budget]
+//
+// --untimed lifts the pose solver's default 50 ms budget, so that the counts do not depend on the
+// machine's load (the ctest ik_suites runs so); the options are otherwise the defaults.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -19,6 +24,7 @@
 
 #include "bench_inputs.hpp"
 #include "modalkin/ik/pose.hpp"
+#include "modalkin/ik/position.hpp"
 #include "modalkin/paper/prototype.hpp"
 
 namespace mk = modalkin;
@@ -66,7 +72,7 @@ struct Times {
 
 struct SuiteResult {
   std::string name;
-  int targets = 0, pose_reached = 0, position_reached = 0;
+  int targets = 0, pose_reached = 0, position_reached = 0, false_unreachable = 0;
   Times pose, position;
   std::map<std::string, int> pose_misses, position_misses;  // status of each target not reached
 };
@@ -82,6 +88,8 @@ typename Arm::Joints random_feasible(const Arm& arm, std::mt19937_64& rng) {
   return q;
 }
 
+mk::PoseOptions g_pose_options;
+
 template <class Arm>
 SuiteResult run_suite(const std::string& name, const Arm& arm, int targets, unsigned seed) {
   SuiteResult out;
@@ -94,7 +102,7 @@ SuiteResult run_suite(const std::string& name, const Arm& arm, int targets, unsi
     const Eigen::Vector3d p = target.translation();
     const Eigen::Matrix3d R = target.linear();
     const auto t0 = Clock::now();
-    const auto pose = mk::solve_pose(arm, target, start);
+    const auto pose = mk::solve_pose(arm, target, start, g_pose_options);
     const auto t1 = Clock::now();
     const auto position = mk::solve_position(arm, p, start);
     const auto t2 = Clock::now();
@@ -108,6 +116,10 @@ SuiteResult run_suite(const std::string& name, const Arm& arm, int targets, unsi
     out.position_reached += position_ok;
     if (!pose_ok) ++out.pose_misses[mk::to_string(pose.status)];
     if (!position_ok) ++out.position_misses[mk::to_string(position.status)];
+    // Reachable by construction: a solver that says otherwise is wrong.
+    if (pose.status == mk::SolveStatus::unreachable || position.status == mk::SolveStatus::unreachable) {
+      ++out.false_unreachable;
+    }
   }
   return out;
 }
@@ -162,6 +174,58 @@ void run_kind(std::vector<SuiteResult>& results, int targets) {
   std::fprintf(stderr, "%s\n", results.back().name.c_str());
 }
 
+// Position IK on the prototype with and without a budget: worst and 99.9th percentile time, statuses.
+void budget_study(double unit) {
+  const auto arm = mk::paper::prototype_arm<double, mk::Modal<11>>();
+  const double reach = mk::reach_bound(arm).distance;
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<Eigen::Vector3d> targets;
+  while (targets.size() < 10000) {
+    const Eigen::Vector3d p(u(rng), u(rng), u(rng));
+    if (p.norm() <= 1.0) targets.push_back(reach * p);
+  }
+  std::printf("\nPosition IK, 10^4 targets uniform in the prototype's reach ball (radius %.3f m), cold from q = 0:\n\n",
+              reach);
+  std::printf(
+      "| max_time | converged | mean | 99.9th pct | worst | worst / budget | worst of the best of 3 runs | statuses |\n"
+      "|---|---|---|---|---|---|---|---|\n");
+  for (const double budget : {double(INFINITY), 50e-6}) {
+    mk::PositionOptions options;
+    options.max_time = budget;
+    mk::PositionWorkspace<std::decay_t<decltype(arm)>> ws(arm);
+    Times t, least_disturbed;
+    std::map<std::string, int> statuses;
+    int converged = 0;
+    for (const auto& p : targets) {
+      double best = INFINITY;
+      for (int run = 0; run < 3; ++run) {  // the same solve thrice: the least disturbed by the machine
+        const auto t0 = Clock::now();
+        const auto& r = mk::solve_position(arm, ws, p, arm.zero_joints(), options);
+        const double us = microseconds(t0, Clock::now());
+        best = std::min(best, us);
+        if (run > 0) continue;
+        t.add(us);
+        converged += r.ok();
+        ++statuses[mk::to_string(r.status)];
+      }
+      least_disturbed.add(best);
+    }
+    const double worst = t.quantile(1.0), worst_least = least_disturbed.quantile(1.0);
+    std::string counts;
+    for (const auto& [status, count] : statuses)
+      counts += (counts.empty() ? "" : ", ") + status + " " + std::to_string(count);
+    const auto ratio = [&](double us) {
+      return std::isfinite(budget) ? " (" + std::to_string(us / (budget * 1e6)).substr(0, 4) + " x the budget)"
+                                   : std::string();
+    };
+    std::printf("| %s | %d | %.1f us | %.1f us | %.1f us (%.0f x section_htm/cp) | %s | %.1f us%s | %s |\n",
+                std::isfinite(budget) ? "50 us" : "none", converged, t.mean(), t.quantile(0.999), worst, worst / unit,
+                (std::isfinite(budget) ? ratio(worst) : std::string("-")).c_str(), worst_least,
+                ratio(worst_least).c_str(), counts.c_str());
+  }
+}
+
 std::string misses(const std::map<std::string, int>& m) {
   std::string s;
   for (const auto& [status, count] : m) s += (s.empty() ? "" : ", ") + status + " " + std::to_string(count);
@@ -173,9 +237,12 @@ std::string misses(const std::map<std::string, int>& m) {
 int main(int argc, char** argv) {
   int targets = 1000;
   const char* csv = nullptr;
-  for (int i = 1; i + 1 < argc; i += 2) {
-    if (std::strcmp(argv[i], "--targets") == 0) targets = std::atoi(argv[i + 1]);
-    if (std::strcmp(argv[i], "--csv") == 0) csv = argv[i + 1];
+  bool budget = true;
+  for (int i = 1; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--targets") == 0 && i + 1 < argc) targets = std::atoi(argv[++i]);
+    if (std::strcmp(argv[i], "--csv") == 0 && i + 1 < argc) csv = argv[++i];
+    if (std::strcmp(argv[i], "--untimed") == 0) g_pose_options.max_time = INFINITY;
+    if (std::strcmp(argv[i], "--no-budget") == 0) budget = false;
   }
   std::vector<SuiteResult> results;
   results.push_back(
@@ -215,7 +282,13 @@ int main(int argc, char** argv) {
     }
   }
   if (out != nullptr) std::fclose(out);
+  if (budget) budget_study(unit);
   int failed = 0;
-  for (const auto& r : results) failed += (r.targets - r.pose_reached) + (r.targets - r.position_reached);
+  for (const auto& r : results) {
+    failed += (r.targets - r.pose_reached) + (r.targets - r.position_reached) + r.false_unreachable;
+    if (r.false_unreachable > 0)
+      std::printf("%s: %d reachable targets called unreachable\n", r.name.c_str(), r.false_unreachable);
+  }
+  if (failed > 0) std::printf("ik_suites: %d targets not reached\n", failed);
   return failed == 0 ? 0 : 1;
 }

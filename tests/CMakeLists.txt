@@ -61,6 +61,14 @@ if(MODALKIN_WITH_NLOPT)
   target_include_directories(test_paper_results PRIVATE ${PROJECT_SOURCE_DIR}/examples/paper)  # the Figure 19 study
   modalkin_test(test_property modalkin::nlopt)
   modalkin_test(test_kind_ik modalkin::nlopt)
+  modalkin_test(test_ik_certainty modalkin::nlopt)
+  # Cold-start IK on the seeded suites of every kind (bench/ik_suites.cpp, the report's table): every
+  # target reached, none called unreachable; the pose solver's wall-time budget lifted so that the
+  # counts do not depend on the machine's load.
+  add_executable(ik_suites_check ${PROJECT_SOURCE_DIR}/bench/ik_suites.cpp)
+  target_include_directories(ik_suites_check PRIVATE ${PROJECT_SOURCE_DIR}/bench)
+  target_link_libraries(ik_suites_check PRIVATE modalkin::nlopt modalkin_warnings)
+  add_test(NAME ik_suites COMMAND ik_suites_check --targets 1000 --untimed --no-budget)
   find_package(Threads REQUIRED)
   modalkin_test(test_threads modalkin::nlopt Threads::Threads)
   modalkin_test(test_python_arm_allocation modalkin::nlopt Threads::Threads)  # the Python arm's C++ side

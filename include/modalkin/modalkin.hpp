@@ -7,6 +7,7 @@
 #include "modalkin/analysis/order_selection.hpp"
 #include "modalkin/arm/arm.hpp"
 #include "modalkin/arm/feasible_set.hpp"
+#include "modalkin/arm/reach.hpp"
 #include "modalkin/arm/routed_arm.hpp"
 #include "modalkin/core/configuration.hpp"
 #include "modalkin/core/section_elements.hpp"

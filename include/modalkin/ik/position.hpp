@@ -80,7 +80,7 @@ const SolveResult<typename Arm::Joints, typename Arm::Scalar>& solve_position(
   detail::AttemptEnd end = detail::AttemptEnd::stalled;
   for (int attempt = 0; attempt <= options.restarts; ++attempt) {
     if (attempt > 0) {
-      if (problem.out_of_time(0)) {
+      if (problem.out_of_time()) {
         end = detail::AttemptEnd::time_limit;
         break;
       }

@@ -18,8 +18,8 @@ struct PositionOptions {
   double max_step = 0.01;      // m: largest actuator (or arc length) change in one damped step; a
                                // bending joint's is the bend that moves its tip about as much (kinds/*.hpp)
   int restarts = 8;            // further attempts, from Halton start points, after one stalls
-  double max_time = INFINITY;  // s, for the whole solve: checked every few iterations, so a budget of
-                               // tens of microseconds holds to about one iteration
+  double max_time = INFINITY;  // s, for the whole solve: the clock is read every iteration, so a budget
+                               // of tens of microseconds holds to about one iteration
   double xi = -1.0;            // point along the arm; negative means the tip (xi = N)
   JointFrame frame = JointFrame::after_offset;  // at an integer xi: before or after that joint's offset
 };

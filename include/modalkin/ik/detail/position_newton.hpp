@@ -39,12 +39,10 @@ struct PositionProblem {
   PositionWorkspace<Arm>& ws;
   std::chrono::steady_clock::time_point deadline;  // max() for no budget
 
-  // The clock is read every kClockEvery iterations: a tenth of an iteration's cost, at most that many
-  // iterations past the budget.
-  static constexpr int kClockEvery = 4;
-  bool out_of_time(int iteration) const noexcept {
-    return iteration % kClockEvery == 0 && deadline != std::chrono::steady_clock::time_point::max() &&
-        std::chrono::steady_clock::now() >= deadline;
+  // Read once per iteration, and only under a budget: a few percent of an iteration's cost, and at
+  // most one iteration past the budget.
+  bool out_of_time() const noexcept {
+    return deadline != std::chrono::steady_clock::time_point::max() && std::chrono::steady_clock::now() >= deadline;
   }
 
   // Residual e = target - p(q), and dp/dq when asked.
@@ -78,7 +76,7 @@ struct PositionProblem {
     int slow_steps = 0;  // consecutive accepted steps that gained under 1e-10 of the error
     for (int it = 0; it < options.max_iterations; ++it) {
       if (error <= tolerance) return AttemptEnd::converged;
-      if (out_of_time(it)) {
+      if (out_of_time()) {
         if (options.method == PositionMethod::pseudo_inverse) {
           q = q_best;
           error = error_best;
