@@ -73,7 +73,9 @@ TEST(ReachBound, HoldsForEveryLinearKindAndTheRoutedArm) {
 
 TEST(ReachBound, IsUnknownForAKindWhoseMapIsNotLinear) {
   using Arm = mk::Arm<double, 2, mk::Exact, mk::SegmentedExtensors>;
-  const auto s = mk::SegmentedSectionParametersd{}.with_rest_length(0.15).with_radius(0.0125).with_limits(0, 0.06).with_segments(3);
+  const auto s =
+      mk::SegmentedSectionParametersd{}.with_rest_length(0.15).with_radius(0.0125).with_limits(0, 0.06).with_segments(
+          3);
   EXPECT_FALSE(mk::reach_bound(Arm({s, s})).known);
 }
 
@@ -95,8 +97,9 @@ void expect_shown_unreachable(const Arm& arm, const char* name) {
 }
 
 TEST(Unreachable, BeyondTheReachOfEveryKind) {
-  expect_shown_unreachable(turned_arm<mk::Arm<double, 3, mk::Modal<11>, mk::Extensors>>(mk::paper::prototype_section<double>()),
-                           "extensors x3 / msf11");
+  expect_shown_unreachable(
+      turned_arm<mk::Arm<double, 3, mk::Modal<11>, mk::Extensors>>(mk::paper::prototype_section<double>()),
+      "extensors x3 / msf11");
   expect_shown_unreachable(turned_arm<mk::Arm<double, 2, mk::Exact, mk::ExtensibleBending>>(kExtensible),
                            "extensible x2 / exact");
   expect_shown_unreachable(turned_arm<mk::Arm<double, 3, mk::Exact, mk::InextensibleBending>>(kInextensible),
@@ -113,10 +116,11 @@ TEST(Unreachable, AnOrientationNoFeasibleQGives) {
   using Arm = mk::Arm<double, 2, mk::Exact, mk::InextensibleBending>;
   const auto stiff = mk::InextensibleBendingParametersd{}.with_length(0.12).with_max_bend(0.3);
   const Arm arm = turned_arm<Arm>(stiff, 0.0);
-  const Eigen::Matrix3d R = Eigen::Matrix3d(arm.base().linear()) *
-                            Eigen::AngleAxisd(2.5, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  const Eigen::Matrix3d R =
+      Eigen::Matrix3d(arm.base().linear()) * Eigen::AngleAxisd(2.5, Eigen::Vector3d::UnitX()).toRotationMatrix();
   const Eigen::Vector3d p = mk::tip_pose(arm, arm.zero_joints()).translation();
-  for (const auto& r : {mk::solve_pose(arm, p, R, arm.zero_joints()), mk::solve_orientation(arm, R, arm.zero_joints())}) {
+  for (const auto& r :
+       {mk::solve_pose(arm, p, R, arm.zero_joints()), mk::solve_orientation(arm, R, arm.zero_joints())}) {
     EXPECT_EQ(r.status, mk::SolveStatus::unreachable);
     EXPECT_NE(std::string(r.detail).find("bend"), std::string::npos) << r.detail;
     EXPECT_TRUE(mk::within_limits(arm, r.q));
@@ -161,7 +165,9 @@ TEST(Unreachable, NeverSaidOfAReachableTargetTheSearchMissed) {
   expect_truthful_misses(turned_arm<Tendon>(kTendon), "tendon_pairs x3");
   expect_truthful_misses(mk::RoutedArm<Tendon>(turned_arm<Tendon>(kTendon)), "tendon_pairs x3 routed");
   using Segmented = mk::Arm<double, 3, mk::Exact, mk::SegmentedExtensors>;
-  const auto s = mk::SegmentedSectionParametersd{}.with_rest_length(0.15).with_radius(0.0125).with_limits(0, 0.06).with_segments(3);
+  const auto s =
+      mk::SegmentedSectionParametersd{}.with_rest_length(0.15).with_radius(0.0125).with_limits(0, 0.06).with_segments(
+          3);
   expect_truthful_misses(turned_arm<Segmented>(s), "segmented x3");
 }
 

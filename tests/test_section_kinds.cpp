@@ -562,6 +562,40 @@ TEST(SectionKinds, InvalidParametersOfEveryKindAreRejectedNamingSectionFieldAndV
   EXPECT_EQ(mk::try_pose(ext, q, 1.0, T), mk::Status::invalid_input);
 }
 
+// Parameters no section can have: a unit mistake (millimetres for metres, degrees for radians) or an
+// impossible geometry, rejected where the arm is built with a message that names the likely mistake.
+TEST(SectionKinds, UnitMistakesAndImpossibleGeometryAreRejected) {
+  using Inext = mk::Arm<double, 1, mk::Exact, mk::InextensibleBending>;
+  using Ext = mk::Arm<double, 1, mk::Exact, mk::ExtensibleBending>;
+  using Pairs = mk::Arm<double, 1, mk::Exact, mk::TendonPairs>;
+  using Extensor = mk::Arm<double, 1, mk::Exact, mk::Extensors>;
+  const auto contains = [](const std::string& text, const std::string& part) {
+    EXPECT_NE(text.find(part), std::string::npos) << text;
+  };
+  contains(construction_error<Inext>({mk::InextensibleBendingParametersd{}.with_length(0.12).with_max_bend(120)}),
+           "max_bend allows a bend of 120 rad, more than two whole turns (angles are in radians: degrees?)");
+  contains(construction_error<Ext>({mk::ExtensibleBendingParametersd{}.with_max_bend(90).with_length_range(0.1, 0.14)}),
+           "degrees?");
+  contains(construction_error<Ext>({mk::ExtensibleBendingParametersd{}.with_max_bend(1).with_length_range(100, 140)}),
+           "max_length is over 10 m: lengths are in metres (millimetres where metres belong?)");
+  contains(construction_error<Pairs>({mk::TendonPairsParametersd{}.with_length(180).with_radius(8).with_max_pull(15)}),
+           "length is over 10 m");
+  contains(
+      construction_error<Pairs>({mk::TendonPairsParametersd{}.with_length(0.1).with_radius(0.01).with_max_pull(0.5)}),
+      "max_pull must be shorter than the section's length");
+  contains(
+      construction_error<Pairs>({mk::TendonPairsParametersd{}.with_length(0.1).with_radius(0.1).with_max_pull(0.01)}),
+      "radius must be smaller than the length");
+  contains(
+      construction_error<Pairs>({mk::TendonPairsParametersd{}.with_length(0.1).with_radius(0.001).with_max_pull(0.05)}),
+      "max_pull allows a bend of 50 rad");
+  contains(construction_error<Extensor>({mk::SectionParametersd{150, 12.5, 0, 60}}), "rest_length is over 10 m");
+  contains(construction_error<Extensor>({mk::SectionParametersd{0.15, 0.2, 0, 0.06}}),
+           "radius must be smaller than rest_length = 0.15");
+  // The library's own arms pass.
+  EXPECT_EQ(construction_error<Extensor>({mk::paper::prototype_section<double>()}), "no throw");
+}
+
 // The bending disk's projection: its Jacobian (d project / dq, outside the disk) against central
 // differences of the projection itself; on the circle, the held directions are the circle's tangent,
 // which is what the projection's derivative is just outside; inside, nothing is held.

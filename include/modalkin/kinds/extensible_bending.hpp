@@ -74,6 +74,8 @@ struct ExtensibleBending {
       rule << "must be <= max_length = " << p.max_length;
       detail::reject_section(index, "min_length", p.min_length, rule.str());
     }
+    detail::reject_long_section(index, "max_length", p.max_length);
+    detail::reject_wide_bend(index, "max_bend", p.max_bend, p.max_bend, "angles are in radians: degrees?");
   }
 
   // Q: Joints<Scalar>, or three SIMD lanes (kLinearMap).

@@ -60,6 +60,8 @@ struct InextensibleBending {
     if (!is_finite(p.max_bend)) detail::reject_section(index, "max_bend", p.max_bend, "must be finite");
     if (!(p.length > 0)) detail::reject_section(index, "length", p.length, "must be > 0");
     if (!(p.max_bend > 0)) detail::reject_section(index, "max_bend", p.max_bend, "must be > 0");
+    detail::reject_long_section(index, "length", p.length);
+    detail::reject_wide_bend(index, "max_bend", p.max_bend, p.max_bend, "angles are in radians: degrees?");
   }
 
   // Q: Joints<Scalar>, or two SIMD lanes (kLinearMap).

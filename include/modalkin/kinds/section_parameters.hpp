@@ -48,10 +48,9 @@ using SectionParametersd = SectionParameters<double>;
 using SectionParametersf = SectionParameters<float>;
 
 // Throws std::invalid_argument naming the section (numbered from 1), the field and its value when the
-// parameters cannot describe a real section. `index` is the 0-based position in the arm. Called
-// wherever an arm is built.
+// parameters cannot describe a real section. `index` is the 0-based position in the arm.
 template <class Scalar>
-void validate(const SectionParameters<Scalar>& p, int index) {
+void validate_values(const SectionParameters<Scalar>& p, int index) {
   using detail::is_finite;
   const auto value = [](const Scalar& x) {
     std::ostringstream s;
@@ -71,6 +70,25 @@ void validate(const SectionParameters<Scalar>& p, int index) {
     detail::reject_section(index, "l_min", p.l_min,
                            "must be > -rest_length = " + value(-p.rest_length) + " (actuator length stays positive)");
   }
+  if (!(p.radius < p.rest_length)) {
+    detail::reject_section(index, "radius", p.radius, "must be smaller than rest_length = " + value(p.rest_length));
+  }
+}
+
+// Values past which the section is not an arm but a unit mistake (core/validation.hpp).
+template <class Scalar>
+void reject_unit_mistakes(const SectionParameters<Scalar>& p, int index) {
+  detail::reject_long_section(index, "rest_length", p.rest_length);
+  // The largest bend is at l = (l_min, l_max, l_max): 2 (l_max - l_min) / (3 r) (section 3.2).
+  detail::reject_wide_bend(index, "l_max", p.l_max, Scalar(Scalar(2) * (p.l_max - p.l_min) / (Scalar(3) * p.radius)),
+                           "lengths and radius in metres?");
+}
+
+// Both of the above: called wherever an arm is built.
+template <class Scalar>
+void validate(const SectionParameters<Scalar>& p, int index) {
+  validate_values(p, index);
+  reject_unit_mistakes(p, index);
 }
 
 }  // namespace modalkin

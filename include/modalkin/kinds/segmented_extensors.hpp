@@ -108,7 +108,7 @@ struct SegmentedExtensors {
   // the limits (|b_chord| < 2 n, i.e. each segment bends by less than 180 degrees).
   template <class Scalar>
   static void validate(const Parameters<Scalar>& p, int index) {
-    modalkin::validate(p.as_continuum(), index);
+    modalkin::validate_values(p.as_continuum(), index);
     if (p.segments < 1) detail::reject_section(index, "segments", p.segments, "must be >= 1");
     const Scalar largest = Scalar(2) * (p.l_max - p.l_min) / (Scalar(3) * p.radius);  // l = (l_min, l_max, l_max)
     if (!(largest < Scalar(2 * p.segments))) {
@@ -117,6 +117,7 @@ struct SegmentedExtensors {
            << "2 (l_max - l_min) / (3 r) = " << largest << " < 2 n)";
       detail::reject_section(index, "segments", p.segments, rule.str());
     }
+    reject_unit_mistakes(p.as_continuum(), index);
   }
 
   template <class Scalar>

@@ -71,6 +71,16 @@ struct TendonPairs {
     if (!(p.length > 0)) detail::reject_section(index, "length", p.length, "must be > 0");
     if (!(p.radius > 0)) detail::reject_section(index, "radius", p.radius, "must be > 0");
     if (!(p.max_pull > 0)) detail::reject_section(index, "max_pull", p.max_pull, "must be > 0");
+    if (!(p.radius < p.length)) {
+      detail::reject_section(index, "radius", p.radius, "must be smaller than the length (tendons around a backbone)");
+    }
+    if (!(p.max_pull < p.length)) {
+      detail::reject_section(index, "max_pull", p.max_pull,
+                             "must be shorter than the section's length (a tendon pull)");
+    }
+    detail::reject_long_section(index, "length", p.length);
+    detail::reject_wide_bend(index, "max_pull", p.max_pull, Scalar(p.max_pull / p.radius),
+                             "bend = max_pull / radius: both in metres?");
   }
 
   // The map's per-section constants, computed once when the arm is built (arm/detail/configuration_map.hpp).
