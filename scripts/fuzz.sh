@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Longer robustness runs: the libFuzzer target fuzz/fuzz_kinematics.cpp, built with Debian's clang
-# (installed here if missing) with AddressSanitizer and UndefinedBehaviorSanitizer.
+# (installed here if missing) with AddressSanitizer and UndefinedBehaviorSanitizer: every kind, the
+# routed arm and batch rows beside poisoned ones.
 #   bash scripts/fuzz.sh [seconds=60]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -14,4 +15,4 @@ fi
 mkdir -p build/fuzz/corpus
 clang++ -std=c++17 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all -Iinclude \
   -isystem /usr/include/eigen3 fuzz/fuzz_kinematics.cpp -o build/fuzz/fuzz_kinematics
-build/fuzz/fuzz_kinematics -max_total_time="$seconds" -max_len=104 build/fuzz/corpus
+build/fuzz/fuzz_kinematics -max_total_time="$seconds" -max_len=161 build/fuzz/corpus

@@ -290,4 +290,59 @@ TEST(CustomArm, ModelAccuracyReportsTheTruncationErrorForTheArmsOwnLimits) {
       std::isinf(mk::section_accuracy<mk::CurveParametric>(section_one()).tip_position_error));  // NaN at straight
 }
 
+// model_accuracy for every kind, judged by a sweep of a one-section arm's tip (Modal<5> against the
+// exact model) on a grid that holds every point of the analysis's own.
+template <class Kind>
+void expect_accuracy_matches_a_sweep(const typename Kind::template Parameters<double>& p) {
+  using Truncated = mk::Arm<double, 1, mk::Modal<5>, Kind>;
+  using Exact = mk::Arm<double, 1, mk::Exact, Kind>;
+  const Truncated truncated({p});
+  const Exact exact({p});
+  const auto report = mk::model_accuracy(truncated, 15);
+  ASSERT_EQ(report.size(), 1u);
+  double swept = 0;
+  const typename Exact::Joints lo = mk::lower_limits(exact), hi = mk::upper_limits(exact);
+  mk::analysis::for_each_box_point(lo, hi, 29, [&](const typename Exact::Joints& q) {
+    if (!mk::within_limits(exact, q)) return;
+    swept = std::max(swept, (mk::tip_pose(truncated, q).translation() - mk::tip_pose(exact, q).translation()).norm());
+  });
+  EXPECT_LE(report[0].tip_position_error, swept * (1 + 1e-9)) << Kind::name();
+  EXPECT_GE(report[0].tip_position_error, 0.9 * swept) << Kind::name();
+  EXPECT_GT(report[0].element_error_percent, 0.0) << Kind::name();
+}
+
+TEST(CustomArm, ModelAccuracyOfEveryKindMatchesASweepOfTheArm) {
+  expect_accuracy_matches_a_sweep<mk::Extensors>(mk::paper::prototype_section<double>());
+  expect_accuracy_matches_a_sweep<mk::ExtensibleBending>(
+      mk::ExtensibleBendingParametersd{}.with_max_bend(2.0).with_length_range(0.1, 0.14));
+  expect_accuracy_matches_a_sweep<mk::InextensibleBending>(
+      mk::InextensibleBendingParametersd{}.with_length(0.12).with_max_bend(2.5));
+  expect_accuracy_matches_a_sweep<mk::TendonPairs>(
+      mk::TendonPairsParametersd{}.with_length(0.12).with_radius(0.008).with_max_pull(0.012));
+  expect_accuracy_matches_a_sweep<mk::SegmentedExtensors>(
+      mk::SegmentedSectionParametersd{}.with_rest_length(0.15).with_radius(0.0125).with_limits(0, 0.06).with_segments(
+          4));
+}
+
+// Routing bends the distal section further than its own pulls do (each motor's tendon runs through the
+// sections before): its accuracy and the order it needs are the routed arm's, over the motor box.
+TEST(CustomArm, ARoutedArmsAccuracyIsOverItsMotorBox) {
+  using Chain = mk::Arm<double, 2, mk::Modal<11>, mk::TendonPairs>;
+  const auto t = mk::TendonPairsParametersd{}.with_length(0.12).with_radius(0.008).with_max_pull(0.012);
+  const Chain chain({t, t});
+  const mk::RoutedArm<Chain> routed(chain);
+  const auto own = mk::model_accuracy(chain), through = mk::model_accuracy(routed);
+  EXPECT_NEAR(own[1].max_bend_degrees, std::sqrt(2.0) * 0.012 / 0.008 * 180 / EIGEN_PI, 1e-9);
+  EXPECT_NEAR(through[1].max_bend_degrees, 2 * own[1].max_bend_degrees, 1e-9);
+  EXPECT_NEAR(through[0].max_bend_degrees, own[0].max_bend_degrees, 1e-9);
+  EXPECT_EQ(mk::first_inaccurate_section(chain), -1);
+  EXPECT_EQ(mk::first_inaccurate_section(routed), 1);
+  const int order = mk::select_order(routed, 1.0);
+  EXPECT_GT(order, mk::select_order(chain, 1.0));
+  using Finer = mk::Arm<double, 2, mk::Modal<15>, mk::TendonPairs>;
+  EXPECT_LE(mk::model_accuracy(mk::RoutedArm<Finer>(Finer({t, t})))[1].element_error_percent, 1.0);
+  EXPECT_EQ(mk::select_order(mk::paper::prototype_arm<double, mk::Modal<11>>(), 1.0),
+            mk::select_order(mk::paper::prototype_section<double>(), 1.0, 15));
+}
+
 }  // namespace

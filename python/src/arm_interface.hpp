@@ -23,6 +23,7 @@
 #include "modalkin/kinds/segmented_extensors.hpp"
 #include "modalkin/kinds/tendon_pairs.hpp"
 #include "modalkin/batch/workers.hpp"
+#include "modalkin/analysis/model_accuracy.hpp"
 
 namespace modalkin::python {
 
@@ -47,6 +48,9 @@ class AnyArm {
   virtual std::string diagnose(const Vector& q, double xi) const = 0;
   virtual Eigen::Isometry3d joint_offset(int k) const = 0;
   virtual Eigen::Isometry3d base() const = 0;
+  // Offline (milliseconds): the model against the exact one over the feasible set, per section.
+  virtual std::vector<SectionAccuracy> model_accuracy(int grid) const = 0;
+  virtual int select_order(double max_error_percent, int grid) const = 0;
 
   // Scratch joints of the arm's size for the single-configuration calls, which hold the GIL.
   virtual Vector& joints_scratch() const noexcept = 0;

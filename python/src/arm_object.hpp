@@ -19,7 +19,19 @@ struct PyArm {
   std::shared_ptr<const AnyArm> impl;
   SectionsOfAnyKind sections;
   bool routed = false;
+  // A truncated model's worst element error over the feasible set (analysis/model_accuracy.hpp), in
+  // percent, and the section where it is; negative for the exact closed forms, which need none.
+  double worst_element_error_percent = -1;
+  int worst_section = -1;
 };
+
+// Whether a model name is a truncated series (msf1 ... msf15): the ones that can be used beyond their
+// accuracy. The exact model, cp and the full-precision msf are not.
+bool is_truncated_model(const std::string& model);
+
+// Fills the accuracy fields and warns (UserWarning) when the model misses the library's bar over the
+// arm's feasible set; raises when warnings are errors.
+void check_model_accuracy(PyArm& arm);
 
 // The Workers for a batch call with `threads` threads: null for 1 (the calling thread alone); 0 means
 // one per hardware thread. Pools are made once per thread count and shared by every call (Workers

@@ -1,5 +1,6 @@
 // modalkin.Arm: construction from sections of any kind, the kinematics (single and batch), limits.
 #include <cmath>
+#include <iomanip>
 #include <limits>
 #include <sstream>
 #include <string>
@@ -252,6 +253,41 @@ ArmSpec spec_of(std::size_t sections, nb::handle joint_offsets, nb::handle base)
   return spec;
 }
 
+int check_grid(int grid) {
+  if (grid < 2 || grid > 101) throw nb::value_error("grid must be 2 to 101 points per axis");
+  return grid;
+}
+
+}  // namespace
+
+bool is_truncated_model(const std::string& model) {
+  if (model.rfind("msf", 0) != 0) return false;
+  return model != "msf" + std::to_string(generated::msf_full_precision_order);
+}
+
+void check_model_accuracy(PyArm& arm) {
+  if (!is_truncated_model(arm.impl->model())) return;
+  const std::vector<SectionAccuracy> report = arm.impl->model_accuracy(15);
+  for (std::size_t k = 0; k < report.size(); ++k) {
+    if (report[k].element_error_percent > arm.worst_element_error_percent) {
+      arm.worst_element_error_percent = report[k].element_error_percent;
+      arm.worst_section = static_cast<int>(k);
+    }
+  }
+  if (arm.worst_element_error_percent <= kAccurateElementErrorPercent) return;
+  const SectionAccuracy& worst = report[static_cast<std::size_t>(arm.worst_section)];
+  std::ostringstream message;
+  message << "modalkin.Arm: model '" << arm.impl->model() << "' is used beyond its accuracy: section "
+          << arm.worst_section + 1 << " bends up to " << worst.max_bend_degrees
+          << " degrees within its limits, where the model's elements are off by up to " << worst.element_error_percent
+          << " % of their range (its tip by " << worst.tip_position_error
+          << " m). Use model='exact', or the order select_order(arm, 1.0) gives ("
+          << arm.impl->select_order(kAccurateElementErrorPercent, 15) << ").";
+  if (PyErr_WarnEx(PyExc_UserWarning, message.str().c_str(), 2) != 0) throw nb::python_error();
+}
+
+namespace {
+
 void construct(PyArm* self, nb::sequence sections, nb::handle joint_offsets, nb::handle base, const std::string& model,
                bool routed) {
   const std::size_t count = nb::len(sections);
@@ -289,6 +325,7 @@ void construct(PyArm* self, nb::sequence sections, nb::handle joint_offsets, nb:
                           "TendonPairsParameters or SegmentedSectionParameters")
                              .c_str());
   }
+  check_model_accuracy(made);
   new (self) PyArm(std::move(made));
 }
 
@@ -296,7 +333,12 @@ std::string repr(const PyArm& self) {
   const AnyArm& arm = *self.impl;
   std::ostringstream s;
   s << "modalkin.Arm(kind='" << arm.kind() << "'" << (self.routed ? ", routed" : "") << ", model='" << arm.model()
-    << "', sections=" << arm.num_sections() << ", joints=" << arm.num_joints() << ")";
+    << "'";
+  if (self.worst_element_error_percent >= 0) {
+    s << " (worst element error " << std::setprecision(3) << self.worst_element_error_percent << " % over the limits"
+      << (self.worst_element_error_percent > kAccurateElementErrorPercent ? ": beyond its accuracy" : "") << ")";
+  }
+  s << ", sections=" << arm.num_sections() << ", joints=" << arm.num_joints() << ")";
   return s.str();
 }
 
@@ -321,17 +363,20 @@ void bind_arm(nb::module_& m) {
                     "radians, poses as 4 x 4 homogeneous transforms in the base frame (the world, with a base mount).\n"
                     "xi in [0, num_sections] is the point along the arm (the paper's Table 2): None is the tip.")
       .def("__init__", &construct, "sections"_a, "joint_offsets"_a.none() = nb::none(), "base"_a.none() = nb::none(),
-           "model"_a = "msf11", "routed"_a = false,
+           "model"_a = "exact", "routed"_a = false,
            nb::sig(("def __init__(self, sections: Sequence[SectionParameters | ExtensibleBendingParameters | "
                     "InextensibleBendingParameters | TendonPairsParameters | SegmentedSectionParameters], "
                     "joint_offsets: " +
                     array_like + " | None = None, base: " + array_like +
-                    " | None = None, model: str = 'msf11', routed: bool = False) -> None")
+                    " | None = None, model: str = 'exact', routed: bool = False) -> None")
                        .c_str()),
            "sections: one parameter object per section, all of one kind (the kind of the arm).\n"
            "joint_offsets: (N, 4, 4) rigid transforms, offset k after section k (None: identities).\n"
            "base: (4, 4) rigid transform of the arm's base in the world (None: the identity).\n"
-           "model: 'msf11' (the paper's), 'exact', 'cp', 'msf1' ... 'msf15', 'msf38' (full precision).\n"
+           "model: 'exact' (the closed form, default), 'msf1' ... 'msf15' (the paper's truncated MSFs: 'msf11'\n"
+           "is the paper's), 'msf38' (full precision), 'cp' (the curve-parametric baseline). A truncated model\n"
+           "whose elements miss 1 % of their range somewhere in the feasible set warns (UserWarning) here;\n"
+           "model_accuracy() and select_order() say by how much and which order would do.\n"
            "routed: TendonPairs sections only: tendons routed through the proximal sections, the joint\n"
            "variables being motor pulls (m).\n"
            "Raises ValueError naming the section and field of an invalid parameter, or an offset that is\n"
@@ -441,7 +486,36 @@ void bind_arm(nb::module_& m) {
                                    nb::make_tuple(sections_list(self), arm.attr("joint_offsets"), arm.attr("base"),
                                                   self.impl->model(), self.routed));
            })
+      .def(
+          "model_accuracy", [](const PyArm& self, int grid) { return self.impl->model_accuracy(check_grid(grid)); },
+          "grid"_a = 15,
+          "The arm's model against the exact one over its feasible set (its own joints, motors for a routed\n"
+          "arm), on `grid` points per axis: one SectionAccuracy per section. Milliseconds: call it at set-up.")
       .def("__repr__", &repr);
+
+  nb::class_<SectionAccuracy>(m, "SectionAccuracy", "How good a section's model is over the arm's feasible set.")
+      .def_ro("max_bend_degrees", &SectionAccuracy::max_bend_degrees, "largest bend within the limits, degrees")
+      .def_ro("element_error_percent", &SectionAccuracy::element_error_percent,
+              "worst of the nine elements, in percent of each element's range (Table 1's measure)")
+      .def_ro("rotation_defect", &SectionAccuracy::rotation_defect, "max |R^T R - I| (0 for an orthonormal model)")
+      .def_ro("tip_position_error", &SectionAccuracy::tip_position_error, "m: worst |p_model - p_exact| at the tip")
+      .def("__repr__", [](const SectionAccuracy& a) {
+        std::ostringstream s;
+        s << std::setprecision(4) << "SectionAccuracy(max_bend_degrees=" << a.max_bend_degrees
+          << ", element_error_percent=" << a.element_error_percent << ", rotation_defect=" << a.rotation_defect
+          << ", tip_position_error=" << a.tip_position_error << ")";
+        return s.str();
+      });
+
+  m.def(
+      "select_order",
+      [](const PyArm& arm, double max_error_percent, int grid) {
+        if (!(max_error_percent > 0)) throw nb::value_error("max_error_percent must be > 0");
+        return arm.impl->select_order(max_error_percent, check_grid(grid));
+      },
+      "arm"_a, "max_error_percent"_a = 1.0, "grid"_a = 15,
+      "The smallest MSF order (1 to 15) whose elements stay within max_error_percent of their range over\n"
+      "the arm's feasible set, every section; the full-precision order (38) when none does.");
 
   m.def(
       "prototype_arm",
@@ -456,6 +530,7 @@ void bind_arm(nb::module_& m) {
         const std::vector<SectionParameters<double>> s(static_cast<std::size_t>(sections),
                                                        paper::prototype_section<double>());
         PyArm arm{make_extensors_arm(model, s, spec), s, false};
+        check_model_accuracy(arm);
         return arm;
       },
       "model"_a = "msf11", "sections"_a = 3, "joint_offset_angle"_a = paper::kPrototypeJointOffsetAngle,

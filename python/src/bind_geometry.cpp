@@ -121,11 +121,17 @@ void bind_geometry(nb::module_& m) {
       [](nb::handle R) {
         const InArray a = as_float64(R, "R");
         require_shape(a, "R", {3, 3});
-        return from_vector(Eigen::VectorXd(zxz_from_rotation(to_matrix3(a))));
+        const Eigen::Matrix3d M = to_matrix3(a);
+        if (!is_rotation(M)) {
+          throw nb::value_error(
+              "R is not a rotation: expected finite, det R > 0 and max |R^T R - I| < 0.1 (what the solvers accept)");
+        }
+        return from_vector(Eigen::VectorXd(zxz_from_rotation(M)));
       },
       "R"_a, nb::sig(("def zxz_from_rotation(R: " + kArrayLike + ") -> " + kNDArray).c_str()),
       "(alpha, beta, gamma), rad, with beta in [0, pi], of the rotation R (3, 3). At beta = 0 or pi (the\n"
-      "straight arm) only alpha + gamma is defined: alpha = 0 and gamma carries the rotation.");
+      "straight arm) only alpha + gamma is defined: alpha = 0 and gamma carries the rotation. Raises\n"
+      "ValueError for a matrix that is not a rotation.");
 
   using Layout = ActuatorLayout<double>;
   using LayoutFit = Layout::Fit;

@@ -52,6 +52,10 @@ class TypedArm final : public AnyArm {
       return section + " " + Kind::joint_name(j % ArmType::kDof);
     }
   }
+  std::vector<SectionAccuracy> model_accuracy(int grid) const override { return modalkin::model_accuracy(arm_, grid); }
+  int select_order(double max_error_percent, int grid) const override {
+    return modalkin::select_order(arm_, max_error_percent, grid);
+  }
   Vector lower_limits() const override { return modalkin::lower_limits(arm_); }
   Vector upper_limits() const override { return modalkin::upper_limits(arm_); }
   bool within_limits(const Vector& q) const noexcept override { return modalkin::within_limits(arm_, q); }

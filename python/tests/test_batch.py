@@ -15,6 +15,7 @@ def rows_of(arm, method, Q, xi):
     return np.array([method(q, x) for q, x in zip(Q, np.broadcast_to(xi, len(Q)))])
 
 
+@pytest.mark.filterwarnings("ignore::UserWarning")  # msf4 on the prototype warns: it is here to differ
 @pytest.mark.parametrize("model", ["msf11", "exact", "cp", "msf38", "msf4"])
 def test_batch_pose_is_the_single_pose_per_row(model):
     arm = mk.prototype_arm(model=model)

@@ -1,5 +1,7 @@
 """Poses, Jacobians and backbones against the independent numpy constant-curvature arm."""
 
+import warnings
+
 import numpy as np
 import pytest
 
@@ -133,7 +135,12 @@ def test_every_model_by_name(prototype):
     assert names[:3] == ["msf11", "exact", "cp"] and "msf1" in names and "msf15" in names and "msf38" in names
     errors = {}
     for name in names:
-        arm = mk.prototype_arm(model=name)
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            arm = mk.prototype_arm(model=name)
+        # Orders below 10 miss 1 % over the prototype's limits (its 183 degrees of bend), and say so.
+        warned = any("beyond its accuracy" in str(w.message) for w in caught)
+        assert warned == (name.startswith("msf") and name != "msf38" and int(name[3:]) < 10), name
         assert arm.model == name
         errors[name] = np.abs(arm.pose(q) - exact).max()
     # The truncation error falls with the order from 4 on; msf38 and cp are the exact shape to rounding.
@@ -142,7 +149,10 @@ def test_every_model_by_name(prototype):
 
 
 def test_limits_and_repr(prototype):
-    assert repr(prototype) == "modalkin.Arm(kind='extensors', model='msf11', sections=3, joints=9)"
+    assert repr(prototype) == (
+        "modalkin.Arm(kind='extensors', model='msf11' (worst element error 0.114 % over the limits), sections=3, "
+        "joints=9)"
+    )
     np.testing.assert_array_equal(prototype.lower_limits, np.zeros(9))
     np.testing.assert_array_equal(prototype.upper_limits, np.full(9, 0.06))
     assert prototype.within_limits(np.full(9, 0.03)) and not prototype.within_limits(np.full(9, 0.07))

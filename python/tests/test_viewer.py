@@ -129,3 +129,5 @@ def test_an_arm_of_ones_own():
         viewer.play("Arc", wait=True, fps=1000)
         assert viewer.arm.kind == "extensors" and viewer.arm.num_sections == 3
         assert viewer.scenario_report.startswith("Arc: 100/100")
+        viewer.model_dropdown.value = "msf5"  # the prototype again, with a model its bends outrun: said in the panel
+        assert "**Warning:**" in viewer._arm_note.content and "beyond its accuracy" in viewer._arm_note.content

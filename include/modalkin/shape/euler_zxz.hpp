@@ -18,6 +18,20 @@ Eigen::Matrix<Scalar, 3, 3> rotation_from_zxz(const Eigen::Matrix<Scalar, 3, 1>&
 }
 
 // beta in [0, pi]. Away from the singularity this is eq. (14) as printed.
+// A truncated MSF's own rotations are off SO(3) by their truncation error (3e-2 for Modal<11> at 200
+// degrees of bend), and the solvers meet them exactly; anything further off is not a rotation.
+inline constexpr double kRotationDefect = 0.1;
+
+// True for a finite R with det R > 0 and max |R^T R - I| < kRotationDefect: what the solvers take as a
+// target rotation (and the Python zxz_from_rotation as its argument).
+template <class Derived>
+bool is_rotation(const Eigen::MatrixBase<Derived>& R) {
+  using Scalar = typename Derived::Scalar;
+  const Eigen::Matrix<Scalar, 3, 3> M = R;
+  return M.allFinite() && M.determinant() > Scalar(0) &&
+      (M.transpose() * M - Eigen::Matrix<Scalar, 3, 3>::Identity()).cwiseAbs().maxCoeff() < Scalar(kRotationDefect);
+}
+
 template <class Derived>
 Eigen::Matrix<typename Derived::Scalar, 3, 1> zxz_from_rotation(const Eigen::MatrixBase<Derived>& R) {
   using Scalar = typename Derived::Scalar;

@@ -9,6 +9,7 @@ import math
 import socket
 import threading
 import time
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
@@ -208,12 +209,15 @@ class Viewer:
         self.stop_playback()
         with self._lock:
             model = model or self.model_dropdown.value
-            self.arm = arm if arm is not None else ARMS[name](model)
+            with warnings.catch_warnings(record=True) as caught:  # shown in the panel, where the user looks
+                warnings.simplefilter("always")
+                self.arm = arm if arm is not None else ARMS[name](model)
             lower, upper = self.arm.lower_limits, self.arm.upper_limits
             self.q = self.arm.project_to_limits(lower + 0.3 * (upper - lower))
             self._radius = _tube_radius(self.arm)
             self._build_sliders()
-            self._arm_note.content = f"`{self.arm!r}`"
+            self._arm_note.content = f"`{self.arm!r}`" + "".join(
+                f"\n\n**Warning:** {w.message}" for w in caught if issubclass(w.category, UserWarning))
             self._hide_workspace()
             self._clear_arm()
             self._draw_arm(converged=True)

@@ -17,6 +17,7 @@
 #include "modalkin/ik/pose_options.hpp"
 #include "modalkin/ik/result.hpp"
 #include "modalkin/ik/start_points.hpp"
+#include "modalkin/shape/euler_zxz.hpp"
 
 namespace modalkin::detail {
 
@@ -28,11 +29,6 @@ inline nlopt_algorithm to_nlopt(PoseAlgorithm a) noexcept {
   }
   return NLOPT_LD_LBFGS;
 }
-
-// A target rotation is taken as it is when within kTargetRotationDefect of SO(3) (max |R^T R - I|,
-// det > 0): a truncated MSF's own rotations are off by their truncation error (3e-2 for Modal<11> at
-// 200 degrees of bend), and the arm can meet them exactly; anything further off is not a rotation.
-inline constexpr double kTargetRotationDefect = 0.1;
 
 template <class Arm>
 SolveResult<typename Arm::Joints, typename Arm::Scalar> solve_pose_task(
@@ -52,10 +48,7 @@ SolveResult<typename Arm::Joints, typename Arm::Scalar> solve_pose_task(
   if (invalid == nullptr && xi > Scalar(arm.num_sections())) invalid = "options.xi must be <= the section count";
   if (invalid == nullptr && !position.allFinite()) invalid = "the target position must be finite";
   if (invalid == nullptr) {
-    const bool rotation_ok = rotation.allFinite() && rotation.determinant() > Scalar(0) &&
-        (rotation.transpose() * rotation - Eigen::Matrix<Scalar, 3, 3>::Identity()).cwiseAbs().maxCoeff() <
-            Scalar(kTargetRotationDefect);
-    if (!rotation_ok) {
+    if (!is_rotation(rotation)) {
       invalid = task == PoseTask::aim ? "the aim direction must be finite and non-zero"
                                       : "the target is not a rotation (finite, det > 0, max |R^T R - I| < 0.1)";
     }
