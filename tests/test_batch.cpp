@@ -238,6 +238,64 @@ TYPED_TEST(BatchLanes, BadRowsGetTheirOwnStatus) {
   }
 }
 
+// A row's status is the scalar call's for every kind: a point at xi depends only on the sections up
+// to it, so a distal section's joints far outside its limits (or overflowing) do not spoil a proximal
+// point, in a batch as in the scalar call; at the tip they do, in both.
+template <class Arm>
+void expect_statuses_of_distal_junk(const Arm& arm, const char* name) {
+  std::mt19937_64 rng(21);
+  const std::size_t M = 12, n = static_cast<std::size_t>(arm.num_joints()), last = n - 1;
+  std::vector<double> Q = random_rows(arm, M, rng), xi(M);
+  for (std::size_t r = 0; r < M; ++r) {
+    Q[n * r + last] = r % 3 == 0 ? 1e300 : (r % 3 == 1 ? -50.0 : Q[n * r + last]);
+    xi[r] = r < M / 2 ? 0.55 : double(arm.num_sections());
+  }
+  std::vector<double> poses(16 * M), J(6 * n * M);
+  std::vector<mk::Status> status(M), jacobian_status(M);
+  mk::batch_pose(arm, Q.data(), M, xi.data(), poses.data(), status.data());
+  mk::batch_jacobian(arm, Q.data(), M, xi.data(), J.data(), jacobian_status.data());
+  int ok_proximal = 0;
+  for (std::size_t r = 0; r < M; ++r) {
+    typename Arm::Transform T;
+    typename Arm::Jacobian Jr(6, arm.num_joints());
+    const mk::Status scalar = mk::try_pose(arm, row(arm, Q.data(), r), xi[r], T);
+    EXPECT_EQ(status[r], scalar) << name << " row " << r << " at xi " << xi[r];
+    EXPECT_EQ(jacobian_status[r], mk::try_jacobian(arm, row(arm, Q.data(), r), xi[r], Jr)) << name << " row " << r;
+    if (scalar != mk::Status::ok) continue;
+    ok_proximal += xi[r] < 1;
+    // The same numbers where the point does not see the junk (tips of junk rows reach 1e61, where SIMD's
+    // contractions differ by more than the rounding of a feasible arm).
+    if (!(xi[r] < 1 || r % 3 == 2)) continue;
+    expect_same(Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(poses.data() + 16 * r), T.matrix(),
+                std::string(name) + " row " + std::to_string(r));
+    expect_same(Eigen::Map<const Eigen::Matrix<double, 6, Eigen::Dynamic, Eigen::RowMajor>>(J.data() + 6 * n * r, 6,
+                                                                                            arm.num_joints()),
+                Jr, std::string(name) + " Jacobian row " + std::to_string(r));
+  }
+  EXPECT_EQ(ok_proximal, int(M / 2)) << name << ": a proximal point never depends on the distal joints";
+}
+
+TEST(Batch, RowStatusesAreTheScalarCallsForEveryKind) {
+  constexpr double kPi = 3.14159265358979323846;
+  const auto t = mk::TendonPairsParametersd{}.with_length(0.12).with_radius(0.008).with_max_pull(0.012);
+  const auto seg =
+      mk::SegmentedSectionParametersd{}.with_rest_length(0.15).with_radius(0.0125).with_limits(0, 0.06).with_segments(
+          3);
+  const auto ext = mk::ExtensibleBendingParametersd{}.with_max_bend(kPi / 2).with_length_range(0.1, 0.14);
+  const auto inext = mk::InextensibleBendingParametersd{}.with_length(0.12).with_max_bend(kPi / 2);
+  using Tendon = mk::Arm<double, 2, mk::Modal<11>, mk::TendonPairs>;
+  expect_statuses_of_distal_junk(mk::paper::prototype_arm<double, mk::Modal<11>>(), "extensors / msf11");
+  expect_statuses_of_distal_junk(mk::paper::prototype_arm<double, mk::Exact>(), "extensors / exact");
+  expect_statuses_of_distal_junk(mk::Arm<double, 2, mk::Modal<11>, mk::ExtensibleBending>({ext, ext}), "extensible");
+  expect_statuses_of_distal_junk(mk::Arm<double, 2, mk::Exact, mk::InextensibleBending>({inext, inext}),
+                                 "inextensible");
+  expect_statuses_of_distal_junk(Tendon({t, t}), "tendon_pairs");
+  expect_statuses_of_distal_junk(mk::Arm<double, 2, mk::Modal<11>, mk::SegmentedExtensors>({seg, seg}), "segmented");
+  expect_statuses_of_distal_junk(mk::Arm<double, 2, mk::Exact, mk::SegmentedExtensors>({seg, seg}),
+                                 "segmented / exact");
+  expect_statuses_of_distal_junk(mk::RoutedArm<Tendon>(Tendon({t, t})), "tendon_pairs routed");
+}
+
 TYPED_TEST(BatchLanes, ThreadsChangeNoBit) {
   constexpr int W = TypeParam::value;
   const auto arm = mk::paper::prototype_arm<double, mk::Modal<11>>();

@@ -61,7 +61,7 @@ class BatchKernel {
   void load(const Block& b) noexcept {
     const std::size_t n = static_cast<std::size_t>(arm_.num_joints());
     const bool contiguous = b.lanes == W && Q_.row_stride == 1;
-    L finite(0.0);  // x * 0 is 0 for a finite x, NaN for an infinite or NaN one
+    L finite(0.0);  // x * 0 is 0 for a finite x, NaN for an infinite or NaN one (every joint, as the scalar call)
     for (std::size_t j = 0; j < n; ++j) {
       L& v = q_[j];
       if (contiguous) {
@@ -75,8 +75,10 @@ class BatchKernel {
     }
     for (int l = 0; l < W; ++l) {
       const double x = xi_(b.row(l));
-      valid_[l] = finite[l] == 0.0 && x >= 0 && x <= double(arm_.num_sections());
+      XiLocation<double> at{0, 0.0};
+      valid_[l] = locate_xi(x, arm_.num_sections(), at) && finite[l] == 0.0;
       xi_lanes_[l] = valid_[l] ? x : 0.0;  // any value for a bad row: its lane is dropped
+      point_section_[l] = valid_[l] ? at.section : 0;
     }
   }
 
@@ -147,9 +149,23 @@ class BatchKernel {
   // section before the MSF. A linear map runs on the lanes, any other lane by lane.
   template <bool WithColumns>
   void section_input(int k, Configuration<L>& c, L& xi_k, Columns* dc) const noexcept {
+    // A lane whose point lies before section k needs none of it (it is the identity there), and its
+    // joints may be anything the scalar call never reads: the section is taken straight for that lane.
+    bool beyond[W], any_beyond = false;
+    for (int l = 0; l < W; ++l) {
+      beyond[l] = k > point_section_[l];
+      any_beyond = any_beyond || beyond[l];
+    }
     if constexpr (kLinearMap) {
       std::array<L, kDof> joints;
       for (int m = 0; m < kDof; ++m) joints[m] = q_[kDof * k + m];
+      if (any_beyond) {
+        for (int m = 0; m < kDof; ++m) {
+          double values[W];
+          for (int l = 0; l < W; ++l) values[l] = beyond[l] ? 0.0 : joints[m][l];
+          joints[m] = L::load(values);
+        }
+      }
       c = Kind::configuration(arm_.configuration_map(k), joints);  // the scalar map's own arithmetic
       if constexpr (WithColumns) {
         for (int r = 0; r < 4; ++r)
@@ -159,7 +175,7 @@ class BatchKernel {
       double lanes[4][W], slopes[4][kDof][W];
       for (int l = 0; l < W; ++l) {
         typename Kind::template Joints<double> joints;
-        for (int m = 0; m < kDof; ++m) joints[m] = q_[kDof * k + m][l];
+        for (int m = 0; m < kDof; ++m) joints[m] = beyond[l] ? 0.0 : q_[kDof * k + m][l];
         const Configuration<double> cl = Kind::configuration(arm_.configuration_map(k), joints);
         lanes[0][l] = cl.bx;
         lanes[1][l] = cl.by;
@@ -220,6 +236,7 @@ class BatchKernel {
   PerArm<L, Arm::kJoints> q_{};                                           // the block's joints, lane per row
   PerArm<ConfigurationJacobian<double, kDof>, Arm::kSections> slopes_{};  // linear maps: dconfiguration/dq
   double xi_lanes_[W] = {};
+  int point_section_[W] = {};  // the section each lane's point lies on (core/xi.hpp)
   bool valid_[W] = {};
 };
 
