@@ -286,6 +286,21 @@ def compile_time(build: pathlib.Path) -> list[str]:
             f"{example / minimal:.2f} x (target <= 1.3: {'yes' if example / minimal <= 1.3 else 'MISSED'}).", ""]
 
 
+def ik_suites(build: pathlib.Path, out: pathlib.Path) -> list[str]:
+    """Cold-start IK on every kind's seeded suites and the position budget study (bench/ik_suites.cpp)."""
+    done = subprocess.run([str(build / "bench/ik_suites"), "--targets", "1000", "--csv", str(out / "ik_suites.csv")],
+                          capture_output=True, text=True)
+    print(done.stdout, flush=True)
+    lines = ["## Inverse kinematics on every kind: cold starts, default options (issue 24)", "",
+             "1000 seeded reachable targets per suite (the tip pose of a random q in the feasible set), solved from "
+             "q = 0 with default options; reached: within 1e-6 m and 1e-5 rad (pose) or 1e-6 m (position), judged "
+             "by the forward kinematics. Times also as multiples of section_htm/cp timed by the same program.", ""]
+    lines += done.stdout.strip().splitlines()
+    lines += ["", "ik_suites: every target reached" if done.returncode == 0 else
+              f"ik_suites: NOT every target reached (exit {done.returncode})", ""]
+    return lines
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--build", type=pathlib.Path, default=pathlib.Path("build/release"))
@@ -399,7 +414,7 @@ def main() -> int:
               f"ik_pose_cold/lbfgs success {100 * b['ik_pose_cold/lbfgs']['success']:.0f}%.", ""]
     lines += batch(b, cp) + compile_time(args.build)
 
-    lines += section_kinds(b, ratio)
+    lines += section_kinds(b, ratio) + ik_suites(args.build, args.out)
     lines += table3(args.out) + frames_study(args.out) + figure15()
     text = "\n".join(lines)
     (args.out / "report.md").write_text(text + "\n")
