@@ -31,6 +31,7 @@ constexpr std::size_t kRows = 4;
   } while (false)
 
 double poison(double code, double good) {
+  if (!std::isfinite(code)) return code;  // NaN or an infinity: itself the poison
   switch (static_cast<int>(std::fmod(std::fabs(code), 6.0))) {
     case 1: return std::numeric_limits<double>::quiet_NaN();
     case 2: return INFINITY;
