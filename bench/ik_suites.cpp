@@ -169,9 +169,7 @@ template <class Kind>
 void run_kind(std::vector<SuiteResult>& results, int targets) {
   const std::string name = Kind::name();
   results.push_back(run_suite(name + " x2", kind_arm<Kind, 2>(), targets, 2));
-  std::fprintf(stderr, "%s\n", results.back().name.c_str());
   results.push_back(run_suite(name + " x3", kind_arm<Kind, 3>(), targets, 3));
-  std::fprintf(stderr, "%s\n", results.back().name.c_str());
 }
 
 // Position IK on the prototype with and without a budget: worst and 99.9th percentile time, statuses.
