@@ -91,7 +91,10 @@ void check(const Arm& arm, const double* v) {
   require(mk::within_limits(arm, r.q));
   require(static_cast<int>(r.status) <= static_cast<int>(mk::SolveStatus::search_exhausted));
   require(r.ok() || r.detail[0] != '\0');
-  if (r.status != mk::SolveStatus::invalid_input) require(std::isfinite(r.position_error));
+  // Finite unless invalid, or the distance itself is beyond the double range (a target near 1e308).
+  if (r.status != mk::SolveStatus::invalid_input && target.cwiseAbs().maxCoeff() < 1e300) {
+    require(std::isfinite(r.position_error));
+  }
   if (r.status == mk::SolveStatus::unreachable) {
     const mk::ReachBound bound = mk::reach_bound(arm);
     require(bound.known && (target - mk::chain_of(arm).base().translation()).norm() > bound.distance);
