@@ -199,4 +199,50 @@ TEST(PositionBudget, EndsTheSolveWithTimeLimit) {
   EXPECT_EQ(mk::solve_position(arm, hard, arm.zero_joints(), options).status, mk::SolveStatus::invalid_input);
 }
 
+// The Levenberg-Marquardt's six residuals: their Jacobian against central differences of the residual
+// itself, for a pose, an aim and an orientation, on a truncated model (whose R is not orthonormal) and
+// an exact one, at targets up to 170 degrees away.
+template <class Arm>
+void expect_residual_jacobian(const Arm& arm, const char* name) {
+  std::mt19937_64 rng(8);
+  using Problem = mk::detail::PoseProblem<Arm>;
+  for (const mk::PoseTask task : {mk::PoseTask::pose, mk::PoseTask::aim, mk::PoseTask::orientation}) {
+    for (int n = 0; n < 20; ++n) {
+      const auto target = mk::tip_pose(arm, mk::test::random_feasible(arm, rng));
+      const typename Arm::Joints q = mk::test::random_feasible(arm, rng);
+      Problem problem{arm,
+                      Eigen::Vector3d(target.translation()),
+                      Eigen::Matrix3d(target.linear()),
+                      double(arm.num_sections()),
+                      mk::JointFrame::after_offset,
+                      task,
+                      0.01,
+                      q,
+                      INFINITY,
+                      0,
+                      typename Arm::Jacobian(6, arm.num_joints()),
+                      typename Arm::PoseDerivatives(12, arm.num_joints())};
+      typename Problem::Residual r, r_plus, r_minus;
+      typename Problem::ResidualJacobian Jr(6, arm.num_joints()), unused(6, arm.num_joints());
+      ASSERT_TRUE(problem.residual(q, r, &Jr));
+      for (int j = 0; j < arm.num_joints(); ++j) {
+        const double h = 1e-7;  // truncation ~h^2 (the MSFs curve fast in the actuator lengths), rounding ~1e-16 / h
+        typename Arm::Joints qp = q, qm = q;
+        qp[j] += h;
+        qm[j] -= h;
+        ASSERT_TRUE(problem.residual(qp, r_plus, &unused) && problem.residual(qm, r_minus, &unused));
+        const typename Problem::Residual numeric = (r_plus - r_minus) / (2 * h);
+        EXPECT_LE((Jr.col(j) - numeric).norm(), 1e-6 * (1 + numeric.norm()))
+            << name << " task " << int(task) << " q" << j;
+      }
+    }
+  }
+}
+
+TEST(PoseResidual, ItsJacobianIsTheResidualsDerivative) {
+  expect_residual_jacobian(mk::paper::prototype_arm<double, mk::Modal<11>>(), "prototype / msf11");
+  using Tendon = mk::Arm<double, 2, mk::Exact, mk::TendonPairs>;
+  expect_residual_jacobian(turned_arm<Tendon>(kTendon), "tendon_pairs / exact");
+}
+
 }  // namespace
