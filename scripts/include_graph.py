@@ -26,7 +26,7 @@ LAYERS = [
     ["kinds"],
     ["arm"],
     ["kinematics"],
-    ["ik"],
+    ["ik", "dynamics"],
     ["batch", "analysis"],
     ["paper"],
 ]
@@ -39,6 +39,7 @@ ROLE = {
     "arm": "the arm as data, the arm contract, the feasible set, RoutedArm",
     "kinematics": "pose, Jacobians, pose derivatives, backbone; the workspace",
     "ik": "position and pose IK (NLopt), options and results",
+    "dynamics": "physical parameters, equations of motion, energies, integrators (ArmDynamics)",
     "batch": "many configurations at once: SIMD lanes and threads",
     "analysis": "model accuracy, order selection, box maximum",
     "paper": "the paper's prototype, scenarios and its order 11 (namespace modalkin::paper)",

@@ -18,6 +18,7 @@ modalkin_test(test_continuity)
 modalkin_test(test_no_allocation)
 modalkin_test(test_section_kinds)
 modalkin_test(test_batch)
+modalkin_test(test_dynamics)
 # The batch kernels again, compiled for this CPU (its widest registers: AVX2, AVX-512), whatever the
 # preset targets; the portable test_batch runs every lane width on baseline registers.
 include(CheckCXXCompilerFlag)
