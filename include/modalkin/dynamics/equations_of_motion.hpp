@@ -15,6 +15,7 @@
 
 #include <stdexcept>
 
+#include "modalkin/core/detail/hot_path.hpp"
 #include "modalkin/core/status.hpp"
 #include "modalkin/dynamics/detail/potential.hpp"
 #include "modalkin/dynamics/detail/recursion.hpp"
@@ -28,20 +29,34 @@ bool valid_joint_vector(const ArmDynamics<A>& dyn, const V& x) noexcept {
   return x.size() == dyn.num_joints() && x.allFinite();
 }
 
-// The slices' and tip bodies' forces with the accelerations a (or none), into Q.
+// The slices' and tip bodies' forces with the accelerations a (or none), into Q; M into ws.M if asked.
 template <class A>
 void inertial_forces(const ArmDynamics<A>& dyn, DynamicsWorkspace<A>& ws, const typename A::Joints& q,
                      const typename A::Joints& v, const typename A::Joints* a, bool mass,
                      typename A::Joints& Q) noexcept {
   constexpr int kDof = A::kDof;
-  forward_frames(dyn, ws, q, &v, a, true);
-  Eigen::Matrix<typename A::Scalar, kDof, 1> Qk;
-  for (int k = 0; k < dyn.num_sections(); ++k) {
-    section_pass(dyn, ws, k, q, &v, a, true, mass, Qk);
-    Q.template segment<kDof>(kDof * k) = Qk;
-  }
-  backward_forces(dyn, ws, Q);
-  add_potential_forces(dyn, q, &v, Q);
+  run_hot<typename A::Scalar>([&] {
+    forward_frames(dyn, ws, q, &v, a, true);
+    Eigen::Matrix<typename A::Scalar, kDof, 1> Qk;
+    for (int k = 0; k < dyn.num_sections(); ++k) {
+      section_pass(dyn, ws, k, q, &v, a, true, mass, Qk);
+      Q.template segment<kDof>(kDof * k) = Qk;
+    }
+    backward_forces(dyn, ws, Q);
+    add_potential_forces(dyn, q, &v, Q);
+    if (mass) assemble_mass_matrix(dyn, ws);
+  });
+}
+
+// The mass matrix alone into ws.M.
+template <class A>
+void mass_matrix_into_workspace(const ArmDynamics<A>& dyn, DynamicsWorkspace<A>& ws, const typename A::Joints& q) noexcept {
+  run_hot<typename A::Scalar>([&] {
+    forward_frames(dyn, ws, q, nullptr, nullptr, false);
+    Eigen::Matrix<typename A::Scalar, A::kDof, 1> unused;
+    for (int k = 0; k < dyn.num_sections(); ++k) section_pass(dyn, ws, k, q, nullptr, nullptr, false, true, unused);
+    assemble_mass_matrix(dyn, ws);
+  });
 }
 }  // namespace detail
 
@@ -49,10 +64,7 @@ template <class A>
 Status try_mass_matrix(const ArmDynamics<A>& dyn, DynamicsWorkspace<A>& ws, const typename A::Joints& q,
                        typename DynamicsWorkspace<A>::MassMatrix& M) noexcept {
   if (!ws.fits(dyn) || !detail::valid_joint_vector(dyn, q)) return Status::invalid_input;
-  detail::forward_frames(dyn, ws, q, nullptr, nullptr, false);
-  Eigen::Matrix<typename A::Scalar, A::kDof, 1> unused;
-  for (int k = 0; k < dyn.num_sections(); ++k) detail::section_pass(dyn, ws, k, q, nullptr, nullptr, false, true, unused);
-  detail::assemble_mass_matrix(dyn, ws);
+  detail::mass_matrix_into_workspace(dyn, ws, q);
   if (!ws.M.allFinite()) return Status::invalid_input;
   M = ws.M;
   return Status::ok;
@@ -93,7 +105,6 @@ Status try_forward_dynamics(const ArmDynamics<A>& dyn, DynamicsWorkspace<A>& ws,
     return Status::invalid_input;
   }
   detail::inertial_forces(dyn, ws, q, v, nullptr, true, ws.h);
-  detail::assemble_mass_matrix(dyn, ws);
   ws.cholesky.compute(ws.M);
   if (ws.cholesky.info() != Eigen::Success || !ws.h.allFinite()) return Status::invalid_input;
   ws.rhs = tau - ws.h;

@@ -55,7 +55,6 @@ StepStatus semi_implicit_step(const ArmDynamics<A>& dyn, DynamicsWorkspace<A>& w
                               typename A::Joints& v, const typename A::Joints& tau,
                               const typename A::Scalar& dt) noexcept {
   detail::inertial_forces(dyn, ws, q, v, nullptr, true, ws.h);
-  detail::assemble_mass_matrix(dyn, ws);
   elastic_stiffness(dyn, q, ws.K);
   damping_matrix(dyn, ws.D);
   ws.S = ws.M + dt * ws.D + dt * dt * ws.K;
