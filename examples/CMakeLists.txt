@@ -10,7 +10,7 @@ function(modalkin_example name)
   endif()
 endfunction()
 
-foreach(name quickstart resolved_rate shape_conversion batch)
+foreach(name quickstart resolved_rate shape_conversion batch dynamics)
   modalkin_example(${name})
 endforeach()
 if(MODALKIN_WITH_NLOPT)

@@ -7,6 +7,9 @@
 
 #include "allocation_counter.hpp"
 #include "modalkin/batch/batch.hpp"
+#include "modalkin/dynamics/dynamics.hpp"
+#include "modalkin/dynamics/statics.hpp"
+#include "modalkin/paper/prototype_dynamics.hpp"
 #include "test_support.hpp"
 
 namespace mk = modalkin;
@@ -181,3 +184,32 @@ TEST(NoAllocation, ExactFourSections) { expect_allocation_free<mk::Exact, 4>(); 
 TEST(NoAllocation, FullPrecisionOneSection) { expect_allocation_free<mk::ModalFull, 1>(); }
 
 }  // namespace
+
+// The dynamics' hot path, for a compile-time and a runtime section count given a DynamicsWorkspace.
+template <class Arm>
+void expect_dynamics_allocation_free(const Arm& arm) {
+  const auto dyn = mk::paper::prototype_dynamics(arm);
+  mk::DynamicsWorkspace<Arm> ws(dyn);
+  const typename Arm::Joints q = Arm::Joints::Constant(arm.num_joints(), 0.02), v = Arm::Joints::Constant(arm.num_joints(), 0.1);
+  typename Arm::Joints tau = Arm::Joints::Constant(arm.num_joints(), 5.0), a = q, h = q, x = q, xd = v;
+  typename mk::DynamicsWorkspace<Arm>::MassMatrix M(arm.num_joints(), arm.num_joints()), C = M;
+  mk::Energies<double> e;
+  EXPECT_EQ(mk::test::count_allocations([&] { mk::try_mass_matrix(dyn, ws, q, M); }), 0) << "mass matrix";
+  EXPECT_EQ(mk::test::count_allocations([&] { mk::try_bias_forces(dyn, ws, q, v, h); }), 0) << "bias forces";
+  EXPECT_EQ(mk::test::count_allocations([&] { mk::try_inverse_dynamics(dyn, ws, q, v, a, h); }), 0) << "inverse";
+  EXPECT_EQ(mk::test::count_allocations([&] { mk::try_forward_dynamics(dyn, ws, q, v, tau, a); }), 0) << "forward";
+  EXPECT_EQ(mk::test::count_allocations([&] { mk::try_coriolis_matrix(dyn, ws, q, v, C); }), 0) << "coriolis";
+  EXPECT_EQ(mk::test::count_allocations([&] { mk::try_energies(dyn, ws, q, v, e); }), 0) << "energies";
+  for (const auto integrator : {mk::Integrator::semi_implicit_euler, mk::Integrator::rk4}) {
+    EXPECT_EQ(mk::test::count_allocations([&] { mk::try_step(dyn, ws, x, xd, tau, 1e-3, integrator); }), 0)
+        << to_string(integrator);
+  }
+  typename Arm::Joints settled = q;
+  EXPECT_EQ(mk::test::count_allocations([&] { mk::try_equilibrium(dyn, ws, tau, settled); }), 0) << "statics";
+}
+
+TEST(NoAllocation, DynamicsGivenAWorkspace) {
+  expect_dynamics_allocation_free(mk::paper::prototype_arm<double, mk::Modal<11>>());
+  expect_dynamics_allocation_free(mk::paper::prototype_arm_dynamic<double, mk::Modal<11>>(4));
+  expect_dynamics_allocation_free(mk::paper::prototype_arm_dynamic<double, mk::Exact>(2));
+}
