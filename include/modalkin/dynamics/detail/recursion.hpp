@@ -78,6 +78,10 @@ void add_point(const DynamicsWorkspace<A>& ws, int k, const SectionNode<typename
   using Scalar = typename A::Scalar;
   using Matrix4 = Eigen::Matrix<Scalar, 4, 4>;
   constexpr int kDof = A::kDof;
+  std::array<Matrix4, kDof> V;  // the world derivatives B dH_m, when the mass needs them anyway
+  if (mass) {
+    for (int m = 0; m < kDof; ++m) V[m].noalias() = ws.B[k] * node.dH[m];
+  }
   if (force) {
     Matrix4 H_ddot = node.H_ddot;
     if (ak != nullptr) {
@@ -86,17 +90,17 @@ void add_point(const DynamicsWorkspace<A>& ws, int k, const SectionNode<typename
     const Matrix4 acceleration = ws.B_acc[k] * node.H + Scalar(2) * ws.B_dot[k] * node.H_dot + ws.B[k] * H_ddot;
     const Matrix4 phi = times_inertia<Scalar, kDof>(acceleration, J);
     force_sum.noalias() += phi * node.H.transpose();
-    const Matrix4 Y = ws.B[k].transpose() * phi;
-    for (int m = 0; m < kDof; ++m) Q[m] += frobenius(node.dH[m], Y);
+    if (mass) {  // <dH_m, B^T phi> = <B dH_m, phi>
+      for (int m = 0; m < kDof; ++m) Q[m] += frobenius(V[m], phi);
+    } else {
+      const Matrix4 Y = ws.B[k].transpose() * phi;
+      for (int m = 0; m < kDof; ++m) Q[m] += frobenius(node.dH[m], Y);
+    }
   }
   if (mass) {
     const Matrix4 HJ = times_inertia<Scalar, kDof>(node.H, J);
     S0.noalias() += HJ * node.H.transpose();
-    std::array<Matrix4, kDof> V;
-    for (int m = 0; m < kDof; ++m) {
-      N0[m].noalias() += node.dH[m] * HJ.transpose();
-      V[m].noalias() = ws.B[k] * node.dH[m];
-    }
+    for (int m = 0; m < kDof; ++m) N0[m].noalias() += node.dH[m] * HJ.transpose();
     for (int m = 0; m < kDof; ++m) {
       const Matrix4 VJ = times_inertia<Scalar, kDof>(V[m], J);
       for (int l = 0; l <= m; ++l) own(l, m) += frobenius(V[l], VJ);
