@@ -70,8 +70,12 @@ void run_call(benchmark::State& state, const A& arm, Call call) {
     switch (call) {
       case Call::mass_matrix: benchmark::DoNotOptimize(mk::try_mass_matrix(dyn, ws, q[k], M)); break;
       case Call::bias_forces: benchmark::DoNotOptimize(mk::try_bias_forces(dyn, ws, q[k], v[k], out)); break;
-      case Call::forward_dynamics: benchmark::DoNotOptimize(mk::try_forward_dynamics(dyn, ws, q[k], v[k], f[k], out)); break;
-      case Call::inverse_dynamics: benchmark::DoNotOptimize(mk::try_inverse_dynamics(dyn, ws, q[k], v[k], f[k], out)); break;
+      case Call::forward_dynamics:
+        benchmark::DoNotOptimize(mk::try_forward_dynamics(dyn, ws, q[k], v[k], f[k], out));
+        break;
+      case Call::inverse_dynamics:
+        benchmark::DoNotOptimize(mk::try_inverse_dynamics(dyn, ws, q[k], v[k], f[k], out));
+        break;
     }
     benchmark::ClobberMemory();
   }
@@ -124,28 +128,37 @@ const bool registered = [] {
       run_call(s, mk::paper::prototype_arm<double, mk::Exact>(), c);
     });
     for (const int n : {3, 6, 12}) {
-      benchmark::RegisterBenchmark((call + "/extensors/msf11/dynamic/" + std::to_string(n)).c_str(),
-                                   [c, n](benchmark::State& s) {
-                                     run_call(s, mk::paper::prototype_arm_dynamic<double, mk::Modal<11>>(n), c);
-                                   });
+      benchmark::RegisterBenchmark(
+          (call + "/extensors/msf11/dynamic/" + std::to_string(n)).c_str(),
+          [c, n](benchmark::State& s) { run_call(s, mk::paper::prototype_arm_dynamic<double, mk::Modal<11>>(n), c); });
     }
   }
   constexpr double pi = 3.14159265358979323846;
   benchmark::RegisterBenchmark("forward_dynamics/tendon_pairs/msf11/3", [](benchmark::State& s) {
-    run_call(s, three_of<mk::TendonPairs>(mk::TendonPairsParametersd{}.with_length(0.12).with_radius(0.008).with_max_pull(0.012)),
+    run_call(s,
+             three_of<mk::TendonPairs>(
+                 mk::TendonPairsParametersd{}.with_length(0.12).with_radius(0.008).with_max_pull(0.012)),
              Call::forward_dynamics);
   });
   benchmark::RegisterBenchmark("forward_dynamics/extensible_bending/msf11/3", [](benchmark::State& s) {
-    run_call(s, three_of<mk::ExtensibleBending>(mk::ExtensibleBendingParametersd{}.with_max_bend(pi / 2).with_length_range(0.1, 0.14)),
+    run_call(s,
+             three_of<mk::ExtensibleBending>(
+                 mk::ExtensibleBendingParametersd{}.with_max_bend(pi / 2).with_length_range(0.1, 0.14)),
              Call::forward_dynamics);
   });
   benchmark::RegisterBenchmark("forward_dynamics/inextensible_bending/msf11/3", [](benchmark::State& s) {
-    run_call(s, three_of<mk::InextensibleBending>(mk::InextensibleBendingParametersd{}.with_length(0.12).with_max_bend(pi / 2)),
-             Call::forward_dynamics);
+    run_call(
+        s,
+        three_of<mk::InextensibleBending>(mk::InextensibleBendingParametersd{}.with_length(0.12).with_max_bend(pi / 2)),
+        Call::forward_dynamics);
   });
   benchmark::RegisterBenchmark("forward_dynamics/segmented_extensors/msf11/3", [](benchmark::State& s) {
     run_call(s,
-             three_of<mk::SegmentedExtensors>(mk::SegmentedSectionParametersd{}.with_rest_length(0.15).with_radius(0.0125).with_limits(0, 0.06).with_segments(3)),
+             three_of<mk::SegmentedExtensors>(mk::SegmentedSectionParametersd{}
+                                                  .with_rest_length(0.15)
+                                                  .with_radius(0.0125)
+                                                  .with_limits(0, 0.06)
+                                                  .with_segments(3)),
              Call::forward_dynamics);
   });
   for (const auto integrator : {mk::Integrator::semi_implicit_euler, mk::Integrator::rk4}) {
@@ -159,9 +172,15 @@ const bool registered = [] {
     run_steps(s, mk::paper::prototype_arm<double, mk::Modal<11>>(), mk::Integrator::semi_implicit_euler, 1000, 1e-3);
   })->Unit(benchmark::kMillisecond);
   // Independent rollouts: each thread its own model copy and workspace, one simulated second each.
-  benchmark::RegisterBenchmark("rollouts/extensors/msf11/3", [](benchmark::State& s) {
-    run_steps(s, mk::paper::prototype_arm<double, mk::Modal<11>>(), mk::Integrator::semi_implicit_euler, 1000, 1e-3);
-  })->Unit(benchmark::kMillisecond)->Threads(1)->Threads(2)->UseRealTime();
+  benchmark::RegisterBenchmark("rollouts/extensors/msf11/3",
+                               [](benchmark::State& s) {
+                                 run_steps(s, mk::paper::prototype_arm<double, mk::Modal<11>>(),
+                                           mk::Integrator::semi_implicit_euler, 1000, 1e-3);
+                               })
+      ->Unit(benchmark::kMillisecond)
+      ->Threads(1)
+      ->Threads(2)
+      ->UseRealTime();
   return true;
 }();
 

@@ -123,9 +123,11 @@ bool force_step(const example::Args& args) {
   std::size_t settling = l1.size();  // the first step after which l1 stays within 2 % of the step
   while (settling > 0 && std::abs(l1[settling - 1] - target) <= 0.02 * std::abs(target - before)) --settling;
   const std::string settle = settling < l1.size() ? example::sci(settling * dt - 0.2) + " s" : "beyond the run";
-  std::printf("  step: l1 %.4f -> %.4f m (statics), peak %.4f m, overshoot %.0f %%, 2 %% settling time %s; "
-              "at %.1f s %.1e m from statics\n", before, target, peak, 100 * (peak - target) / (target - before),
-              settle.c_str(), duration, std::abs(q[0] - target));
+  std::printf(
+      "  step: l1 %.4f -> %.4f m (statics), peak %.4f m, overshoot %.0f %%, 2 %% settling time %s; "
+      "at %.1f s %.1e m from statics\n",
+      before, target, peak, 100 * (peak - target) / (target - before), settle.c_str(), duration,
+      std::abs(q[0] - target));
   return target > before && std::abs(q[0] - target) < (args.short_run ? 3e-2 : 1e-3);
 }
 
@@ -222,7 +224,8 @@ bool computed_torque(const example::Args& args) {
       std::printf("  computed torque: %s at t = %.3f s\n", mk::to_string(status), t);
       return false;
     }
-    const Eigen::Vector3d p = mk::tip_pose(arm, q).translation(), ref = mk::paper::spiral_point(std::min(1.0, (t + dt) / duration));
+    const Eigen::Vector3d p = mk::tip_pose(arm, q).translation(),
+                          ref = mk::paper::spiral_point(std::min(1.0, (t + dt) / duration));
     const double error = (p - ref).norm();
     if (t >= 0.5) {  // after the start, from rest onto a moving path
       worst = std::max(worst, error);
@@ -230,12 +233,13 @@ bool computed_torque(const example::Args& args) {
       ++counted;
     }
     if (i % 10 == 0) {
-      std::fprintf(csv.get(), "%.3f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.3e\n", t + dt, p.x(), p.y(), p.z(), ref.x(), ref.y(),
-                   ref.z(), error);
+      std::fprintf(csv.get(), "%.3f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.3e\n", t + dt, p.x(), p.y(), p.z(), ref.x(),
+                   ref.y(), ref.z(), error);
     }
   }
-  std::printf("  computed torque at 1 kHz along the spiral (%.0f s): tip error after 0.5 s mean %.2f mm, worst %.2f mm\n",
-              duration, 1e3 * total / counted, 1e3 * worst);
+  std::printf(
+      "  computed torque at 1 kHz along the spiral (%.0f s): tip error after 0.5 s mean %.2f mm, worst %.2f mm\n",
+      duration, 1e3 * total / counted, 1e3 * worst);
   return worst < (args.short_run ? 0.03 : 0.01);
 }
 

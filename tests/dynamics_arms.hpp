@@ -25,8 +25,11 @@ struct KindSample<Extensors> {
 template <>
 struct KindSample<SegmentedExtensors> {
   static SegmentedSectionParametersd section(int k) {
-    return SegmentedSectionParametersd{}.with_rest_length(0.15 + 0.01 * k).with_radius(0.0125).with_limits(0, 0.06).with_segments(
-        4);
+    return SegmentedSectionParametersd{}
+        .with_rest_length(0.15 + 0.01 * k)
+        .with_radius(0.0125)
+        .with_limits(0, 0.06)
+        .with_segments(4);
   }
   static Eigen::Vector3d straight() { return Eigen::Vector3d::Constant(0.02); }
 };
@@ -112,7 +115,8 @@ template <class A>
 typename A::Joints random_joints(const ArmDynamics<A>& dyn, std::mt19937_64& rng) {
   std::uniform_real_distribution<double> u(0.0, 1.0);
   typename A::Joints q(dyn.num_joints());
-  for (int j = 0; j < q.size(); ++j) q[j] = dyn.lower_limits()[j] + u(rng) * (dyn.upper_limits()[j] - dyn.lower_limits()[j]);
+  for (int j = 0; j < q.size(); ++j)
+    q[j] = dyn.lower_limits()[j] + u(rng) * (dyn.upper_limits()[j] - dyn.lower_limits()[j]);
   for (int k = 0; k < dyn.num_sections(); ++k) {
     typename A::SectionJoints qk = q.template segment<A::kDof>(A::kDof * k);
     A::Kind::project(dyn.arm().section(k), qk);
@@ -124,7 +128,8 @@ typename A::Joints random_joints(const ArmDynamics<A>& dyn, std::mt19937_64& rng
 template <class A>
 typename A::Joints straight_joints(const ArmDynamics<A>& dyn) {
   typename A::Joints q(dyn.num_joints());
-  for (int k = 0; k < dyn.num_sections(); ++k) q.template segment<A::kDof>(A::kDof * k) = KindSample<typename A::Kind>::straight();
+  for (int k = 0; k < dyn.num_sections(); ++k)
+    q.template segment<A::kDof>(A::kDof * k) = KindSample<typename A::Kind>::straight();
   return q;
 }
 

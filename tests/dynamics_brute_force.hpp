@@ -44,8 +44,8 @@ class BruteForceLagrangian {
         // Body: integral over its mass of |d/dt (R x + p)|^2, x = c + y, y about c with second moments
         // Sigma_b = tr(I)/2 - I: the energy of [R p] acting on (x, 1).
         Eigen::Matrix4d Jb = Eigen::Matrix4d::Zero();
-        Jb.topLeftCorner<3, 3>() = b.inertia.trace() / 2 * Eigen::Matrix3d::Identity() - b.inertia +
-                                   b.mass * b.center * b.center.transpose();
+        Jb.topLeftCorner<3, 3>() =
+            b.inertia.trace() / 2 * Eigen::Matrix3d::Identity() - b.inertia + b.mass * b.center * b.center.transpose();
         Jb.topRightCorner<3, 1>() = b.mass * b.center;
         Jb.bottomLeftCorner<1, 3>() = b.mass * b.center.transpose();
         Jb(3, 3) = b.mass;
@@ -116,8 +116,8 @@ class BruteForceLagrangian {
   Joints bias_forces(const Joints& q, const Joints& v, const Joints& step) const {
     const int n = static_cast<int>(q.size());
     const double fastest = v.cwiseAbs().cwiseQuotient(step).maxCoeff();  // along v, no joint past its step
-    Joints h = fastest > 0 ? derivative([&](double t) { return momentum(q + t * v, v); }, 1.0 / fastest)
-                           : Joints::Zero(n);
+    Joints h =
+        fastest > 0 ? derivative([&](double t) { return momentum(q + t * v, v); }, 1.0 / fastest) : Joints::Zero(n);
     for (int i = 0; i < n; ++i) {
       const Joints e = unit(n, i) * step[i];
       h[i] -= derivative([&](double t) { return Joints::Constant(1, kinetic(q + t * e, v)); }, 1.0)[0] / step[i];

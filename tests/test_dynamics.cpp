@@ -86,8 +86,8 @@ void expect_brute_force_agreement(int sections, std::uint64_t seed, Worst& worst
       const typename A::Joints tau0 = mk::test::random_velocity(dyn, rng, 1e3);
       ASSERT_EQ(mk::try_forward_dynamics(dyn, ws, q, v, tau0, a), mk::Status::ok);
       ASSERT_EQ(mk::try_inverse_dynamics(dyn, ws, q, v, a, tau), mk::Status::ok);
-      const double scale = std::max({tau0.cwiseAbs().maxCoeff(), (M.cwiseAbs() * a.cwiseAbs()).maxCoeff(),
-                                     h.cwiseAbs().maxCoeff()});
+      const double scale =
+          std::max({tau0.cwiseAbs().maxCoeff(), (M.cwiseAbs() * a.cwiseAbs()).maxCoeff(), h.cwiseAbs().maxCoeff()});
       EXPECT_LT((tau - tau0).cwiseAbs().maxCoeff(), 1e-12 * scale);
       worst.identity = std::max(worst.identity, (tau - tau0).cwiseAbs().maxCoeff() / scale);
     }
@@ -106,8 +106,8 @@ void expect_brute_force_agreement_for_kind(std::uint64_t seed) {
     expect_brute_force_agreement<mk::Exact, Kind>(sections, seed + sections, worst);
     expect_brute_force_agreement<mk::Modal<11>, Kind>(sections, seed + 10 + sections, worst);
   }
-  std::cout << Kind::name() << ": worst relative error of M " << worst.mass << ", of h " << worst.bias
-            << ", of ID(FD) " << worst.identity << "\n";
+  std::cout << Kind::name() << ": worst relative error of M " << worst.mass << ", of h " << worst.bias << ", of ID(FD) "
+            << worst.identity << "\n";
 }
 
 }  // namespace

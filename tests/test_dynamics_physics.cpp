@@ -69,7 +69,8 @@ TEST(DynamicsStructure, MassMatrixRateMinusTwiceCoriolisIsSkew) {
     const typename A::Joints q = mk::test::random_joints(dyn, rng), v = mk::test::random_velocity(dyn, rng);
     const double t = 0.0025 / v.cwiseAbs().cwiseQuotient(dyn.upper_limits() - dyn.lower_limits()).maxCoeff();
     auto M = [&](double s) { return Eigen::MatrixXd(mk::mass_matrix(dyn, typename A::Joints(q + s * v))); };
-    const Eigen::MatrixXd M_dot = (-M(-3 * t) + 9 * M(-2 * t) - 45 * M(-t) + 45 * M(t) - 9 * M(2 * t) + M(3 * t)) / (60 * t);
+    const Eigen::MatrixXd M_dot =
+        (-M(-3 * t) + 9 * M(-2 * t) - 45 * M(-t) + 45 * M(t) - 9 * M(2 * t) + M(3 * t)) / (60 * t);
     const Eigen::MatrixXd C = mk::coriolis_matrix(dyn, q, v);
     const Eigen::MatrixXd S = M_dot - 2 * C;
     const double skew_defect = (S + S.transpose()).cwiseAbs().maxCoeff() / M_dot.cwiseAbs().maxCoeff();
@@ -121,8 +122,8 @@ TEST(DynamicsStructure, QuadratureIsExact) {
   exact = std::max(exact, quadrature_change<mk::Exact, mk::ExtensibleBending>(mk::kEntireModelNodes, 48, 13));
   exact = std::max(exact, quadrature_change<mk::Exact, mk::TendonPairs>(mk::kEntireModelNodes, 48, 14));
   EXPECT_LT(exact, 1e-14);
-  std::cout << "quadrature: Modal<11> 13 vs 26 nodes " << msf << ", exact " << mk::kEntireModelNodes << " vs 48 " << exact
-            << "\n";
+  std::cout << "quadrature: Modal<11> 13 vs 26 nodes " << msf << ", exact " << mk::kEntireModelNodes << " vs 48 "
+            << exact << "\n";
 }
 
 namespace {
@@ -213,7 +214,8 @@ TEST(DynamicsPhysics, SmallOscillationsOfOneSectionAtTheHandDerivedFrequency) {
   mk::ArmDynamics<A>::BodyList tips;
   tips[0] = mk::TipBody<double>::point_mass(mb);
   const mk::ArmDynamics<A> dyn(arm, physics, tips, Eigen::Vector3d::Zero());
-  const double I_t = m * r * r / 4, M_hand = m * L * L / 20 + I_t / 3 + mb * L * L / 4, omega = std::sqrt(EI / L / M_hand);
+  const double I_t = m * r * r / 4, M_hand = m * L * L / 20 + I_t / 3 + mb * L * L / 4,
+               omega = std::sqrt(EI / L / M_hand);
   const Eigen::Matrix2d M = mk::mass_matrix(dyn, A::Joints::Zero());
   EXPECT_NEAR(M(0, 0), M_hand, 1e-14 * M_hand);
   EXPECT_NEAR(M(1, 1), M_hand, 1e-14 * M_hand);
@@ -246,8 +248,8 @@ TEST(DynamicsPhysics, ADampedSimulationSettlesAtTheStaticsAnswer) {
   Prototype::Joints q_static = Prototype::Joints::Constant(0.02);
   mk::StaticsReport report;
   const mk::StaticsStatus status = mk::try_equilibrium(dyn, ws, tau, q_static, {}, &report);
-  ASSERT_EQ(status, mk::StaticsStatus::converged) << mk::to_string(status) << " after " << report.iterations
-                                                 << " iterations, residual " << report.residual;
+  ASSERT_EQ(status, mk::StaticsStatus::converged)
+      << mk::to_string(status) << " after " << report.iterations << " iterations, residual " << report.residual;
   EXPECT_LT((q - q_static).cwiseAbs().maxCoeff(), 1e-6 * 0.06);
   Prototype::Joints hold;
   ASSERT_EQ(mk::try_holding_forces(dyn, ws, q_static, hold), mk::Status::ok);
@@ -285,7 +287,7 @@ TEST(DynamicsPhysics, AVeryStiffSectionBehavesAsTheRigidBodyItBecomes) {
   }
   EXPECT_LT(proximal, 1e-5);  // rad: the stiff section hardly bends
   EXPECT_LT(apart, 1e-4);     // rad, over a swing of 0.6 rad
-  EXPECT_GT(swing, 0.1);  // it swung
+  EXPECT_GT(swing, 0.1);      // it swung
   std::cout << "stiff section: its largest bend " << proximal << " rad, the distal's largest difference " << apart
             << " rad\n";
 }

@@ -190,7 +190,8 @@ template <class Arm>
 void expect_dynamics_allocation_free(const Arm& arm) {
   const auto dyn = mk::paper::prototype_dynamics(arm);
   mk::DynamicsWorkspace<Arm> ws(dyn);
-  const typename Arm::Joints q = Arm::Joints::Constant(arm.num_joints(), 0.02), v = Arm::Joints::Constant(arm.num_joints(), 0.1);
+  const typename Arm::Joints q = Arm::Joints::Constant(arm.num_joints(), 0.02),
+                             v = Arm::Joints::Constant(arm.num_joints(), 0.1);
   typename Arm::Joints tau = Arm::Joints::Constant(arm.num_joints(), 5.0), a = q, h = q, x = q, xd = v;
   typename mk::DynamicsWorkspace<Arm>::MassMatrix M(arm.num_joints(), arm.num_joints()), C = M;
   mk::Energies<double> e;

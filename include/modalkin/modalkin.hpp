@@ -13,6 +13,7 @@
 #include "modalkin/core/section_elements.hpp"
 #include "modalkin/core/status.hpp"
 #include "modalkin/core/xi.hpp"
+#include "modalkin/dynamics/dynamics.hpp"
 #include "modalkin/ik/position.hpp"
 #include "modalkin/kinds/extensible_bending.hpp"
 #include "modalkin/kinds/extensors.hpp"

@@ -111,6 +111,14 @@ struct NumTraits<modalkin::Dual<S>> : NumTraits<S> {
   using NonInteger = modalkin::Dual<S>;
   using Nested = modalkin::Dual<S>;
   using Literal = modalkin::Dual<S>;
-  enum { IsComplex = 0, IsInteger = 0, IsSigned = 1, RequireInitialization = 1, ReadCost = 2, AddCost = 2, MulCost = 3 };
+  enum {
+    IsComplex = 0,
+    IsInteger = 0,
+    IsSigned = 1,
+    RequireInitialization = 1,
+    ReadCost = 2,
+    AddCost = 2,
+    MulCost = 3
+  };
 };
 }  // namespace Eigen

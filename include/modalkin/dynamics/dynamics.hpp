@@ -1,6 +1,6 @@
 #pragma once
 // The modal dynamics of any arm (docs/dynamics.md): physical parameters and the arm that holds them,
-// the equations of motion, energies, and time stepping.
+// the equations of motion, energies, time stepping and statics.
 
 #include "modalkin/dynamics/arm_dynamics.hpp"
 #include "modalkin/dynamics/dynamics_workspace.hpp"
@@ -9,3 +9,4 @@
 #include "modalkin/dynamics/integrator.hpp"
 #include "modalkin/dynamics/physical_parameters.hpp"
 #include "modalkin/dynamics/quadrature.hpp"
+#include "modalkin/dynamics/statics.hpp"

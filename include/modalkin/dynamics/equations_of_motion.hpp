@@ -50,7 +50,8 @@ void inertial_forces(const ArmDynamics<A>& dyn, DynamicsWorkspace<A>& ws, const 
 
 // The mass matrix alone into ws.M.
 template <class A>
-void mass_matrix_into_workspace(const ArmDynamics<A>& dyn, DynamicsWorkspace<A>& ws, const typename A::Joints& q) noexcept {
+void mass_matrix_into_workspace(const ArmDynamics<A>& dyn, DynamicsWorkspace<A>& ws,
+                                const typename A::Joints& q) noexcept {
   run_hot<typename A::Scalar>([&] {
     forward_frames(dyn, ws, q, nullptr, nullptr, false);
     Eigen::Matrix<typename A::Scalar, A::kDof, 1> unused;
@@ -141,8 +142,9 @@ namespace detail {
 template <class A>
 void require_dynamics_ok(Status s, const char* what) {
   if (s != Status::ok) {
-    throw std::invalid_argument(std::string("modalkin: ") + what +
-                                ": the inputs are not finite joint vectors of the arm's size, or the result overflowed");
+    throw std::invalid_argument(
+        std::string("modalkin: ") + what +
+        ": the inputs are not finite joint vectors of the arm's size, or the result overflowed");
   }
 }
 }  // namespace detail
@@ -173,8 +175,8 @@ typename A::Joints bias_forces(const ArmDynamics<A>& dyn, const typename A::Join
 }
 
 template <class A>
-typename A::Joints inverse_dynamics(const ArmDynamics<A>& dyn, const typename A::Joints& q,
-                                    const typename A::Joints& v, const typename A::Joints& a) {
+typename A::Joints inverse_dynamics(const ArmDynamics<A>& dyn, const typename A::Joints& q, const typename A::Joints& v,
+                                    const typename A::Joints& a) {
   DynamicsWorkspace<A> ws(dyn);
   typename A::Joints tau(dyn.num_joints());
   detail::require_dynamics_ok<A>(try_inverse_dynamics(dyn, ws, q, v, a, tau), "inverse_dynamics");
@@ -182,8 +184,8 @@ typename A::Joints inverse_dynamics(const ArmDynamics<A>& dyn, const typename A:
 }
 
 template <class A>
-typename A::Joints forward_dynamics(const ArmDynamics<A>& dyn, const typename A::Joints& q,
-                                    const typename A::Joints& v, const typename A::Joints& tau) {
+typename A::Joints forward_dynamics(const ArmDynamics<A>& dyn, const typename A::Joints& q, const typename A::Joints& v,
+                                    const typename A::Joints& tau) {
   DynamicsWorkspace<A> ws(dyn);
   typename A::Joints a(dyn.num_joints());
   detail::require_dynamics_ok<A>(try_forward_dynamics(dyn, ws, q, v, tau, a), "forward_dynamics");

@@ -72,8 +72,8 @@ StepStatus semi_implicit_step(const ArmDynamics<A>& dyn, DynamicsWorkspace<A>& w
 }
 
 template <class A>
-StepStatus rk4_step(const ArmDynamics<A>& dyn, DynamicsWorkspace<A>& ws, typename A::Joints& q,
-                    typename A::Joints& v, const typename A::Joints& tau, const typename A::Scalar& dt) noexcept {
+StepStatus rk4_step(const ArmDynamics<A>& dyn, DynamicsWorkspace<A>& ws, typename A::Joints& q, typename A::Joints& v,
+                    const typename A::Joints& tau, const typename A::Scalar& dt) noexcept {
   using Scalar = typename A::Scalar;
   // k_i = (v_i, a_i) at (q_i, v_i); the stages' q and v in q2/v2.
   if (try_forward_dynamics(dyn, ws, q, v, tau, ws.k1v) != Status::ok) return StepStatus::diverged;
@@ -100,8 +100,8 @@ StepStatus rk4_step(const ArmDynamics<A>& dyn, DynamicsWorkspace<A>& ws, typenam
 
 // Advances (q, v) by dt under the generalised force tau (held over the step).
 template <class A>
-StepStatus try_step(const ArmDynamics<A>& dyn, DynamicsWorkspace<A>& ws, typename A::Joints& q,
-                    typename A::Joints& v, const typename A::Joints& tau, const typename A::Scalar& dt,
+StepStatus try_step(const ArmDynamics<A>& dyn, DynamicsWorkspace<A>& ws, typename A::Joints& q, typename A::Joints& v,
+                    const typename A::Joints& tau, const typename A::Scalar& dt,
                     Integrator integrator = Integrator::semi_implicit_euler) noexcept {
   if (!ws.fits(dyn) || !detail::valid_joint_vector(dyn, q) || !detail::valid_joint_vector(dyn, v) ||
       !detail::valid_joint_vector(dyn, tau) || !(dt > typename A::Scalar(0)) || !detail::is_finite(dt)) {

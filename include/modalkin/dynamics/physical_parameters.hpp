@@ -30,9 +30,9 @@ struct SectionPhysics {
   // section), in the slice frame (x, y across the section, z along the backbone). Diagonal, and a
   // physical inertia: each entry at most the sum of the other two.
   Eigen::Matrix<Scalar, 3, 1> slice_inertia = Eigen::Matrix<Scalar, 3, 1>::Constant(Scalar(kNaN));
-  Scalar bending_stiffness = Scalar(0);  // EI, N m^2: energy 1/2 EI |b|^2 / s
-  Scalar axial_stiffness = Scalar(0);    // ka, N/m: energy 1/2 ka (s - s0)^2
-  Scalar rest_arc_length = Scalar(kNaN);  // s0, m: NaN = its arc length at the feasible q nearest 0
+  Scalar bending_stiffness = Scalar(0);     // EI, N m^2: energy 1/2 EI |b|^2 / s
+  Scalar axial_stiffness = Scalar(0);       // ka, N/m: energy 1/2 ka (s - s0)^2
+  Scalar rest_arc_length = Scalar(kNaN);    // s0, m: NaN = its arc length at the feasible q nearest 0
   Vector joint_stiffness = Vector::Zero();  // per joint, in its units (N/m, N m/rad): 1/2 k q^2
   Vector joint_damping = Vector::Zero();    // per joint, N s/m or N m s/rad: force -d q_dot
   Scalar limit_stiffness = Scalar(0);       // beyond a joint limit, 1/2 k_lim dist^2 (0: no penalty)
@@ -79,11 +79,12 @@ struct SectionPhysics {
 // A rigid body fixed to a section's tip frame (after its joint offset): an end plate, a payload.
 template <class Scalar>
 struct TipBody {
-  Scalar mass = Scalar(0);                                                           // kg, >= 0 (0: none)
-  Eigen::Matrix<Scalar, 3, 1> center = Eigen::Matrix<Scalar, 3, 1>::Zero();          // m, in the tip frame
-  Eigen::Matrix<Scalar, 3, 3> inertia = Eigen::Matrix<Scalar, 3, 3>::Zero();         // kg m^2, about center
+  Scalar mass = Scalar(0);                                                    // kg, >= 0 (0: none)
+  Eigen::Matrix<Scalar, 3, 1> center = Eigen::Matrix<Scalar, 3, 1>::Zero();   // m, in the tip frame
+  Eigen::Matrix<Scalar, 3, 3> inertia = Eigen::Matrix<Scalar, 3, 3>::Zero();  // kg m^2, about center
 
-  static TipBody point_mass(const Scalar& kg, const Eigen::Matrix<Scalar, 3, 1>& at = Eigen::Matrix<Scalar, 3, 1>::Zero()) {
+  static TipBody point_mass(const Scalar& kg,
+                            const Eigen::Matrix<Scalar, 3, 1>& at = Eigen::Matrix<Scalar, 3, 1>::Zero()) {
     TipBody b;
     b.mass = kg;
     b.center = at;
@@ -126,7 +127,8 @@ void validate_physics(const SectionPhysics<Scalar, Dof>& p, int index) {
   require_nonnegative(index, "bending_stiffness", p.bending_stiffness);
   require_nonnegative(index, "axial_stiffness", p.axial_stiffness);
   if (p.rest_arc_length == p.rest_arc_length && !(is_finite(p.rest_arc_length) && p.rest_arc_length > Scalar(0))) {
-    reject_physics(index, "rest_arc_length", p.rest_arc_length, "must be finite and > 0, or NaN for the unloaded length");
+    reject_physics(index, "rest_arc_length", p.rest_arc_length,
+                   "must be finite and > 0, or NaN for the unloaded length");
   }
   for (int m = 0; m < Dof; ++m) {
     require_nonnegative(index, "joint_stiffness[" + std::to_string(m) + "]", p.joint_stiffness[m]);

@@ -54,7 +54,7 @@ struct GaussLegendre {
         x -= step;
         if (std::abs(step) < 1e-16) break;
       }
-      nodes[static_cast<std::size_t>(n - 1 - i)] = 0.5 * (x + 1);  // ascending in xi
+      nodes[static_cast<std::size_t>(n - 1 - i)] = 0.5 * (x + 1);                    // ascending in xi
       weights[static_cast<std::size_t>(n - 1 - i)] = 1.0 / ((1 - x * x) * dp * dp);  // 2 / (...) on [-1, 1], halved
     }
   }

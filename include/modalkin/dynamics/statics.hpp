@@ -80,8 +80,8 @@ StaticsStatus try_equilibrium(const ArmDynamics<A>& dyn, DynamicsWorkspace<A>& w
   Scalar e = 0;
   if (!residual(q, r) || !energy(q, e)) return StaticsStatus::invalid_input;
   const Joints range = dyn.upper_limits() - dyn.lower_limits();
-  const Scalar scale = std::max({r.cwiseAbs().maxCoeff(), tau.cwiseAbs().maxCoeff(), (r - tau).cwiseAbs().maxCoeff(),
-                                 Scalar(1e-300)});
+  const Scalar scale =
+      std::max({r.cwiseAbs().maxCoeff(), tau.cwiseAbs().maxCoeff(), (r - tau).cwiseAbs().maxCoeff(), Scalar(1e-300)});
   StaticsStatus status = StaticsStatus::not_converged;
   int iteration = 0;
   for (; iteration < options.max_iterations; ++iteration) {
@@ -138,7 +138,7 @@ StaticsStatus try_equilibrium(const ArmDynamics<A>& dyn, DynamicsWorkspace<A>& w
       residual(q, r);
       r -= tau;
       status = r.cwiseAbs().maxCoeff() <= Scalar(1e3 * options.tolerance) * scale ? StaticsStatus::converged
-                                                                                 : StaticsStatus::not_converged;
+                                                                                  : StaticsStatus::not_converged;
       break;
     }
     q = ws.k3v;

@@ -7,10 +7,10 @@
 
 namespace modalkin::paper {
 
-inline constexpr double kPrototypeSectionMass = 0.05;          // kg, ROBIO 2011 m0
-inline constexpr double kPrototypeActuatorStiffness = 700.0;   // N/m per actuator, ROBIO 2011 k1
-inline constexpr double kPrototypeLimitStiffness = 1e6;        // N/m beyond the limits, ROBIO 2011 k2
-inline constexpr double kPrototypeActuatorDamping = 15.0;      // N s/m per actuator, ROBIO 2011 D_F
+inline constexpr double kPrototypeSectionMass = 0.05;                 // kg, ROBIO 2011 m0
+inline constexpr double kPrototypeActuatorStiffness = 700.0;          // N/m per actuator, ROBIO 2011 k1
+inline constexpr double kPrototypeLimitStiffness = 1e6;               // N/m beyond the limits, ROBIO 2011 k2
+inline constexpr double kPrototypeActuatorDamping = 15.0;             // N s/m per actuator, ROBIO 2011 D_F
 inline constexpr double kPrototypeBendingStiffness = 0.1 * 0.15 / 4;  // N m^2: EI = Kb L0 / 4, Kb = 0.1 N m/rad
 
 template <class Scalar>

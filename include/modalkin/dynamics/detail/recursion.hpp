@@ -73,7 +73,8 @@ template <class A, class Inertia>
 void add_point(const DynamicsWorkspace<A>& ws, int k, const SectionNode<typename A::Scalar, A::kDof>& node,
                const typename A::SectionJoints* ak, const Inertia& J, bool force, bool mass,
                Eigen::Matrix<typename A::Scalar, 4, 4>& force_sum, Eigen::Matrix<typename A::Scalar, A::kDof, 1>& Q,
-               Eigen::Matrix<typename A::Scalar, 4, 4>& S0, std::array<Eigen::Matrix<typename A::Scalar, 4, 4>, A::kDof>& N0,
+               Eigen::Matrix<typename A::Scalar, 4, 4>& S0,
+               std::array<Eigen::Matrix<typename A::Scalar, 4, 4>, A::kDof>& N0,
                Eigen::Matrix<typename A::Scalar, A::kDof, A::kDof>& own) noexcept {
   using Scalar = typename A::Scalar;
   using Matrix4 = Eigen::Matrix<Scalar, 4, 4>;
