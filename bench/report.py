@@ -256,6 +256,43 @@ def batch(b: dict, cp: float) -> list[str]:
     return lines
 
 
+def dynamics(b: dict, cp: float) -> list[str]:
+    """The modal dynamics (bench_dynamics.cpp, docs/dynamics.md): / section_htm/cp, slopes, real time, threads."""
+    us = lambda name: b[name]["seconds"] * 1e6  # noqa: E731
+    lines = ["## Dynamics (issue 22): / section_htm/cp", "",
+             "The prototype's extensors (9 coordinates at 3 sections), seeded states inside the limits; "
+             "`dynamic/N`: a runtime section count, for the slope in N.", ""]
+    rows = []
+    for call in ("mass_matrix", "bias_forces", "forward_dynamics", "inverse_dynamics"):
+        three, exact = f"{call}/extensors/msf11/3", f"{call}/extensors/exact/3"
+        d3, d6, d12 = (f"{call}/extensors/msf11/dynamic/{n}" for n in (3, 6, 12))
+        rows.append([call, f"{us(three):.2f}", f"{b[three]['seconds'] / cp:.0f}", f"{b[exact]['seconds'] / cp:.0f}",
+                     f"{us(d3):.2f} / {us(d6):.2f} / {us(d12):.2f}",
+                     f"{b[d6]['seconds'] / b[d3]['seconds']:.2f}, {b[d12]['seconds'] / b[d6]['seconds']:.2f}"])
+    lines += table(["call", "msf11, 3 sections (us)", "/ cp", "exact / cp", "runtime N = 3 / 6 / 12 (us)",
+                    "x per doubling of N"], rows)
+    rows = [[kind, f"{us(f'forward_dynamics/{kind}/msf11/3'):.2f}",
+             f"{b[f'forward_dynamics/{kind}/msf11/3']['seconds'] / cp:.0f}"]
+            for kind in ("extensors", "tendon_pairs", "extensible_bending", "inextensible_bending", "segmented_extensors")]
+    lines += ["", "Forward dynamics of every kind, 3 sections, msf11:", ""]
+    lines += table(["kind", "us", "/ cp"], rows)
+    second = b["simulated_second/semi_implicit_euler/extensors/msf11/3"]["seconds"]
+    one = b["rollouts/extensors/msf11/3/real_time/threads:1"]["seconds"]
+    two = b["rollouts/extensors/msf11/3/real_time/threads:2"]["seconds"]
+    fd = b["forward_dynamics/extensors/msf11/3"]["seconds"] / cp
+    slope = b["inverse_dynamics/extensors/msf11/dynamic/12"]["seconds"] / b["inverse_dynamics/extensors/msf11/dynamic/6"]["seconds"]
+    lines += ["", f"A step: semi-implicit Euler {us('step/semi_implicit_euler/extensors/msf11/3'):.1f} us, "
+              f"RK4 {us('step/rk4/extensors/msf11/3'):.1f} us. A simulated second (1000 steps of 1 ms, semi-implicit "
+              f"Euler): {second * 1e3:.1f} ms, {1 / second:.0f} x faster than real time. Independent rollouts, wall "
+              f"time per simulated second: 1 thread {one * 1e3:.1f} ms, 2 threads {two * 1e3:.1f} ms.", ""]
+    targets = [("forward_dynamics/extensors/msf11/3 <= 150 x cp", fd, fd <= 150),
+               ("a simulated second at 1 ms >= 50 x faster than real time", 1 / second, 1 / second >= 50),
+               ("inverse dynamics O(N): x per doubling 6 -> 12 sections <= 2.2", slope, slope <= 2.2),
+               ("2 threads of rollouts >= 1.8 x one", one / two, one / two >= 1.8)]
+    lines += table(["target", "measured", "met"], [[t, f"{v:.3g}", "yes" if ok else "MISSED"] for t, v, ok in targets])
+    return lines + [""]
+
+
 def compile_time(build: pathlib.Path) -> list[str]:
     """The README example at -O2 against a minimal Eigen/Geometry program (median of 3 compiles each)."""
     root = pathlib.Path(__file__).resolve().parent.parent
@@ -412,7 +449,7 @@ def main() -> int:
     lines += ["", f"Worst cases: ik1_spiral/msf11 slowest point {max(spiral) * 1e-6 / cp:.0f} x cp "
               f"({max(spiral):.1f} us), success {100 * b['ik1_spiral/msf11']['success']:.0f}%; "
               f"ik_pose_cold/lbfgs success {100 * b['ik_pose_cold/lbfgs']['success']:.0f}%.", ""]
-    lines += batch(b, cp) + compile_time(args.build)
+    lines += batch(b, cp) + dynamics(b, cp) + compile_time(args.build)
 
     lines += section_kinds(b, ratio) + ik_suites(args.build, args.out)
     lines += table3(args.out) + frames_study(args.out) + figure15()

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The main job: set-up, a Release build, the paper's examples, the report (Figure 12, Table 4, Figure 18,
 # Table 3 and section 4.2, Figure 19's frames, Figure 15 beside the paper) and every figure, and the
-# Python package's figures and cost over C++ (out/python_bench.md), into out/.
+# Python package's figures and cost over C++ (out/python_bench.md), and the dynamics example's figure,
+# into out/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
@@ -11,7 +12,7 @@ mkdir -p "$out"
 cmake --preset release -DMODALKIN_BUILD_TESTS=OFF >/dev/null
 cmake --build --preset release -j "$(nproc)"
 
-for example in quickstart resolved_rate tendon_arm shape_conversion batch; do
+for example in quickstart resolved_rate tendon_arm shape_conversion batch dynamics; do
   "build/release/examples/$example" "$out"
 done
 for example in msf_accuracy forward_motions tracking orientation_tracking inspection \
@@ -20,6 +21,7 @@ for example in msf_accuracy forward_motions tracking orientation_tracking inspec
 done
 .venv/bin/python3 bench/report.py --build build/release --out "$out"  # reads the examples' CSV too
 .venv/bin/python3 examples/paper/plot_figures.py "$out" --check
+.venv/bin/python3 examples/plot_dynamics.py "$out" --check
 # The Python package (the set-up built it for this machine): its figures and its cost over C++.
 .venv/bin/python3 python/examples/spiral_tracking.py "$out/python_spiral.png"
 .venv/bin/python3 python/examples/workspace_cloud.py "$out/python_workspace.png"
