@@ -59,7 +59,7 @@ TEST(DynamicsStructure, MassMatrixIsSymmetricPositiveDefiniteForEveryKind) {
   expect_positive_definite_everywhere<mk::TendonPairs>(5);
 }
 
-// M_dot = C + C^T (the Christoffel C): M_dot by a seven-point difference of M along v.
+// M_dot = C + C^T (the Christoffel C): M_dot by seven-point differences of M along v, extrapolated.
 TEST(DynamicsStructure, MassMatrixRateMinusTwiceCoriolisIsSkew) {
   std::mt19937_64 rng(7);
   const auto arm = mk::test::sample_arm<mk::Modal<11>, mk::Extensors>(3, rng);
@@ -69,12 +69,15 @@ TEST(DynamicsStructure, MassMatrixRateMinusTwiceCoriolisIsSkew) {
     const typename A::Joints q = mk::test::random_joints(dyn, rng), v = mk::test::random_velocity(dyn, rng);
     const double t = 0.0025 / v.cwiseAbs().cwiseQuotient(dyn.upper_limits() - dyn.lower_limits()).maxCoeff();
     auto M = [&](double s) { return Eigen::MatrixXd(mk::mass_matrix(dyn, typename A::Joints(q + s * v))); };
-    const Eigen::MatrixXd M_dot =
-        (-M(-3 * t) + 9 * M(-2 * t) - 45 * M(-t) + 45 * M(t) - 9 * M(2 * t) + M(3 * t)) / (60 * t);
+    auto rate = [&](double h) {  // seven-point central difference, error h^6
+      return Eigen::MatrixXd((-M(-3 * h) + 9 * M(-2 * h) - 45 * M(-h) + 45 * M(h) - 9 * M(2 * h) + M(3 * h)) /
+                             (60 * h));
+    };
+    const Eigen::MatrixXd M_dot = (64 * rate(t / 2) - rate(t)) / 63;  // Richardson: error h^8
     const Eigen::MatrixXd C = mk::coriolis_matrix(dyn, q, v);
     const Eigen::MatrixXd S = M_dot - 2 * C;
     const double skew_defect = (S + S.transpose()).cwiseAbs().maxCoeff() / M_dot.cwiseAbs().maxCoeff();
-    EXPECT_LT(skew_defect, 1e-11);
+    EXPECT_LT(skew_defect, 1e-12);
     // And C v is the velocity part of h.
     typename A::Joints h(dyn.num_joints()), h0(dyn.num_joints());
     mk::DynamicsWorkspace<A> ws(dyn);
@@ -187,12 +190,14 @@ TEST(DynamicsPhysics, DampingRemovesExactlyItsDissipation) {
   Prototype::Joints q = bent_pose(), v = Prototype::Joints::Zero();
   const Prototype::Joints tau = kHoldingForce;
   const double e0 = total_energy(dyn, ws, q, v), dt = 1e-4;
-  const int steps = 2 * static_cast<int>(kEnergyHorizon / (4 * dt));  // even, for Simpson's rule
+  const int steps = 2 * static_cast<int>(kEnergyHorizon / (2 * dt));  // even, for Simpson's rule
   double dissipated = 0;
   for (int i = 0; i <= steps; ++i) {
     const double power = d * v.squaredNorm();
     dissipated += (i == 0 || i == steps ? 1.0 : (i % 2 == 1 ? 4.0 : 2.0)) * power * dt / 3;
-    if (i < steps) ASSERT_EQ(mk::try_step(dyn, ws, q, v, tau, dt, mk::Integrator::rk4), mk::StepStatus::ok);
+    if (i < steps) {
+      ASSERT_EQ(mk::try_step(dyn, ws, q, v, tau, dt, mk::Integrator::rk4), mk::StepStatus::ok);
+    }
   }
   const double lost = e0 - total_energy(dyn, ws, q, v);
   EXPECT_GT(lost, 0.0);
@@ -359,4 +364,36 @@ TEST(DynamicsInput, TheHotPathReportsBadStatesAndDivergence) {
   EXPECT_GT(pushed[0], 0.06 * 1.1);
   A::Joints settled = A::Joints::Constant(0.02);
   EXPECT_EQ(mk::try_equilibrium(dyn, ws, push, settled), mk::StaticsStatus::beyond_limits);
+}
+
+// simulate() is the loop of try_step with the callback's force, bit for bit; a diverging rollout
+// stops with its status and the step that failed.
+TEST(DynamicsPhysics, SimulateIsTheStepLoopWithItsForceCallback) {
+  const auto dyn = mk::paper::prototype_dynamics(mk::paper::prototype_arm<double, mk::Modal<11>>());
+  const Prototype::Joints q0 = bent_pose(), v0 = Prototype::Joints::Zero(), target = Prototype::Joints::Constant(0.03);
+  auto pd = [&](double, const Prototype::Joints& q, const Prototype::Joints& v, Prototype::Joints& tau) {
+    tau = 2000 * (target - q) - 20 * v;
+  };
+  const auto run = mk::simulate(dyn, q0, v0, 0.5, 1e-3, pd, mk::Integrator::semi_implicit_euler, 10);
+  ASSERT_EQ(run.t.size(), 51u);
+  mk::DynamicsWorkspace<Prototype> ws(dyn);
+  Prototype::Joints q = q0, v = v0, tau;
+  mk::StepStatus first = mk::StepStatus::ok;
+  for (int i = 0; i < 500; ++i) {
+    pd(i * 1e-3, q, v, tau);
+    const mk::StepStatus s = mk::try_step(dyn, ws, q, v, tau, 1e-3);
+    if (first == mk::StepStatus::ok) first = s;
+    ASSERT_TRUE(s == mk::StepStatus::ok || s == mk::StepStatus::beyond_limits);
+  }
+  EXPECT_EQ(run.status, first);
+  EXPECT_EQ(run.q.back(), q);
+  EXPECT_EQ(run.v.back(), v);
+  auto explode = [](double t, const Prototype::Joints&, const Prototype::Joints&, Prototype::Joints& tau) {
+    tau.setConstant(t > 0.01 ? 1e300 : 0.0);
+  };
+  const auto bad = mk::simulate(dyn, q0, v0, 0.5, 1e-3, explode);
+  EXPECT_EQ(bad.status, mk::StepStatus::diverged);
+  EXPECT_GT(bad.failed_step, 9);
+  EXPECT_LT(bad.t.size(), 501u);
+  EXPECT_TRUE(bad.q.back().allFinite());
 }

@@ -193,7 +193,8 @@ void expect_dynamics_allocation_free(const Arm& arm) {
   const typename Arm::Joints q = Arm::Joints::Constant(arm.num_joints(), 0.02),
                              v = Arm::Joints::Constant(arm.num_joints(), 0.1);
   typename Arm::Joints tau = Arm::Joints::Constant(arm.num_joints(), 5.0), a = q, h = q, x = q, xd = v;
-  typename mk::DynamicsWorkspace<Arm>::MassMatrix M(arm.num_joints(), arm.num_joints()), C = M;
+  typename mk::DynamicsWorkspace<Arm>::MassMatrix M(arm.num_joints(), arm.num_joints()),
+      C(arm.num_joints(), arm.num_joints());
   mk::Energies<double> e;
   EXPECT_EQ(mk::test::count_allocations([&] { mk::try_mass_matrix(dyn, ws, q, M); }), 0) << "mass matrix";
   EXPECT_EQ(mk::test::count_allocations([&] { mk::try_bias_forces(dyn, ws, q, v, h); }), 0) << "bias forces";

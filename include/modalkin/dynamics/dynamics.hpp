@@ -9,4 +9,5 @@
 #include "modalkin/dynamics/integrator.hpp"
 #include "modalkin/dynamics/physical_parameters.hpp"
 #include "modalkin/dynamics/quadrature.hpp"
+#include "modalkin/dynamics/simulate.hpp"
 #include "modalkin/dynamics/statics.hpp"

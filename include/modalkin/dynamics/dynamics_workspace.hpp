@@ -59,8 +59,10 @@ class DynamicsWorkspace {
       own.resize(static_cast<std::size_t>(sections));
     }
     for (auto* m : {&M, &K, &D, &S}) m->setZero(joints, joints);
-    cholesky = Eigen::LLT<MassMatrix>(joints);
-    implicit = Eigen::LDLT<MassMatrix>(joints);
+    if constexpr (kJoints == Eigen::Dynamic) {  // a fixed size needs no storage made beforehand
+      cholesky = Eigen::LLT<MassMatrix>(joints);
+      implicit = Eigen::LDLT<MassMatrix>(joints);
+    }
     for (auto* v : {&h, &rhs, &q1, &v1, &a1, &q2, &v2, &k1q, &k1v, &k2q, &k2v, &k3q, &k3v}) v->setZero(joints);
   }
 };

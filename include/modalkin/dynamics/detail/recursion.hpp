@@ -57,8 +57,8 @@ void forward_frames(const ArmDynamics<A>& dyn, DynamicsWorkspace<A>& ws, const t
   }
 }
 
-// One point's contribution: weight-scaled pseudo-inertia J (diagonal as a vector, or a full 4 x 4).
-template <class Scalar, int Dof, class Inertia>
+// X J for a point's weight-scaled pseudo-inertia J (diagonal as a vector, or a full 4 x 4).
+template <class Scalar, class Inertia>
 Eigen::Matrix<Scalar, 4, 4> times_inertia(const Eigen::Matrix<Scalar, 4, 4>& X, const Inertia& J) noexcept {
   if constexpr (Inertia::ColsAtCompileTime == 1) {
     return X * J.asDiagonal();
@@ -67,7 +67,7 @@ Eigen::Matrix<Scalar, 4, 4> times_inertia(const Eigen::Matrix<Scalar, 4, 4>& X, 
   }
 }
 
-// The slices of section k (and its tip body): their force into ws.force[k] and Q (the section's own
+// One point of section k (a slice or its tip body): its force into force_sum and Q (the section's own
 // joints), and, when mass is asked, the moments S0, N0 and the section's own block of M.
 template <class A, class Inertia>
 void add_point(const DynamicsWorkspace<A>& ws, int k, const SectionNode<typename A::Scalar, A::kDof>& node,
@@ -89,7 +89,7 @@ void add_point(const DynamicsWorkspace<A>& ws, int k, const SectionNode<typename
       for (int m = 0; m < kDof; ++m) H_ddot += node.dH[m] * (*ak)[m];
     }
     const Matrix4 acceleration = ws.B_acc[k] * node.H + Scalar(2) * ws.B_dot[k] * node.H_dot + ws.B[k] * H_ddot;
-    const Matrix4 phi = times_inertia<Scalar, kDof>(acceleration, J);
+    const Matrix4 phi = times_inertia<Scalar>(acceleration, J);
     force_sum.noalias() += phi * node.H.transpose();
     if (mass) {  // <dH_m, B^T phi> = <B dH_m, phi>
       for (int m = 0; m < kDof; ++m) Q[m] += frobenius(V[m], phi);
@@ -99,11 +99,11 @@ void add_point(const DynamicsWorkspace<A>& ws, int k, const SectionNode<typename
     }
   }
   if (mass) {
-    const Matrix4 HJ = times_inertia<Scalar, kDof>(node.H, J);
+    const Matrix4 HJ = times_inertia<Scalar>(node.H, J);
     S0.noalias() += HJ * node.H.transpose();
     for (int m = 0; m < kDof; ++m) N0[m].noalias() += node.dH[m] * HJ.transpose();
     for (int m = 0; m < kDof; ++m) {
-      const Matrix4 VJ = times_inertia<Scalar, kDof>(V[m], J);
+      const Matrix4 VJ = times_inertia<Scalar>(V[m], J);
       for (int l = 0; l <= m; ++l) own(l, m) += frobenius(V[l], VJ);
     }
   }
