@@ -97,14 +97,16 @@ void expect_brute_force_agreement(int sections, std::uint64_t seed, Worst& worst
 template <class Kind>
 void expect_brute_force_agreement_for_kind(std::uint64_t seed) {
   Worst worst;
-#ifdef MODALKIN_SANITIZED  // the brute force of three sections takes the sanitizers' build minutes
+#ifdef MODALKIN_SANITIZED  // the brute force of three sections takes the sanitizers' build minutes to run
   constexpr int kMostSections = 2;
 #else
   constexpr int kMostSections = 3;
 #endif
   for (int sections = 1; sections <= kMostSections; ++sections) {
     expect_brute_force_agreement<mk::Exact, Kind>(sections, seed + sections, worst);
+#ifndef MODALKIN_SANITIZED  // AutoDiff through the generated MSFs takes the sanitizers' compiler minutes
     expect_brute_force_agreement<mk::Modal<11>, Kind>(sections, seed + 10 + sections, worst);
+#endif
   }
   std::cout << Kind::name() << ": worst relative error of M " << worst.mass << ", of h " << worst.bias << ", of ID(FD) "
             << worst.identity << "\n";
