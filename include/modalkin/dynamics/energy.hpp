@@ -24,7 +24,8 @@ Status try_energies(const ArmDynamics<A>& dyn, DynamicsWorkspace<A>& ws, const t
   }
   if (try_mass_matrix(dyn, ws, q, ws.M) != Status::ok) return Status::invalid_input;
   Energies<Scalar> e;
-  e.kinetic = Scalar(0.5) * v.dot(ws.M * v);
+  ws.rhs.noalias() = ws.M * v;  // into workspace storage: a product in an expression would allocate
+  e.kinetic = Scalar(0.5) * v.dot(ws.rhs);
   for (int k = 0; k < dyn.num_sections(); ++k) {  // S0 e4 = (sum of m p, m): the section's first moment
     const Eigen::Matrix<Scalar, 4, 1> moment = ws.B[k] * ws.S0[k].col(3);
     e.gravity -= dyn.gravity().dot(moment.template head<3>());

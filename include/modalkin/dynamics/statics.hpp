@@ -67,7 +67,7 @@ StaticsStatus try_equilibrium(const ArmDynamics<A>& dyn, DynamicsWorkspace<A>& w
   if (!ws.fits(dyn) || !detail::valid_joint_vector(dyn, q) || !detail::valid_joint_vector(dyn, tau)) {
     return StaticsStatus::invalid_input;
   }
-  // The objective V(q) - tau . q and its gradient h(q, 0) - tau; ws.k1q etc. are free here.
+  // The objective V(q) - tau . q and its gradient h(q, 0) - tau; ws.k1q, k2*, k3*, q2, a1 are free here.
   auto residual = [&](const Joints& x, Joints& r) { return try_holding_forces(dyn, ws, x, r) == Status::ok; };
   auto energy = [&](const Joints& x, Scalar& e) {
     Energies<Scalar> parts;
@@ -79,7 +79,8 @@ StaticsStatus try_equilibrium(const ArmDynamics<A>& dyn, DynamicsWorkspace<A>& w
   Joints& r = ws.k1q;
   Scalar e = 0;
   if (!residual(q, r) || !energy(q, e)) return StaticsStatus::invalid_input;
-  const Joints range = dyn.upper_limits() - dyn.lower_limits();
+  Joints& range = ws.a1;  // workspace storage: nothing allocates for a runtime section count
+  range = dyn.upper_limits() - dyn.lower_limits();
   const Scalar scale =
       std::max({r.cwiseAbs().maxCoeff(), tau.cwiseAbs().maxCoeff(), (r - tau).cwiseAbs().maxCoeff(), Scalar(1e-300)});
   StaticsStatus status = StaticsStatus::not_converged;
@@ -111,7 +112,8 @@ StaticsStatus try_equilibrium(const ArmDynamics<A>& dyn, DynamicsWorkspace<A>& w
       ws.implicit.compute(ws.S);
       if (!(shift < Scalar(1e300))) return StaticsStatus::not_converged;
     }
-    ws.k3q = -ws.implicit.solve(r);
+    ws.k3q = ws.implicit.solve(r);  // straight into its storage (a negated solve would evaluate a temporary)
+    ws.k3q = -ws.k3q;
     // A trust region: no joint moves more than a quarter of its range in one step (a model may be
     // unbounded far outside its feasible set, and an energy there is no guide).
     const Scalar longest = ws.k3q.cwiseAbs().cwiseQuotient(range).maxCoeff();
