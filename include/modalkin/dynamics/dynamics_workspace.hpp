@@ -59,10 +59,11 @@ class DynamicsWorkspace {
       own.resize(static_cast<std::size_t>(sections));
     }
     for (auto* m : {&M, &K, &D, &S}) m->setZero(joints, joints);
-    if constexpr (kJoints == Eigen::Dynamic) {  // a fixed size needs no storage made beforehand
-      cholesky = Eigen::LLT<MassMatrix>(joints);
-      implicit = Eigen::LDLT<MassMatrix>(joints);
-    }
+    // Factorising the identity sizes the decompositions' storage (and leaves them in a valid state:
+    // a decomposition made with a size alone holds an uninitialised status).
+    S.setIdentity(joints, joints);
+    cholesky.compute(S);
+    implicit.compute(S);
     for (auto* v : {&h, &rhs, &q1, &v1, &a1, &q2, &v2, &k1q, &k1v, &k2q, &k2v, &k3q, &k3v}) v->setZero(joints);
   }
 };
