@@ -71,30 +71,33 @@ Status try_mass_matrix(const ArmDynamics<A>& dyn, DynamicsWorkspace<A>& ws, cons
   return Status::ok;
 }
 
+namespace detail {
+// Bias forces (a == nullptr) or inverse dynamics into out: checked inputs, ws.h, out only if finite.
+template <class A>
+Status joint_forces(const ArmDynamics<A>& dyn, DynamicsWorkspace<A>& ws, const typename A::Joints& q,
+                    const typename A::Joints& v, const typename A::Joints* a, typename A::Joints& out) noexcept {
+  if (!ws.fits(dyn) || !valid_joint_vector(dyn, q) || !valid_joint_vector(dyn, v) ||
+      (a != nullptr && !valid_joint_vector(dyn, *a))) {
+    return Status::invalid_input;
+  }
+  inertial_forces(dyn, ws, q, v, a, false, ws.h);
+  if (!ws.h.allFinite()) return Status::invalid_input;
+  out = ws.h;
+  return Status::ok;
+}
+}  // namespace detail
+
 template <class A>
 Status try_bias_forces(const ArmDynamics<A>& dyn, DynamicsWorkspace<A>& ws, const typename A::Joints& q,
                        const typename A::Joints& v, typename A::Joints& h) noexcept {
-  if (!ws.fits(dyn) || !detail::valid_joint_vector(dyn, q) || !detail::valid_joint_vector(dyn, v)) {
-    return Status::invalid_input;
-  }
-  detail::inertial_forces(dyn, ws, q, v, nullptr, false, ws.h);
-  if (!ws.h.allFinite()) return Status::invalid_input;
-  h = ws.h;
-  return Status::ok;
+  return detail::joint_forces(dyn, ws, q, v, nullptr, h);
 }
 
 template <class A>
 Status try_inverse_dynamics(const ArmDynamics<A>& dyn, DynamicsWorkspace<A>& ws, const typename A::Joints& q,
                             const typename A::Joints& v, const typename A::Joints& a,
                             typename A::Joints& tau) noexcept {
-  if (!ws.fits(dyn) || !detail::valid_joint_vector(dyn, q) || !detail::valid_joint_vector(dyn, v) ||
-      !detail::valid_joint_vector(dyn, a)) {
-    return Status::invalid_input;
-  }
-  detail::inertial_forces(dyn, ws, q, v, &a, false, ws.h);
-  if (!ws.h.allFinite()) return Status::invalid_input;
-  tau = ws.h;
-  return Status::ok;
+  return detail::joint_forces(dyn, ws, q, v, &a, tau);
 }
 
 template <class A>
