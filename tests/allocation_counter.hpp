@@ -1,9 +1,33 @@
 #pragma once
-// Counting heap allocations: the global operator new replaced by one that counts. Include it in one
-// translation unit of a test binary only (it defines the replacements).
+// Counting heap allocations: the global operator new replaced by one that counts, and Eigen's own
+// storage, which it mallocs past operator new: with EIGEN_RUNTIME_NO_MALLOC Eigen checks each of its
+// heap allocations against a flag through eigen_assert, defined here to count the ones the flag
+// forbids (and to abort on any other failed assertion). Include it in one translation unit of a test
+// binary only (it defines the replacements), before anything that includes Eigen.
 #include <atomic>
+#include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <new>
+
+#ifdef EIGEN_WORLD_VERSION
+#error "allocation_counter.hpp must be included before Eigen"
+#endif
+#define EIGEN_RUNTIME_NO_MALLOC
+namespace modalkin::test {
+inline std::atomic<long> eigen_allocations{0};
+inline void eigen_check(bool ok, const char* what) {
+  if (ok) return;
+  if (std::strstr(what, "heap allocation is forbidden") != nullptr) {
+    eigen_allocations.fetch_add(1, std::memory_order_relaxed);
+    return;
+  }
+  std::fprintf(stderr, "Eigen assertion failed: %s\n", what);
+  std::abort();
+}
+}  // namespace modalkin::test
+#define eigen_assert(x) ::modalkin::test::eigen_check(static_cast<bool>(x), #x)
+#include <Eigen/Core>
 
 namespace {
 std::atomic<long> allocations{0};
@@ -38,12 +62,14 @@ void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::f
 
 namespace modalkin::test {
 
-// How many times f allocated.
+// How many times f allocated, by operator new or by Eigen.
 template <class F>
 long count_allocations(F&& f) {
-  const long before = allocations.load();
+  const long before = allocations.load() + eigen_allocations.load();
+  Eigen::internal::set_is_malloc_allowed(false);
   f();
-  return allocations.load() - before;
+  Eigen::internal::set_is_malloc_allowed(true);
+  return allocations.load() + eigen_allocations.load() - before;
 }
 
 }  // namespace modalkin::test

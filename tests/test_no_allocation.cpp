@@ -5,7 +5,7 @@
 // counts; the count is read around each call.
 #include <gtest/gtest.h>
 
-#include "allocation_counter.hpp"
+#include "allocation_counter.hpp"  // first: it configures Eigen
 #include "modalkin/batch/batch.hpp"
 #include "modalkin/dynamics/dynamics.hpp"
 #include "modalkin/dynamics/statics.hpp"
@@ -109,6 +109,25 @@ void expect_kind_allocation_free(const Arm& arm) {
   EXPECT_GT(converged, 0);
 }
 
+// The counter itself: it must see both kinds of heap allocation, or every zero below means nothing.
+TEST(NoAllocation, TheCounterSeesOperatorNewAndEigensOwnStorage) {
+  EXPECT_EQ(mk::test::count_allocations([] {
+              int* volatile p = new int(3);  // volatile: the compiler may elide a new and delete it sees through
+              delete p;
+            }),
+            1);
+  EXPECT_EQ(mk::test::count_allocations([] {
+              Eigen::VectorXd x = Eigen::VectorXd::Ones(100);
+              EXPECT_EQ(x.sum(), 100.0);
+            }),
+            1);
+  EXPECT_EQ(mk::test::count_allocations([] {
+              Eigen::Matrix4d m = Eigen::Matrix4d::Identity() * 2.0;
+              (void)m;
+            }),
+            0);
+}
+
 TEST(NoAllocation, EverySectionKindAndTheRoutedArm) {
   constexpr double pi = 3.14159265358979323846;
   using Ext = mk::Arm<double, 2, mk::Modal<11>, mk::ExtensibleBending>;
@@ -208,6 +227,14 @@ void expect_dynamics_allocation_free(const Arm& arm) {
   }
   typename Arm::Joints settled = q;
   EXPECT_EQ(mk::test::count_allocations([&] { mk::try_equilibrium(dyn, ws, tau, settled); }), 0) << "statics";
+  mk::DerivativeWorkspace<Arm> dws(dyn);
+  typename mk::DynamicsWorkspace<Arm>::MassMatrix dq = M, dv = M, dtau = M;
+  EXPECT_EQ(mk::test::count_allocations([&] {
+              EXPECT_EQ(mk::try_forward_dynamics_derivatives(dyn, dws, q, v, tau, a, dq, dv, dtau), mk::Status::ok);
+              EXPECT_EQ(mk::try_inverse_dynamics_derivatives(dyn, dws, q, v, a, dq, dv), mk::Status::ok);
+            }),
+            0)
+      << "derivatives";
 }
 
 TEST(NoAllocation, DynamicsGivenAWorkspace) {

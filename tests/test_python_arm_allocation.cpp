@@ -4,8 +4,8 @@
 // `out=` is given, is Python's allocation, made before these calls.)
 #include <gtest/gtest.h>
 
+#include "allocation_counter.hpp"  // first: it configures Eigen
 #include "../python/src/typed_arm.hpp"
-#include "allocation_counter.hpp"
 #include "test_support.hpp"
 
 namespace mk = modalkin;

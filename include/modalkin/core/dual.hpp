@@ -14,11 +14,12 @@ namespace modalkin {
 
 template <class Scalar>
 struct Dual {
-  Scalar v{};  // value
-  Scalar d{};  // derivative
+  // Scalar(0), not {}: an autodiff scalar's default constructor leaves its derivatives unset.
+  Scalar v = Scalar(0);  // value
+  Scalar d = Scalar(0);  // derivative
 
   constexpr Dual() = default;
-  constexpr Dual(const Scalar& value) : v(value) {}  // NOLINT: constants convert implicitly, with d = 0
+  constexpr Dual(const Scalar& value) : v(value), d(Scalar(0)) {}  // NOLINT: constants convert implicitly
   constexpr Dual(const Scalar& value, const Scalar& derivative) : v(value), d(derivative) {}
 
   Dual& operator+=(const Dual& o) {
@@ -45,18 +46,22 @@ struct Dual {
 };
 
 // clang-format off
+// The plain operand is a non-deduced S, so constants of any type that converts to S mix in (a double
+// with a Dual<Dual<double>>: the nested duals of dynamics/derivatives.hpp).
+template <class T> struct Plain { using type = T; };
+template <class S> using PlainOf = typename Plain<S>::type;
 template <class S> Dual<S> operator+(Dual<S> a, const Dual<S>& b) { return a += b; }
 template <class S> Dual<S> operator-(Dual<S> a, const Dual<S>& b) { return a -= b; }
 template <class S> Dual<S> operator*(Dual<S> a, const Dual<S>& b) { return a *= b; }
 template <class S> Dual<S> operator/(Dual<S> a, const Dual<S>& b) { return a /= b; }
-template <class S> Dual<S> operator+(Dual<S> a, const S& b) { a.v += b; return a; }
-template <class S> Dual<S> operator+(const S& a, Dual<S> b) { b.v += a; return b; }
-template <class S> Dual<S> operator-(Dual<S> a, const S& b) { a.v -= b; return a; }
-template <class S> Dual<S> operator-(const S& a, const Dual<S>& b) { return {a - b.v, -b.d}; }
-template <class S> Dual<S> operator*(const Dual<S>& a, const S& b) { return {a.v * b, a.d * b}; }
-template <class S> Dual<S> operator*(const S& a, const Dual<S>& b) { return {a * b.v, a * b.d}; }
-template <class S> Dual<S> operator/(const Dual<S>& a, const S& b) { return {a.v / b, a.d / b}; }
-template <class S> Dual<S> operator/(const S& a, const Dual<S>& b) { return Dual<S>(a) / b; }
+template <class S> Dual<S> operator+(Dual<S> a, const PlainOf<S>& b) { a.v += b; return a; }
+template <class S> Dual<S> operator+(const PlainOf<S>& a, Dual<S> b) { b.v += a; return b; }
+template <class S> Dual<S> operator-(Dual<S> a, const PlainOf<S>& b) { a.v -= b; return a; }
+template <class S> Dual<S> operator-(const PlainOf<S>& a, const Dual<S>& b) { return {a - b.v, -b.d}; }
+template <class S> Dual<S> operator*(const Dual<S>& a, const PlainOf<S>& b) { return {a.v * b, a.d * b}; }
+template <class S> Dual<S> operator*(const PlainOf<S>& a, const Dual<S>& b) { return {a * b.v, a * b.d}; }
+template <class S> Dual<S> operator/(const Dual<S>& a, const PlainOf<S>& b) { return {a.v / b, a.d / b}; }
+template <class S> Dual<S> operator/(const PlainOf<S>& a, const Dual<S>& b) { return Dual<S>(a) / b; }
 template <class S> Dual<S> operator-(const Dual<S>& a) { return {-a.v, -a.d}; }
 template <class S> Dual<S> operator+(const Dual<S>& a) { return a; }
 
@@ -66,6 +71,14 @@ template <class S> bool operator<=(const Dual<S>& a, const Dual<S>& b) { return 
 template <class S> bool operator>=(const Dual<S>& a, const Dual<S>& b) { return a.v >= b.v; }
 template <class S> bool operator==(const Dual<S>& a, const Dual<S>& b) { return a.v == b.v; }
 template <class S> bool operator!=(const Dual<S>& a, const Dual<S>& b) { return a.v != b.v; }
+template <class S> bool operator<(const Dual<S>& a, const PlainOf<S>& b) { return a.v < b; }
+template <class S> bool operator>(const Dual<S>& a, const PlainOf<S>& b) { return a.v > b; }
+template <class S> bool operator<=(const Dual<S>& a, const PlainOf<S>& b) { return a.v <= b; }
+template <class S> bool operator>=(const Dual<S>& a, const PlainOf<S>& b) { return a.v >= b; }
+template <class S> bool operator==(const Dual<S>& a, const PlainOf<S>& b) { return a.v == b; }
+template <class S> bool operator!=(const Dual<S>& a, const PlainOf<S>& b) { return a.v != b; }
+template <class S> bool operator<(const PlainOf<S>& a, const Dual<S>& b) { return a < b.v; }
+template <class S> bool operator>(const PlainOf<S>& a, const Dual<S>& b) { return a > b.v; }
 // clang-format on
 
 template <class S>

@@ -122,6 +122,26 @@ class ArmDynamics {
   const Scalar& node(int i) const noexcept { return nodes_[i]; }
   const Scalar& weight(int i) const noexcept { return weights_[i]; }
 
+  // The same dynamics in another scalar (a dual number, an autodiff type), its rest lengths as
+  // resolved here: what differentiating the algorithms through their own templates needs.
+  template <class Other>
+  auto cast() const {
+    using OtherArm = decltype(arm_.template cast<Other>());
+    typename ArmDynamics<OtherArm>::PhysicsList physics{};
+    typename ArmDynamics<OtherArm>::BodyList tips{};
+    if constexpr (A::kSections == Eigen::Dynamic) {
+      physics.resize(physics_.size());
+      tips.resize(tips_.size());
+    }
+    for (int k = 0; k < num_sections(); ++k) {
+      physics[k] = physics_[k].template cast<Other>();
+      physics[k].rest_arc_length = Other(rest_arc_[k]);
+      tips[k] = tips_[k].template cast<Other>();
+    }
+    return ArmDynamics<OtherArm>(arm_.template cast<Other>(), physics, tips, gravity_.template cast<Other>(),
+                                 num_nodes());
+  }
+
  private:
   using DualMaps = std::conditional_t<A::kSections == Eigen::Dynamic, std::vector<DualMap>,
                                       std::array<DualMap, (A::kSections > 0 ? A::kSections : 1)>>;

@@ -12,6 +12,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 
 #include <Eigen/Core>
 #include <Eigen/Eigenvalues>
@@ -74,6 +75,21 @@ struct SectionPhysics {
     limit_stiffness = k;
     return *this;
   }
+
+  template <class Other>
+  SectionPhysics<Other, Dof> cast() const {
+    SectionPhysics<Other, Dof> p;
+    p.mass = Other(mass);
+    p.slice_inertia = slice_inertia.template cast<Other>();
+    p.bending_stiffness = Other(bending_stiffness);
+    p.axial_stiffness = Other(axial_stiffness);
+    p.rest_arc_length = Other(rest_arc_length);
+    p.joint_stiffness = joint_stiffness.template cast<Other>();
+    p.joint_damping = joint_damping.template cast<Other>();
+    p.limit_stiffness = Other(limit_stiffness);
+    p.limit_tolerance = Other(limit_tolerance);
+    return p;
+  }
 };
 
 // A rigid body fixed to a section's tip frame (after its joint offset): an end plate, a payload.
@@ -88,6 +104,15 @@ struct TipBody {
     TipBody b;
     b.mass = kg;
     b.center = at;
+    return b;
+  }
+
+  template <class Other>
+  TipBody<Other> cast() const {
+    TipBody<Other> b;
+    b.mass = Other(mass);
+    b.center = center.template cast<Other>();
+    b.inertia = inertia.template cast<Other>();
     return b;
   }
 };
@@ -151,8 +176,12 @@ void validate_tip_body(const TipBody<Scalar>& b, int index) {
   if (!I.allFinite() || asymmetry > Scalar(1e-12) * (Scalar(1e-300) + I.cwiseAbs().maxCoeff())) {
     reject_physics(index, "tip body inertia", asymmetry, "must be finite and symmetric (max |I - I^T| shown)");
   }
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix<Scalar, 3, 3>> principal(I);
-  require_physical_inertia(index, "tip body inertia (principal)", principal.eigenvalues().eval());
+  // A derivative scalar's dynamics is a cast of checked double parameters (ArmDynamics::cast), and
+  // Eigen's eigensolver needs a floating-point scalar.
+  if constexpr (std::is_floating_point_v<Scalar>) {
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix<Scalar, 3, 3>> principal(I);
+    require_physical_inertia(index, "tip body inertia (principal)", principal.eigenvalues().eval());
+  }
 }
 
 }  // namespace detail
