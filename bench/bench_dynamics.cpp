@@ -2,6 +2,7 @@
 //   mass_matrix/<kind>/<model>/<N>, bias_forces/..., forward_dynamics/..., inverse_dynamics/...
 //     for the prototype's extensors at N = 3 sections (compile-time count) and at 3, 6 and 12 with a
 //     runtime count (".../dynamic/<N>": the slope in N), and for every other kind at 3 sections;
+//   forward_dynamics_derivatives/extensors/{msf11,exact}/3: a with da/dq, da/dv, da/dtau;
 //   step/<integrator>/extensors/msf11/3, and simulated_second/<integrator>/... (1000 steps of 1 ms);
 //   rollouts/extensors/msf11/3 on 1 and 2 threads: independent rollouts, each thread its own workspace.
 
@@ -77,6 +78,22 @@ void run_call(benchmark::State& state, const A& arm, Call call) {
         benchmark::DoNotOptimize(mk::try_inverse_dynamics(dyn, ws, q[k], v[k], f[k], out));
         break;
     }
+    benchmark::ClobberMemory();
+  }
+}
+
+// a = FD(q, v, tau) with da/dq, da/dv and da/dtau (dynamics/derivatives.hpp).
+template <class A>
+void run_derivatives(benchmark::State& state, const A& arm) {
+  const auto dyn = dynamics_of(arm);
+  mk::DerivativeWorkspace<A> dws(dyn);
+  const auto q = states(dyn, 0, 1), v = states(dyn, 4, 2), f = states(dyn, 200, 3);
+  typename mk::DynamicsWorkspace<A>::MassMatrix dq(dyn.num_joints(), dyn.num_joints()), dv = dq, dtau = dq;
+  typename A::Joints a(dyn.num_joints());
+  int i = 0;
+  for (auto _ : state) {
+    const int k = i++ & (kInputs - 1);
+    benchmark::DoNotOptimize(mk::try_forward_dynamics_derivatives(dyn, dws, q[k], v[k], f[k], a, dq, dv, dtau));
     benchmark::ClobberMemory();
   }
 }
@@ -160,6 +177,12 @@ const bool registered = [] {
                                                   .with_limits(0, 0.06)
                                                   .with_segments(3)),
              Call::forward_dynamics);
+  });
+  benchmark::RegisterBenchmark("forward_dynamics_derivatives/extensors/msf11/3", [](benchmark::State& s) {
+    run_derivatives(s, mk::paper::prototype_arm<double, mk::Modal<11>>());
+  });
+  benchmark::RegisterBenchmark("forward_dynamics_derivatives/extensors/exact/3", [](benchmark::State& s) {
+    run_derivatives(s, mk::paper::prototype_arm<double, mk::Exact>());
   });
   for (const auto integrator : {mk::Integrator::semi_implicit_euler, mk::Integrator::rk4}) {
     const std::string name = mk::to_string(integrator);

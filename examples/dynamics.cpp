@@ -3,14 +3,15 @@
 //      and, undamped, the energy drift of RK4 over 10 s against its step (dynamics_energy_drift.csv);
 //   2. a 25 N step of one actuator's force, as the ROBIO 2011 paper shows: overshoot and settling
 //      (dynamics_step.csv);
-//   3. a two-section tendon arm with a 50 g payload: its sag beside the kinematic pose, and the tendon
-//      tensions that hold a target pose (dynamics_tendon_sag.csv);
+//   3. a two-section tendon arm with a 50 g payload: its sag beside the kinematic pose, and the least
+//      tensions of its eight routed tendons that hold a target pose (dynamics_tendon_sag.csv);
 //   4. a 1 kHz computed-torque loop tracking the paper's spiral with dynamics on (dynamics_tracking.csv).
 // Usage: dynamics OUT [--short]
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <vector>
 #include <cstdio>
 #include <string>
@@ -161,16 +162,22 @@ bool tendon_sag(const example::Args& args) {
                  b.x(), b.y(), b.z());
   }
   const double sag = (mk::tip_pose(arm, plan).translation() - mk::tip_pose(arm, sagged).translation()).norm();
-  // Inverse statics: what holds the planned pose under load, as tensions of the antagonistic tendons.
-  Tendons::Joints hold;
+  // Inverse statics: what holds the planned pose under load, as the least tensions of four
+  // independent tendons per section, section 2's routed through section 1 (dynamics/tendon_drive.hpp).
+  Tendons::Joints hold, check;
   mk::try_holding_forces(dyn, ws, plan, hold);
-  std::printf("  tendon arm: the payload sags the tip by %.1f mm; holding the plan takes\n", 1e3 * sag);
-  for (int j = 0; j < 4; ++j) {
-    const auto [pull, release] = mk::tendon_pair_tensions(hold[j]);
-    std::printf("    section %d, %s: %.3f N on the pulling tendon, %.3f N on its antagonist\n", j / 2 + 1,
-                mk::TendonPairs::joint_name(j % 2), pull, release);
+  mk::TendonDrive<Tendons> drive(arm, std::numeric_limits<double>::infinity(), 40.0);
+  mk::TendonDrive<Tendons>::Tensions tensions;
+  const mk::TensionStatus held = drive.try_least_tensions(hold, tensions);
+  drive.try_joint_forces(tensions, check);
+  std::printf("  tendon arm: the payload sags the tip by %.1f mm; holding the plan takes (%s)\n", 1e3 * sag,
+              mk::to_string(held));
+  for (int i = 0; i < drive.num_tendons(); ++i) {
+    std::printf("    section %d, tendon at %3d deg: %.3f N%s\n", i / 4 + 1, 90 * (i % 4), tensions[i],
+                tensions[i] == 0 ? " (slack)" : "");
   }
-  return s == mk::StaticsStatus::converged && sag > 1e-4;
+  return s == mk::StaticsStatus::converged && sag > 1e-4 && held == mk::TensionStatus::ok &&
+      (check - hold).cwiseAbs().maxCoeff() < 1e-9;
 }
 
 // 4. The spiral at 1 kHz: position IK at 101 points gives the joint path (warm-started, so it is

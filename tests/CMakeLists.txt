@@ -21,6 +21,7 @@ modalkin_test(test_batch)
 modalkin_test(test_dynamics)
 modalkin_test(test_dynamics_physics)
 modalkin_test(test_dynamics_derivatives)
+modalkin_test(test_tendon_drive)
 # The batch kernels again, compiled for this CPU (its widest registers: AVX2, AVX-512), whatever the
 # preset targets; the portable test_batch runs every lane width on baseline registers.
 include(CheckCXXCompilerFlag)

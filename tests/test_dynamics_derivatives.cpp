@@ -98,8 +98,8 @@ void expect_autodiff_agreement_for_kind(std::uint64_t seed) {
     expect_autodiff_agreement<mk::Modal<11>, Kind>(sections, seed + 10 + sections, worst);
 #endif
   }
-  std::cout << Kind::name() << ": worst relative error against AutoDiff of da/dq " << worst.dq << ", da/dv "
-            << worst.dv << ", da/dtau " << worst.dtau << "\n";
+  std::cout << Kind::name() << ": worst relative error against AutoDiff of da/dq " << worst.dq << ", da/dv " << worst.dv
+            << ", da/dtau " << worst.dtau << "\n";
 }
 
 }  // namespace

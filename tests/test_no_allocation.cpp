@@ -237,6 +237,29 @@ void expect_dynamics_allocation_free(const Arm& arm) {
       << "derivatives";
 }
 
+TEST(NoAllocation, TendonDrive) {
+  using Chain = mk::Arm<double, Eigen::Dynamic, mk::Modal<11>, mk::TendonPairs>;
+  const auto t = mk::TendonPairsParametersd{}.with_length(0.12).with_radius(0.008).with_max_pull(0.012);
+  const Chain arm(Chain::SectionList{t, t, t});
+  mk::TendonDrive<Chain> drive(arm, 1000.0);
+  const mk::RoutedArm<Chain> routed(arm);
+  mk::ArmDynamics<Chain>::PhysicsList physics(3,
+                                              mk::SectionPhysics<double, 2>{}.with_mass(0.03).with_disc_inertia(0.01));
+  const mk::ArmDynamics<Chain> dyn(arm, physics);
+  mk::DynamicsWorkspace<Chain> ws(dyn);
+  const Chain::Joints q = Chain::Joints::Constant(6, 0.002), f = Chain::Joints::Constant(6, 0.5);
+  Chain::Joints tau(6), mu_ddot(6);
+  mk::TendonDrive<Chain>::Tensions tensions = mk::TendonDrive<Chain>::Tensions::Ones(12), motors = tensions;
+  EXPECT_EQ(mk::test::count_allocations([&] {
+              drive.pulls(q, motors);
+              EXPECT_EQ(drive.try_tensions(motors, q, tensions), mk::Status::ok);
+              EXPECT_EQ(drive.try_joint_forces(tensions, tau), mk::Status::ok);
+              EXPECT_EQ(drive.try_least_tensions(f, tensions), mk::TensionStatus::ok);
+              EXPECT_EQ(mk::try_forward_dynamics_in_motor_space(dyn, routed, ws, q, q, f, mu_ddot), mk::Status::ok);
+            }),
+            0);
+}
+
 TEST(NoAllocation, DynamicsGivenAWorkspace) {
   expect_dynamics_allocation_free(mk::paper::prototype_arm<double, mk::Modal<11>>());
   expect_dynamics_allocation_free(mk::paper::prototype_arm_dynamic<double, mk::Modal<11>>(4));

@@ -65,7 +65,6 @@ class DerivativeWorkspace {
   Joints& acceleration() noexcept { return acceleration_; }
 
  private:
-
   const ArmDynamics<A>* source_;
   ArmDynamics<DualArm> dual_;
   DynamicsWorkspace<DualArm> dual_ws_;
@@ -140,15 +139,14 @@ struct ForwardDynamicsDerivatives {
 // The same, allocating and throwing std::invalid_argument.
 template <class A>
 ForwardDynamicsDerivatives<A> forward_dynamics_derivatives(const ArmDynamics<A>& dyn, const typename A::Joints& q,
-                                                           const typename A::Joints& v,
-                                                           const typename A::Joints& tau) {
+                                                           const typename A::Joints& v, const typename A::Joints& tau) {
   DerivativeWorkspace<A> dws(dyn);
   const int n = dyn.num_joints();
   ForwardDynamicsDerivatives<A> d{typename A::Joints(n), {}, {}, {}};
   for (auto* m : {&d.da_dq, &d.da_dv, &d.da_dtau}) m->setZero(n, n);
-  detail::require_dynamics_ok<A>(try_forward_dynamics_derivatives(dyn, dws, q, v, tau, d.acceleration, d.da_dq,
-                                                                  d.da_dv, d.da_dtau),
-                                 "forward_dynamics_derivatives");
+  detail::require_dynamics_ok<A>(
+      try_forward_dynamics_derivatives(dyn, dws, q, v, tau, d.acceleration, d.da_dq, d.da_dv, d.da_dtau),
+      "forward_dynamics_derivatives");
   return d;
 }
 

@@ -12,3 +12,4 @@
 #include "modalkin/dynamics/quadrature.hpp"
 #include "modalkin/dynamics/simulate.hpp"
 #include "modalkin/dynamics/statics.hpp"
+#include "modalkin/dynamics/tendon_drive.hpp"

@@ -6,8 +6,8 @@
 //   try_equilibrium(dyn, ws, tau, q, options)  forward statics: from q (the start), the q where
 //                                              h(q, 0) = tau, the minimum of V(q) - tau . q nearest it,
 //                                              by Newton with a line search on that energy
-//   tendon_pair_tensions(tau)                  the least tensions >= 0 of a TendonPairs section's
-//                                              two antagonistic tendons per axis that give tau
+//
+// The least tendon tensions >= 0 that give a tau are TendonDrive's (dynamics/tendon_drive.hpp).
 //
 // Newton's matrix is the elastic stiffness (exact, dual numbers) plus gravity's, by central
 // differences of the gravity forces; the residual is exact, so the answer is too. The limit penalty
@@ -154,13 +154,6 @@ StaticsStatus try_equilibrium(const ArmDynamics<A>& dyn, DynamicsWorkspace<A>& w
   }
   if (status == StaticsStatus::converged && detail::beyond_tolerance(dyn, q)) return StaticsStatus::beyond_limits;
   return status;
-}
-
-// A TendonPairs section's joint m is the pull of one tendon of an antagonistic pair and the release
-// of the other, so its generalised force is tension(+) - tension(-); the least tensions >= 0.
-template <class Scalar>
-std::pair<Scalar, Scalar> tendon_pair_tensions(const Scalar& tau) noexcept {
-  return {std::max(tau, Scalar(0)), std::max(-tau, Scalar(0))};
 }
 
 }  // namespace modalkin

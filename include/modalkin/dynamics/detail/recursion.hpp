@@ -25,6 +25,8 @@ void forward_frames(const ArmDynamics<A>& dyn, DynamicsWorkspace<A>& ws, const t
   constexpr int kDof = A::kDof;
   const int n = dyn.num_sections();
   SectionNode<Scalar, kDof> tip;
+  tip.H_dot.setZero();  // unread without v, but GCC 12 cannot see that (-Wmaybe-uninitialized)
+  tip.H_ddot.setZero();
   Matrix4 B = dyn.arm().base().matrix(), B_dot = Matrix4::Zero(), A_k = Matrix4::Zero();
   if (gravity) A_k.template topRightCorner<3, 1>() = -dyn.gravity();
   for (int k = 0; k < n; ++k) {
