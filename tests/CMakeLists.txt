@@ -26,7 +26,9 @@ modalkin_test(test_tendon_drive)
 # preset targets; the portable test_batch runs every lane width on baseline registers.
 include(CheckCXXCompilerFlag)
 check_cxx_compiler_flag(-march=native MODALKIN_CXX_HAS_MARCH_NATIVE)
-if(MODALKIN_CXX_HAS_MARCH_NATIVE AND NOT MODALKIN_NATIVE)
+# Not in the sanitizers' build: it would sanitize the same code as test_batch at twice its compile time.
+string(FIND "${CMAKE_CXX_FLAGS}" "-fsanitize" MODALKIN_SANITIZER_FLAGS_AT)
+if(MODALKIN_CXX_HAS_MARCH_NATIVE AND NOT MODALKIN_NATIVE AND MODALKIN_SANITIZER_FLAGS_AT EQUAL -1)
   add_executable(test_batch_native test_batch.cpp)
   target_link_libraries(test_batch_native PRIVATE modalkin::modalkin modalkin_warnings GTest::gtest_main)
   # GCC 12 warns inside its own avx512fintrin.h (__Y uninitialised, reached through Eigen): a false

@@ -1,7 +1,7 @@
 // The derivatives of forward dynamics (dynamics/derivatives.hpp: the recursion in dual numbers, then
 // -M^-1 dID) against Eigen's AutoDiff through the whole of forward dynamics (the recursion, then the
 // Cholesky solve) in the library's scalar templating: a different differentiation by a different
-// route, for every kind, the exact model and Modal<11>, at feasible and straight poses.
+// route, for every kind with the exact model and two with Modal<11>, at feasible and straight poses.
 
 #include <gtest/gtest.h>
 
@@ -89,13 +89,16 @@ void expect_autodiff_agreement(int sections, std::uint64_t seed, Worst& worst) {
   }
 }
 
-template <class Kind>
+// The model enters the derivatives only through its evaluation at the nodes, which the dynamics tests
+// check for every kind and model; here Modal<11> for the kinds whose maps differ most (extensors'
+// lengths, tendon pulls), since AutoDiff through the generated MSFs is the build's slowest compile.
+template <class Kind, bool kWithModal>
 void expect_autodiff_agreement_for_kind(std::uint64_t seed) {
   Worst worst;
   for (int sections : {1, 3}) {
     expect_autodiff_agreement<mk::Exact, Kind>(sections, seed + sections, worst);
 #ifndef MODALKIN_SANITIZED  // AutoDiff through the generated MSFs takes the sanitizers' compiler minutes
-    expect_autodiff_agreement<mk::Modal<11>, Kind>(sections, seed + 10 + sections, worst);
+    if constexpr (kWithModal) expect_autodiff_agreement<mk::Modal<11>, Kind>(sections, seed + 10 + sections, worst);
 #endif
   }
   std::cout << Kind::name() << ": worst relative error against AutoDiff of da/dq " << worst.dq << ", da/dv " << worst.dv
@@ -104,17 +107,17 @@ void expect_autodiff_agreement_for_kind(std::uint64_t seed) {
 
 }  // namespace
 
-TEST(DynamicsDerivatives, ExtensorsMatchAutoDiff) { expect_autodiff_agreement_for_kind<mk::Extensors>(1100); }
+TEST(DynamicsDerivatives, ExtensorsMatchAutoDiff) { expect_autodiff_agreement_for_kind<mk::Extensors, true>(1100); }
 TEST(DynamicsDerivatives, SegmentedExtensorsMatchAutoDiff) {
-  expect_autodiff_agreement_for_kind<mk::SegmentedExtensors>(1200);
+  expect_autodiff_agreement_for_kind<mk::SegmentedExtensors, false>(1200);
 }
 TEST(DynamicsDerivatives, ExtensibleBendingMatchesAutoDiff) {
-  expect_autodiff_agreement_for_kind<mk::ExtensibleBending>(1300);
+  expect_autodiff_agreement_for_kind<mk::ExtensibleBending, false>(1300);
 }
 TEST(DynamicsDerivatives, InextensibleBendingMatchesAutoDiff) {
-  expect_autodiff_agreement_for_kind<mk::InextensibleBending>(1400);
+  expect_autodiff_agreement_for_kind<mk::InextensibleBending, false>(1400);
 }
-TEST(DynamicsDerivatives, TendonPairsMatchAutoDiff) { expect_autodiff_agreement_for_kind<mk::TendonPairs>(1500); }
+TEST(DynamicsDerivatives, TendonPairsMatchAutoDiff) { expect_autodiff_agreement_for_kind<mk::TendonPairs, true>(1500); }
 
 TEST(DynamicsDerivatives, BadInputIsRejectedAndLeavesTheOutputs) {
   std::mt19937_64 rng(7);

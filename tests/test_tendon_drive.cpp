@@ -23,8 +23,10 @@ using Drive = mk::TendonDrive<Chain>;
 Chain sample_chain() {
   Chain::SectionList s;
   for (int k = 0; k < 3; ++k) {
-    s[k] = mk::TendonPairsParametersd{}.with_length(0.15 + 0.02 * k).with_radius(0.012 - 0.002 * k).with_max_pull(
-        0.012 - 0.002 * k);
+    s[k] = mk::TendonPairsParametersd{}
+               .with_length(0.15 + 0.02 * k)
+               .with_radius(0.012 - 0.002 * k)
+               .with_max_pull(0.012 - 0.002 * k);
   }
   Chain::OffsetList o;
   o[0] = Eigen::Translation3d(0, 0, 0.004) * Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitZ());
@@ -130,8 +132,8 @@ TEST(TendonDrive, ASlackTendonCarriesNoTension) {
 TEST(TendonDrive, LeastTensionsHoldAPoseUnderGravityAndStaticsReturnsToIt) {
   using Two = mk::Arm<double, 2, mk::Exact, mk::TendonPairs>;
   const auto section = mk::TendonPairsParametersd{}.with_length(0.18).with_radius(0.01).with_max_pull(0.015);
-  const Two arm({section, section}, {Eigen::Isometry3d(Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitZ())),
-                                     Eigen::Isometry3d::Identity()});
+  const Two arm({section, section},
+                {Eigen::Isometry3d(Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitZ())), Eigen::Isometry3d::Identity()});
   mk::ArmDynamics<Two>::PhysicsList physics;
   physics.fill(mk::SectionPhysics<double, 2>{}.with_mass(0.04).with_disc_inertia(0.01).with_bending_stiffness(0.1));
   mk::ArmDynamics<Two>::BodyList tips;

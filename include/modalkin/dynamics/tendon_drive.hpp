@@ -58,7 +58,7 @@ class TendonDrive {
   explicit TendonDrive(const Chain& arm, const Scalar& stiffness = Scalar(std::numeric_limits<double>::infinity()),
                        const Scalar& max_tension = Scalar(std::numeric_limits<double>::infinity()))
       : routed_(arm), stiffness_(stiffness), max_tension_(max_tension) {
-    if (!(stiffness > Scalar(0)) || !(max_tension > Scalar(0)) || stiffness != stiffness) {
+    if (!(stiffness > Scalar(0)) || !(max_tension > Scalar(0))) {  // NaN fails too
       throw std::invalid_argument("modalkin: TendonDrive: stiffness and max_tension must be > 0");
     }
     u_.setZero(arm.num_joints());
