@@ -106,13 +106,7 @@ class TendonDrive {
         !(pretension >= Scalar(0)) || !(pretension < Scalar(std::numeric_limits<double>::infinity()))) {
       return TensionStatus::invalid_input;
     }
-    // R^T u = tau with R unit lower-triangular: R^T is unit upper-triangular, back substitution.
-    const auto& R = routed_.motor_map();
-    for (int i = routed_.num_joints() - 1; i >= 0; --i) {
-      Scalar s = tau[i];
-      for (int k = i + 1; k < routed_.num_joints(); ++k) s -= R(k, i) * u_[k];
-      u_[i] = s;
-    }
+    u_.noalias() = routed_.chain_joint_map().transpose() * tau;  // u = R^-T tau, R^-1 the routing's own
     if (!u_.allFinite()) return TensionStatus::invalid_input;
     for (int i = 0; i < routed_.num_joints(); ++i) {
       t[opposite_first(i)] = std::max(u_[i], Scalar(0)) + pretension;
