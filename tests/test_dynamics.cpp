@@ -6,12 +6,15 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <iostream>
 #include <random>
+#include <type_traits>
 #include <vector>
 
 #include "dynamics_arms.hpp"
 #include "dynamics_brute_force.hpp"
+#include "modalkin/dynamics/detail/section_nodes.hpp"
 #include "modalkin/dynamics/dynamics.hpp"
 
 namespace mk = modalkin;
@@ -125,3 +128,62 @@ TEST(Dynamics, InextensibleBendingMatchesABruteForceLagrangian) {
   expect_brute_force_agreement_for_kind<mk::InextensibleBending>(400);
 }
 TEST(Dynamics, TendonPairsMatchABruteForceLagrangian) { expect_brute_force_agreement_for_kind<mk::TendonPairs>(500); }
+
+namespace {
+// The dynamics evaluates a polynomial model's nodes a SIMD register at a time (kNodeBlock: 2 or 4 by
+// the build); every block width must give the one-node-at-a-time values, partial blocks included.
+template <int W, class A>
+double worst_block_difference(const mk::ArmDynamics<A>& dyn, const mk::detail::SectionMotion<A>& motion) {
+  using Node = mk::detail::SectionNode<double, A::kDof>;
+  double worst = 0;
+  const auto compare = [&worst](const Eigen::Matrix4d& a, const Eigen::Matrix4d& b) {
+    worst = std::max(worst, (a - b).cwiseAbs().maxCoeff());
+  };
+  for (int first = 0; first < dyn.num_nodes(); first += W) {
+    const int count = std::min(W, dyn.num_nodes() - first);
+    std::array<Node, W> block;
+    mk::detail::section_points<W>(
+        motion, [&](int l) { return dyn.node(first + l); }, count, block.data());
+    for (int l = 0; l < count; ++l) {
+      Node one;
+      mk::detail::section_points<1>(
+          motion, [&](int) { return dyn.node(first + l); }, 1, &one);
+      compare(block[l].H, one.H);
+      if (motion.moving) {
+        compare(block[l].H_dot, one.H_dot);
+        compare(block[l].H_ddot, one.H_ddot);
+      }
+      for (int m = 0; m < A::kDof; ++m) compare(block[l].dH[m], one.dH[m]);
+    }
+  }
+  return worst;
+}
+
+template <class Kind>
+void expect_node_blocks_agree(std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  const auto arm = mk::test::sample_arm<mk::Modal<11>, Kind>(2, rng);
+  const auto dyn = mk::test::sample_dynamics(arm, rng);
+  for (int trial = 0; trial < 20; ++trial) {
+    const auto q = mk::test::random_joints(dyn, rng);
+    const auto v = mk::test::random_velocity(dyn, rng);
+    for (int k = 0; k < dyn.num_sections(); ++k) {
+      using A = std::decay_t<decltype(arm)>;
+      const typename A::SectionJoints qk = q.template segment<A::kDof>(A::kDof * k);
+      const typename A::SectionJoints vk = v.template segment<A::kDof>(A::kDof * k);
+      mk::detail::SectionMotion<A> motion;
+      mk::detail::section_motion(dyn, k, qk, &vk, motion);
+      EXPECT_LT(worst_block_difference<2>(dyn, motion), 1e-13);
+      EXPECT_LT(worst_block_difference<4>(dyn, motion), 1e-13);
+      EXPECT_LT(worst_block_difference<8>(dyn, motion), 1e-13);
+      mk::detail::section_motion(dyn, k, qk, nullptr, motion);
+      EXPECT_LT(worst_block_difference<4>(dyn, motion), 1e-13);
+    }
+  }
+}
+}  // namespace
+
+TEST(Dynamics, NodeBlocksOnSimdLanesMatchOneNodeAtATime) {
+  expect_node_blocks_agree<mk::Extensors>(600);
+  expect_node_blocks_agree<mk::TendonPairs>(700);
+}

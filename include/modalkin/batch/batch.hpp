@@ -14,7 +14,7 @@
 // A row's result is the scalar function's to 2e-15 of its scale (SIMD contracts a*b+c differently);
 // rows that are not ok hold NaN and spoil no other row. Each returns how many rows are ok.
 //
-// The MSF models run vectorised, lanes = configurations (batch/detail/kernels.hpp, batch/lanes.hpp);
+// The MSF models run vectorised, lanes = configurations (batch/detail/kernels.hpp, core/lanes.hpp);
 // the others (exact, CP) row by row. noexcept, no allocation for a compile-time section count. Given
 // Workers (batch/workers.hpp), the rows are shared among its threads, with results bit-identical to the
 // single-threaded call. The lane count is the first template argument (batch_pose<4>(...)), by default

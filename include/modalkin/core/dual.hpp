@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <ostream>
+#include <type_traits>
 
 #include <Eigen/Core>
 
@@ -21,6 +22,9 @@ struct Dual {
   constexpr Dual() = default;
   constexpr Dual(const Scalar& value) : v(value), d(Scalar(0)) {}  // NOLINT: constants convert implicitly
   constexpr Dual(const Scalar& value, const Scalar& derivative) : v(value), d(derivative) {}
+  // A constant for a Scalar that takes numbers only explicitly (SIMD lanes: the dynamics' nodes).
+  template <class T, std::enable_if_t<std::is_arithmetic_v<T> && !std::is_convertible_v<T, Scalar>, int> = 0>
+  constexpr explicit Dual(T constant) : v(Scalar(constant)), d(Scalar(0)) {}
 
   Dual& operator+=(const Dual& o) {
     v += o.v;

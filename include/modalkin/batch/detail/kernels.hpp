@@ -1,6 +1,6 @@
 #pragma once
 // The batch functions' inner loops (batch/batch.hpp): one block of W configurations at a time, lanes =
-// configurations (batch/lanes.hpp). A linear kind's map (kLinearMap) runs on the lanes with its own
+// configurations (core/lanes.hpp). A linear kind's map (kLinearMap) runs on the lanes with its own
 // scalar code; any other map lane by lane (it may take square roots and arcsines); the generated MSFs
 // and every product after them run on whole lanes.
 //
@@ -17,7 +17,7 @@
 #include "modalkin/batch/array.hpp"
 #include "modalkin/generated/msf.hpp"
 #include "modalkin/batch/detail/lane_frames.hpp"
-#include "modalkin/batch/lanes.hpp"
+#include "modalkin/core/lanes.hpp"
 #include "modalkin/core/status.hpp"
 #include "modalkin/core/xi.hpp"
 #include "modalkin/kinds/kind.hpp"

@@ -5,7 +5,7 @@
 
 #include <Eigen/Core>
 
-#include "modalkin/batch/lanes.hpp"
+#include "modalkin/core/lanes.hpp"
 #include "modalkin/core/section_elements.hpp"
 
 namespace modalkin::detail {

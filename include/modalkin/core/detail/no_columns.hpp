@@ -1,7 +1,7 @@
 #pragma once
 // Arguments for the generated MSFs (generated/msf_order_NN.hpp) when only the elements are wanted:
 // no derivative columns, so the column loop (for m < dc.cols()) compiles away. Any scalar works,
-// Eigen's or a lane type's (batch/lanes.hpp), since neither goes through an Eigen matrix.
+// Eigen's or a lane type's (core/lanes.hpp), since neither goes through an Eigen matrix.
 
 namespace modalkin::detail {
 

@@ -3,6 +3,9 @@
 // out, the slices' forces and moments section by section, the composite force back; and the mass
 // matrix's columns from the moments. Inputs are checked by the callers (dynamics/*.hpp).
 
+#include <algorithm>
+#include <array>
+
 #include <Eigen/Core>
 
 #include "modalkin/dynamics/detail/section_nodes.hpp"
@@ -33,7 +36,9 @@ void forward_frames(const ArmDynamics<A>& dyn, DynamicsWorkspace<A>& ws, const t
     const typename A::SectionJoints qk = q.template segment<kDof>(kDof * k);
     typename A::SectionJoints vk;
     if (v != nullptr) vk = v->template segment<kDof>(kDof * k);
-    section_node(dyn, k, qk, v != nullptr ? &vk : nullptr, Scalar(1), tip);
+    SectionMotion<A> motion;
+    section_motion(dyn, k, qk, v != nullptr ? &vk : nullptr, motion);
+    section_tip(motion, tip);
     const Matrix4& O = dyn.offset_matrix(k);
     ws.E[k].noalias() = tip.H * O;
     for (int m = 0; m < kDof; ++m) ws.dE[k][m].noalias() = tip.dH[m] * O;
@@ -127,12 +132,18 @@ void section_pass(const ArmDynamics<A>& dyn, DynamicsWorkspace<A>& ws, int k, co
   for (auto& N : ws.N0[k]) N.setZero();
   ws.own[k].setZero();
   Q.setZero();
-  SectionNode<Scalar, kDof> node;
-  for (int i = 0; i < dyn.num_nodes(); ++i) {
-    section_node(dyn, k, qk, v != nullptr ? &vk : nullptr, dyn.node(i), node);
-    add_point(ws, k, node, ak_ptr, (dyn.weight(i) * dyn.slice_pseudo_inertia(k)).eval(), force, mass, ws.force[k], Q,
-              ws.S0[k], ws.N0[k], ws.own[k]);
+  SectionMotion<A> motion;
+  section_motion(dyn, k, qk, v != nullptr ? &vk : nullptr, motion);
+  std::array<SectionNode<Scalar, kDof>, kNodeBlock<A>> block;
+  for (int first = 0; first < dyn.num_nodes(); first += kNodeBlock<A>) {
+    const int count = std::min(kNodeBlock<A>, dyn.num_nodes() - first);
+    section_nodes(dyn, motion, first, count, block.data());
+    for (int l = 0; l < count; ++l) {
+      add_point(ws, k, block[l], ak_ptr, (dyn.weight(first + l) * dyn.slice_pseudo_inertia(k)).eval(), force, mass,
+                ws.force[k], Q, ws.S0[k], ws.N0[k], ws.own[k]);
+    }
   }
+  SectionNode<Scalar, kDof>& node = block[0];
   if (dyn.has_tip_body(k)) {  // a point at the tip frame E_k, its derivatives those of E_k
     node.H = ws.E[k];
     node.H_dot = ws.E_dot[k];

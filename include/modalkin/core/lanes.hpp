@@ -1,7 +1,8 @@
 #pragma once
-// Lanes<Scalar, W>: W values of one scalar, one per configuration, with the arithmetic the generated
-// MSFs (generated/msf_order_NN.hpp) and the arm's products use, so that one pass over a block of W
-// configurations runs in SIMD registers with lanes = configurations.
+// Lanes<Scalar, W>: W values of one scalar with the arithmetic the generated MSFs
+// (generated/msf_order_NN.hpp) and the arm's products use, so that one pass over W of them runs in
+// SIMD registers: the batch functions' lanes are configurations (batch/), the dynamics' are a
+// section's quadrature nodes (dynamics/detail/section_nodes.hpp).
 //
 // With GCC or Clang the values are one of their vector types (vector_size): every operation is a
 // whole-register instruction for what the build targets (SSE2: 2 doubles, AVX2: 4, AVX-512: 8; a
