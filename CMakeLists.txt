@@ -7,6 +7,11 @@ include(CMakePackageConfigHelpers)
 option(MODALKIN_BUILD_TESTS "Build the GoogleTest suite" ${PROJECT_IS_TOP_LEVEL})
 option(MODALKIN_BUILD_BENCHMARKS "Build the Google Benchmark suite" ${PROJECT_IS_TOP_LEVEL})
 option(MODALKIN_BUILD_EXAMPLES "Build the example programs" ${PROJECT_IS_TOP_LEVEL})
+# The tests whose job is numbers against independent references (brute-force Lagrangians, AutoDiff,
+# every kind against every other, the IK suites): the sanitizers' build leaves them out, since the
+# code they reach is reached by the other tests too; with the examples they were two fifths of its
+# compile time (docs/contract.md).
+option(MODALKIN_REFERENCE_TESTS "Build the tests that check results against independent references" ON)
 option(MODALKIN_WERROR "Treat warnings as errors (CI)" OFF)
 option(MODALKIN_WITH_NLOPT "Provide modalkin::nlopt, the NLopt pose solver" ON)
 option(MODALKIN_NATIVE "Compile the benchmarks and examples for this machine's CPU (-march=native)" OFF)

@@ -11,8 +11,9 @@ cmake --preset ci >/dev/null
 cmake --build --preset ci -j "$jobs"
 ctest --preset ci -j "$jobs"
 
-# The same suite under AddressSanitizer and UndefinedBehaviorSanitizer (the generator, install and
-# figure checks, which run no project C++, are left out there).
+# The suite again under AddressSanitizer and UndefinedBehaviorSanitizer, without what adds compile
+# time and no code the rest does not reach: the examples, the reference tests (MODALKIN_REFERENCE_TESTS
+# in CMakeLists.txt) and the generator, install and figure checks, which run no project C++.
 cmake --preset asan >/dev/null
 cmake --build --preset asan -j "$jobs"
 ctest --preset asan -j "$jobs"

@@ -16,12 +16,14 @@ modalkin_test(test_jacobian)
 modalkin_test(test_ik_position)
 modalkin_test(test_continuity)
 modalkin_test(test_no_allocation)
-modalkin_test(test_section_kinds)
 modalkin_test(test_batch)
-modalkin_test(test_dynamics)
 modalkin_test(test_dynamics_physics)
-modalkin_test(test_dynamics_derivatives)
 modalkin_test(test_tendon_drive)
+if(MODALKIN_REFERENCE_TESTS)  # CMakeLists.txt says why the sanitizers' build leaves these out
+  modalkin_test(test_section_kinds)
+  modalkin_test(test_dynamics)
+  modalkin_test(test_dynamics_derivatives)
+endif()
 # The batch kernels again, compiled for this CPU (its widest registers: AVX2, AVX-512), whatever the
 # preset targets; the portable test_batch runs every lane width on baseline registers.
 include(CheckCXXCompilerFlag)
@@ -71,10 +73,12 @@ if(MODALKIN_WITH_NLOPT)
   # Cold-start IK on the seeded suites of every kind (bench/ik_suites.cpp, the report's table): every
   # target reached, none called unreachable; the pose solver's wall-time budget lifted so that the
   # counts do not depend on the machine's load.
-  add_executable(ik_suites_check ${PROJECT_SOURCE_DIR}/bench/ik_suites.cpp)
-  target_include_directories(ik_suites_check PRIVATE ${PROJECT_SOURCE_DIR}/bench)
-  target_link_libraries(ik_suites_check PRIVATE modalkin::nlopt modalkin_warnings)
-  add_test(NAME ik_suites COMMAND ik_suites_check --targets 1000 --untimed --no-budget)
+  if(MODALKIN_REFERENCE_TESTS)
+    add_executable(ik_suites_check ${PROJECT_SOURCE_DIR}/bench/ik_suites.cpp)
+    target_include_directories(ik_suites_check PRIVATE ${PROJECT_SOURCE_DIR}/bench)
+    target_link_libraries(ik_suites_check PRIVATE modalkin::nlopt modalkin_warnings)
+    add_test(NAME ik_suites COMMAND ik_suites_check --targets 1000 --untimed --no-budget)
+  endif()
   find_package(Threads REQUIRED)
   modalkin_test(test_threads modalkin::nlopt Threads::Threads)
   modalkin_test(test_python_arm_allocation modalkin::nlopt Threads::Threads)  # the Python arm's C++ side
