@@ -10,7 +10,7 @@ function(modalkin_example name)
   endif()
 endfunction()
 
-foreach(name quickstart resolved_rate shape_conversion batch dynamics)
+foreach(name quickstart resolved_rate shape_conversion batch dynamics cantilever)
   modalkin_example(${name})
 endforeach()
 if(MODALKIN_WITH_NLOPT)

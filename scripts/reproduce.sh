@@ -12,7 +12,7 @@ mkdir -p "$out"
 cmake --preset release -DMODALKIN_BUILD_TESTS=OFF >/dev/null
 cmake --build --preset release -j "$(nproc)"
 
-for example in quickstart resolved_rate tendon_arm shape_conversion batch dynamics; do
+for example in quickstart resolved_rate tendon_arm shape_conversion batch dynamics cantilever; do
   "build/release/examples/$example" "$out"
 done
 for example in msf_accuracy forward_motions tracking orientation_tracking inspection \
