@@ -3,7 +3,8 @@
 //     for the prototype's extensors at N = 3 sections (compile-time count) and at 3, 6 and 12 with a
 //     runtime count (".../dynamic/<N>": the slope in N), and for every other kind at 3 sections;
 //   forward_dynamics_derivatives/extensors/{msf11,exact}/3: a with da/dq, da/dv, da/dtau;
-//   step/<integrator>/extensors/msf11/3, and simulated_second/<integrator>/... (1000 steps of 1 ms);
+//   step/<integrator>/extensors/msf11/3 and .../dynamic/<N> at 3, 6 and 12, and
+//     simulated_second/<integrator>/... (1000 steps of 1 ms);
 //   rollouts/extensors/msf11/3 on 1 and 2 threads: independent rollouts, each thread its own workspace.
 
 #include <benchmark/benchmark.h>
@@ -190,6 +191,13 @@ const bool registered = [] {
       run_steps(s, mk::paper::prototype_arm<double, mk::Modal<11>>(), integrator, 1,
                 integrator == mk::Integrator::rk4 ? 1e-4 : 1e-3);  // RK4 at a step it resolves
     });
+    for (const int n : {3, 6, 12}) {
+      benchmark::RegisterBenchmark(("step/" + name + "/extensors/msf11/dynamic/" + std::to_string(n)).c_str(),
+                                   [integrator, n](benchmark::State& s) {
+                                     run_steps(s, mk::paper::prototype_arm_dynamic<double, mk::Modal<11>>(n),
+                                               integrator, 1, integrator == mk::Integrator::rk4 ? 1e-4 : 1e-3);
+                                   });
+    }
   }
   benchmark::RegisterBenchmark("simulated_second/semi_implicit_euler/extensors/msf11/3", [](benchmark::State& s) {
     run_steps(s, mk::paper::prototype_arm<double, mk::Modal<11>>(), mk::Integrator::semi_implicit_euler, 1000, 1e-3);

@@ -30,9 +30,9 @@ constexpr double kLength = 0.15;  // m, the prototype's rest length (docs/dynami
 constexpr double kGravity = 9.81;
 
 struct Sag {
-  double sag = 0;     // m, the tip's drop below the base's height
-  double reach = 0;   // m, the tip's horizontal distance from the base
-  double bend = 0;    // rad, the tip's rotation
+  double sag = 0;    // m, the tip's drop below the base's height
+  double reach = 0;  // m, the tip's horizontal distance from the base
+  double bend = 0;   // rad, the tip's rotation
   bool ok = false;
 };
 
@@ -85,11 +85,11 @@ int main(int argc, char** argv) {
               weight.sag / (mu * kGravity * std::pow(L, 4) / (8 * EI_stiff)),
               load_alone / (payload * kGravity * std::pow(L, 3) / (3 * EI_stiff)));
   ok = ok && weight.ok && loaded.ok && std::abs(weight.sag / cc_weight - 1) < 0.01 &&
-       std::abs(load_alone / cc_load - 1) < 0.01;
-  std::fprintf(csv.get(), "stiff_weight,%.6g,0,%.8e,%.8e,%.8e,%.8e\n", EI_stiff, weight.sag, weight.reach,
-               weight.bend, mu * kGravity * std::pow(L, 4) / (8 * EI_stiff));
-  std::fprintf(csv.get(), "stiff_payload,%.6g,%.3g,%.8e,%.8e,%.8e,%.8e\n", EI_stiff, payload, loaded.sag,
-               loaded.reach, loaded.bend,
+      std::abs(load_alone / cc_load - 1) < 0.01;
+  std::fprintf(csv.get(), "stiff_weight,%.6g,0,%.8e,%.8e,%.8e,%.8e\n", EI_stiff, weight.sag, weight.reach, weight.bend,
+               mu * kGravity * std::pow(L, 4) / (8 * EI_stiff));
+  std::fprintf(csv.get(), "stiff_payload,%.6g,%.3g,%.8e,%.8e,%.8e,%.8e\n", EI_stiff, payload, loaded.sag, loaded.reach,
+               loaded.bend,
                mu * kGravity * std::pow(L, 4) / (8 * EI_stiff) + payload * kGravity * std::pow(L, 3) / (3 * EI_stiff));
 
   // The prototype's own stiffness: large bends, where only a rod model can say the truth.
