@@ -86,6 +86,18 @@ void expect_allocation_free() {
             0);
 }
 
+// Out of reach: the solver's last word (the reach bound, arm/reach.hpp) allocates nothing either, and
+// says unreachable where the bound is known (a linear map).
+template <class Arm, class Solve>
+void expect_out_of_reach_allocation_free(const Solve& solve) {
+  const Eigen::Vector3d far(10.0, 0.0, 0.0);
+  mk::SolveStatus status = mk::SolveStatus::converged;
+  EXPECT_EQ(mk::test::count_allocations([&] { status = solve(far); }), 0) << "position IK, a target out of reach";
+  if constexpr (mk::kHasLinearMap<typename Arm::Kind>) {
+    EXPECT_EQ(status, mk::SolveStatus::unreachable);
+  }
+}
+
 // Every section kind, and the tendon-routed arm in motor space.
 template <class Arm>
 void expect_kind_allocation_free(const Arm& arm) {
@@ -107,6 +119,8 @@ void expect_kind_allocation_free(const Arm& arm) {
   });
   EXPECT_EQ(ik, 0) << "position IK";
   EXPECT_GT(converged, 0);
+  expect_out_of_reach_allocation_free<Arm>(
+      [&](const Eigen::Vector3d& far) { return mk::solve_position(arm, far, arm.zero_joints()).status; });
 }
 
 // The counter itself: it must see both kinds of heap allocation, or every zero below means nothing.
@@ -176,6 +190,8 @@ void expect_runtime_allocation_free(const Arm& arm) {
   });
   EXPECT_EQ(ik, 0) << "position IK";
   EXPECT_GT(converged, 0);
+  expect_out_of_reach_allocation_free<Arm>(
+      [&](const Eigen::Vector3d& far) { return mk::solve_position(arm, solver, far, start).status; });
 }
 
 TEST(NoAllocation, RuntimeSectionCountGivenAWorkspace) {

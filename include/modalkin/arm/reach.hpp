@@ -42,16 +42,21 @@ ReachBound reach_bound(const A& arm) noexcept {
     double distance = 0, angle = 0;
     for (int k = 0; k < arm.num_sections(); ++k) {
       double longest = 0, widest = 0;
-      typename A::SectionJoints lower, upper;  // a chain's section box: no allocation for any section count
+      typename A::SectionJoints lower, upper;  // section boxes: no allocation for any section count
       if constexpr (!kMapsJoints<A>) section_limits(arm, k, lower, upper);
       for (long corner = 0; corner < (1L << box_dims); ++corner) {
         typename A::SectionJoints qk;
-        if constexpr (kMapsJoints<A>) {
-          const typename A::Joints low = lower_limits(arm), high = upper_limits(arm);
-          typename A::Joints motors(arm.num_joints()), q(arm.num_joints());
-          for (int j = 0; j < arm.num_joints(); ++j) motors[j] = (corner >> j) & 1 ? high[j] : low[j];
-          arm.chain_joints(motors, q);
-          qk = q.template segment<kDof>(kDof * k);
+        if constexpr (kMapsJoints<A>) {  // q_k = rows k of M^-1 times the corner's motors, column by column
+          qk.setZero();
+          for (int s = 0; s < arm.num_sections(); ++s) {
+            typename A::SectionJoints low, high;
+            section_limits(arm, s, low, high);
+            for (int m = 0; m < kDof; ++m) {
+              const int j = kDof * s + m;
+              qk += arm.chain_joint_map().col(j).template segment<kDof>(kDof * k) *
+                  ((corner >> j) & 1 ? high[m] : low[m]);
+            }
+          }
         } else {
           for (int m = 0; m < kDof; ++m) qk[m] = (corner >> m) & 1 ? upper[m] : lower[m];
         }
