@@ -76,8 +76,9 @@ void section_motion(const ArmDynamics<A>& dynamics, int k, const typename A::Sec
 // How many nodes section_nodes takes at once: a SIMD register of them for a polynomial model in
 // double, one otherwise (an autodiff or dual scalar, or a model with sines and square roots).
 template <class A>
-inline constexpr int kNodeBlock =
-    A::Model::evaluates_on_lanes&& std::is_same_v<typename A::Scalar, double> ? simd::kDefaultLanes : 1;
+inline constexpr bool kNodesOnLanes = bool(A::Model::evaluates_on_lanes) && std::is_same_v<typename A::Scalar, double>;
+template <class A>
+inline constexpr int kNodeBlock = kNodesOnLanes<A> ? simd::kDefaultLanes : 1;
 
 template <class L, int Cols>
 struct LaneColumns {  // the same dc in every lane, for the generated MSFs
