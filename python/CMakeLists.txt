@@ -15,9 +15,12 @@ find_package(nanobind CONFIG REQUIRED PATHS ${nanobind_ROOT} NO_DEFAULT_PATH)
 # One file per section kind instantiates its arm for every model; they compile in parallel.
 nanobind_add_module(_modalkin NOMINSIZE NB_SUPPRESS_WARNINGS
   src/module.cpp src/arrays.cpp src/thread_pool.cpp src/model_list.cpp
-  src/bind_types.cpp src/bind_arm.cpp src/bind_solvers.cpp src/bind_geometry.cpp
+  src/bind_types.cpp src/bind_arm.cpp src/bind_solvers.cpp src/bind_geometry.cpp src/bind_dynamics.cpp
   src/instantiate_extensors.cpp src/instantiate_extensible_bending.cpp src/instantiate_inextensible_bending.cpp
-  src/instantiate_tendon_pairs.cpp src/instantiate_routed_tendon_pairs.cpp src/instantiate_segmented_extensors.cpp)
+  src/instantiate_tendon_pairs.cpp src/instantiate_routed_tendon_pairs.cpp src/instantiate_segmented_extensors.cpp
+  src/instantiate_dynamics_extensors.cpp src/instantiate_dynamics_extensible_bending.cpp
+  src/instantiate_dynamics_inextensible_bending.cpp src/instantiate_dynamics_tendon_pairs.cpp
+  src/instantiate_dynamics_segmented_extensors.cpp)
 target_link_libraries(_modalkin PRIVATE modalkin::nlopt modalkin_warnings modalkin_native)  # native: MODALKIN_NATIVE
 target_compile_features(_modalkin PRIVATE cxx_std_17)
 

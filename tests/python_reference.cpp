@@ -2,14 +2,21 @@
 // kind, the prototype at its compile-time size among them, each arm's description, poses, Jacobians and
 // solves at fixed configurations, as JSON on stdout (17 significant digits: every double exactly).
 // With --scenarios: the paper's scenarios (modalkin/paper/scenarios.hpp) for python/modalkin/paper.py.
+// With --dynamics: for arms of every kind with physical parameters (dynamics_arms.hpp), the dynamics'
+// results at fixed states, statics, and rollouts (python/tests/test_dynamics_reference.py).
 #include <cstdio>
 #include <string>
 #include <vector>
 
+#include <random>
+
+#include <modalkin/dynamics/dynamics.hpp>
 #include <modalkin/ik/pose.hpp>
 #include <modalkin/modalkin.hpp>
 #include <modalkin/paper/prototype.hpp>
 #include <modalkin/paper/scenarios.hpp>
+
+#include "dynamics_arms.hpp"
 
 namespace mk = modalkin;
 
@@ -172,9 +179,146 @@ void print_scenarios() {
   std::printf("\n}");
 }
 
+namespace {
+
+void print_vector(const char* name, const Eigen::VectorXd& v, const char* after = ", ") {
+  std::printf("\"%s\": ", name);
+  print_numbers(v.data(), static_cast<int>(v.size()));
+  std::printf("%s", after);
+}
+
+template <class A>
+void print_dynamics_case(const char* kind, const char* model, const mk::ArmDynamics<A>& dyn) {
+  constexpr bool tendons = std::is_same_v<typename A::Kind, mk::TendonPairs>;
+  const A& arm = dyn.arm();
+  std::printf("%s\n{\"kind\": \"%s\", \"model\": \"%s\", \"sections\": [", first_case ? "" : ",", kind, model);
+  first_case = false;
+  for (int k = 0; k < arm.num_sections(); ++k) {
+    if (k) std::printf(", ");
+    print_fields(arm.sections()[static_cast<std::size_t>(k)]);
+  }
+  std::printf("],\n \"joint_offsets\": [");
+  for (int k = 0; k < arm.num_sections(); ++k) {
+    if (k) std::printf(", ");
+    print_rows(arm.joint_offset(k).matrix());
+  }
+  std::printf("],\n \"base\": ");
+  print_rows(arm.base().matrix());
+  std::printf(",\n \"physics\": [");
+  for (int k = 0; k < arm.num_sections(); ++k) {
+    const auto& p = dyn.physics(k);
+    std::printf("%s{\"mass\": %.17g, ", k ? ", " : "", p.mass);
+    print_vector("slice_inertia", p.slice_inertia);
+    std::printf("\"bending_stiffness\": %.17g, \"axial_stiffness\": %.17g, \"rest_arc_length\": %.17g, ",
+                p.bending_stiffness, p.axial_stiffness, dyn.rest_arc_length(k));
+    print_vector("joint_stiffness", p.joint_stiffness);
+    print_vector("joint_damping", p.joint_damping);
+    std::printf("\"limit_stiffness\": %.17g, \"limit_tolerance\": %.17g}", p.limit_stiffness, p.limit_tolerance);
+  }
+  std::printf("],\n \"tips\": [");
+  for (int k = 0; k < arm.num_sections(); ++k) {
+    const auto& b = dyn.tip_body(k);
+    std::printf("%s{\"mass\": %.17g, ", k ? ", " : "", b.mass);
+    print_vector("center", b.center);
+    std::printf("\"inertia\": ");
+    print_rows(b.inertia);
+    std::printf("}");
+  }
+  std::printf("],\n ");
+  print_vector("gravity", dyn.gravity());
+  std::printf("\"nodes\": %d,\n \"states\": [", dyn.num_nodes());
+  std::mt19937_64 rng(7);
+  for (int i = 0; i < 3; ++i) {
+    const typename A::Joints q = mk::test::random_joints(dyn, rng), v = mk::test::random_velocity(dyn, rng),
+                             a = mk::test::random_velocity(dyn, rng, 20.0);
+    const typename A::Joints tau = mk::inverse_dynamics(dyn, q, v, a);
+    std::printf("%s\n  {", i ? "," : "");
+    print_vector("q", q);
+    print_vector("v", v);
+    print_vector("a", a);
+    std::printf("\"M\": ");
+    print_rows(mk::mass_matrix(dyn, q));
+    std::printf(", ");
+    print_vector("h", mk::bias_forces(dyn, q, v));
+    print_vector("tau", tau);
+    print_vector("forward", mk::forward_dynamics(dyn, q, v, tau));
+    const auto e = mk::energies(dyn, q, v);
+    std::printf("\"energies\": [%.17g, %.17g, %.17g], ", e.kinetic, e.gravity, e.elastic);
+    mk::DynamicsWorkspace<A> ws(dyn);
+    typename A::Joints hold(dyn.num_joints());
+    mk::try_holding_forces(dyn, ws, q, hold);
+    print_vector("holding", hold, tendons ? ", " : "}");
+    if constexpr (tendons) {
+      mk::TendonDrive<A> drive(arm);
+      typename mk::TendonDrive<A>::Tensions t(drive.num_tendons());
+      drive.try_least_tensions(tau, t, 0.5);
+      print_vector("tensions", t, "}");
+    }
+  }
+  std::printf("],\n \"equilibrium\": {");
+  typename A::Joints q = mk::test::straight_joints(dyn), tau = A::Joints::Zero(dyn.num_joints());
+  mk::DynamicsWorkspace<A> ws(dyn);
+  const mk::StaticsStatus statics = mk::try_equilibrium(dyn, ws, tau, q);
+  print_vector("q0", mk::test::straight_joints(dyn));
+  print_vector("q", q);
+  std::printf("\"status\": \"%s\"},\n \"rollouts\": [", mk::to_string(statics));
+  // RK4 where its step resolves the stiffest mode (the sample arms' limit penalty).
+  const mk::Integrator integrators[] = {mk::Integrator::semi_implicit_euler, mk::Integrator::rk4};
+  const double kDt[] = {1e-3, 2e-5}, kDuration[] = {0.05, 0.002};
+  for (int i = 0; i < 2; ++i) {
+    const typename A::Joints q0 = mk::test::straight_joints(dyn);
+    const typename A::Joints force = 0.01 * dyn.upper_limits().cwiseAbs();  // a small constant push
+    const auto run = mk::simulate(
+        dyn, q0, A::Joints::Zero(dyn.num_joints()).eval(), kDuration[i], kDt[i],
+        [&](double, const typename A::Joints&, const typename A::Joints&, typename A::Joints& t) { t = force; },
+        integrators[i], 25);
+    std::printf("%s\n  {\"integrator\": \"%s\", \"dt\": %.17g, \"duration\": %.17g, \"record_every\": 25, ",
+                i ? "," : "", mk::to_string(integrators[i]), kDt[i], kDuration[i]);
+    print_vector("q0", q0);
+    print_vector("force", force);
+    std::printf("\"t\": ");
+    print_numbers(run.t.data(), static_cast<int>(run.t.size()));
+    std::printf(", \"q\": [");
+    for (std::size_t j = 0; j < run.q.size(); ++j) {
+      std::printf("%s", j ? ", " : "");
+      print_numbers(run.q[j].data(), dyn.num_joints());
+    }
+    std::printf("], \"status\": \"%s\"}", mk::to_string(run.status));
+  }
+  std::printf("]}");
+}
+
+template <class Model, class Kind>
+void print_dynamics_case(const char* kind, const char* model, int sections, unsigned seed) {
+  std::mt19937_64 rng(seed);
+  using A = Dynamic<Model, Kind>;
+  A arm = mk::test::sample_arm<Model, Kind>(sections, rng);
+  if constexpr (std::is_same_v<Kind, mk::TendonPairs>) {  // tendons route only through untilted offsets
+    arm = A(arm.sections(), twisted<A>(sections), arm.base());
+  }
+  print_dynamics_case(kind, model, mk::test::sample_dynamics(arm, rng));
+}
+
+void print_dynamics() {
+  std::printf("[");
+  print_dynamics_case<mk::Modal<11>, mk::Extensors>("extensors", "msf11", 3, 1);
+  print_dynamics_case<mk::Exact, mk::ExtensibleBending>("extensible_bending", "exact", 2, 2);
+  print_dynamics_case<mk::Modal<11>, mk::InextensibleBending>("inextensible_bending", "msf11", 3, 3);
+  print_dynamics_case<mk::Exact, mk::TendonPairs>("tendon_pairs", "exact", 2, 4);
+  print_dynamics_case<mk::Modal<11>, mk::SegmentedExtensors>("segmented_extensors", "msf11", 2, 5);
+  print_dynamics_case<mk::Exact, mk::Extensors>("extensors", "exact", 2, 6);
+  std::printf("\n]\n");
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   if (argc > 1 && std::string(argv[1]) == "--scenarios") {
     print_scenarios();
+    return 0;
+  }
+  if (argc > 1 && std::string(argv[1]) == "--dynamics") {
+    print_dynamics();
     return 0;
   }
   std::printf("[");

@@ -24,6 +24,7 @@
 #include "modalkin/kinds/tendon_pairs.hpp"
 #include "modalkin/batch/workers.hpp"
 #include "modalkin/analysis/model_accuracy.hpp"
+#include "dynamics_factory.hpp"
 
 namespace modalkin::python {
 
@@ -78,6 +79,11 @@ class AnyArm {
                                        BatchArray<const double> rotations, std::size_t M, BatchArray<const double> q0,
                                        double* Q, BatchSolution* solutions,
                                        const PoseOptions& options) const noexcept = 0;
+
+  // The arm's dynamics with these physical parameters: a routed arm's is its chain's (the sections'
+  // own joints). Throws std::invalid_argument for a model without compiled dynamics or invalid
+  // parameters. New: the caller owns the result (dynamics_factory.hpp says why a raw pointer).
+  virtual AnyDynamics* new_dynamics(const DynamicsSpec& spec) const = 0;
 };
 
 // What every kind's factory takes besides the sections: the joint offsets and the base mount.

@@ -10,9 +10,10 @@ namespace modalkin::python {
 
 namespace nb = nanobind;
 
-void bind_types(nb::module_& m);    // enums, section parameters (bind_types.cpp)
-void bind_arm(nb::module_& m);      // Arm, prototype_arm, model_names (bind_arm.cpp)
-void bind_solvers(nb::module_& m);  // solve_position, solve_pose, ... and their results (bind_solvers.cpp)
+void bind_types(nb::module_& m);     // enums, section parameters (bind_types.cpp)
+void bind_arm(nb::module_& m);       // Arm, prototype_arm, model_names (bind_arm.cpp)
+void bind_solvers(nb::module_& m);   // solve_position, solve_pose, ... and their results (bind_solvers.cpp)
+void bind_dynamics(nb::module_& m);  // Dynamics, SectionPhysics, simulate and the controllers (bind_dynamics.cpp)
 void bind_geometry(
     nb::module_& m);  // configuration-space conversions, ZXZ angles, actuator layouts (bind_geometry.cpp)
 

@@ -9,4 +9,5 @@ NB_MODULE(_modalkin, m) {
   modalkin::python::bind_arm(m);
   modalkin::python::bind_solvers(m);
   modalkin::python::bind_geometry(m);
+  modalkin::python::bind_dynamics(m);
 }

@@ -147,6 +147,20 @@ class TypedArm final : public AnyArm {
     return modalkin::batch_solve_pose(arm_, task, positions, rotations, M, q0, out, solutions, options);
   }
 
+  AnyDynamics* new_dynamics(const DynamicsSpec& spec) const override {
+    if constexpr (kHasDynamics<Model>) {
+      if constexpr (IsRouted<ArmType>::value) {
+        return python::new_dynamics(arm_.chain(), kind_, spec);
+      } else {
+        return python::new_dynamics(arm_, kind_, spec);
+      }
+    } else {
+      (void)spec;
+      throw std::invalid_argument(std::string("modalkin: Dynamics: the module has dynamics for the models ") +
+                                  kDynamicsModels + ", not '" + model() + "': build the arm with one of them");
+    }
+  }
+
  private:
   template <class Matrix>
   static void write_rows(const Matrix& A, double* out) noexcept {
