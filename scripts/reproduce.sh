@@ -25,7 +25,11 @@ done
 # The Python package (the set-up built it for this machine): its figures and its cost over C++.
 .venv/bin/python3 python/examples/spiral_tracking.py "$out/python_spiral.png"
 .venv/bin/python3 python/examples/workspace_cloud.py "$out/python_workspace.png"
+for example in payload_sag holding_tensions step_ringing randomised_rollouts; do  # the dynamics' first questions
+  .venv/bin/python3 python/examples/$example.py "$out/python_$example.png"
+done
 .venv/bin/python3 python/bench/bench_python.py --benchmarks build/release/bench/modalkin_benchmarks --out "$out"
+.venv/bin/python3 python/bench/bench_dynamics.py --benchmarks build/release/bench/modalkin_benchmarks --out "$out"
 .venv/bin/python3 python/bench/bench_viewer.py --out "$out"  # the viewer's solve per move of the target
 # The viewer's screenshot, by its browser test's own path (headless Chromium).
 MODALKIN_VIEWER_SCREENSHOT="$out/viewer.png" .venv/bin/python3 -m pytest -q -p no:cacheprovider \

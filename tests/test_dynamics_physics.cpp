@@ -8,6 +8,7 @@
 #include <cmath>
 #include <iostream>
 #include <random>
+#include <vector>
 
 #include <Eigen/Eigenvalues>
 
@@ -396,4 +397,63 @@ TEST(DynamicsPhysics, SimulateIsTheStepLoopWithItsForceCallback) {
   EXPECT_GT(bad.failed_step, 9);
   EXPECT_LT(bad.t.size(), 501u);
   EXPECT_TRUE(bad.q.back().allFinite());
+}
+
+// JointPD with the holding force settles exactly on its target (its equilibrium is the target's,
+// whatever the gains); a force that returns false stops the rollout with invalid_input.
+TEST(DynamicsPhysics, JointPDSettlesOnItsTargetAndAFailingForceStopsTheRollout) {
+  const auto dyn = mk::paper::prototype_dynamics(mk::paper::prototype_arm<double, mk::Modal<11>>());
+  Prototype::Joints target;
+  target << 0.02, 0.03, 0.04, 0.03, 0.03, 0.02, 0.01, 0.02, 0.03;
+  const Prototype::Joints gains = Prototype::Joints::Constant(300), damping = Prototype::Joints::Constant(1);
+  const mk::JointPD<Prototype> pd(dyn, target, gains, damping);
+  EXPECT_TRUE(pd.holding_force().isApprox(mk::bias_forces(dyn, target, Prototype::Joints::Zero().eval()), 1e-15));
+  mk::DynamicsWorkspace<Prototype> ws(dyn);
+  Prototype::Joints q = target + Prototype::Joints::Constant(0.002), v = Prototype::Joints::Zero(), tau;
+  int recorded = 0;
+  auto count = [&](int, const Prototype::Joints&, const Prototype::Joints&) { ++recorded; };
+  // 10 s: the slowest bending mode decays in about 1.4 s (measured 1.2e-6 of the 2e-3 start left).
+  const mk::RolloutReport report =
+      mk::try_rollout(dyn, ws, q, v, tau, 10000, 1e-3, pd, count, mk::Integrator::semi_implicit_euler, 7);
+  EXPECT_EQ(report.status, mk::StepStatus::ok);
+  EXPECT_EQ(recorded, mk::recorded_states(10000, 7));
+  EXPECT_LT((q - target).cwiseAbs().maxCoeff(), 2e-6) << (q - target).transpose();
+  auto failing = [](int step, double, const Prototype::Joints&, const Prototype::Joints&, Prototype::Joints& t) {
+    t.setZero();
+    return step < 7;
+  };
+  const mk::RolloutReport stopped = mk::try_rollout(dyn, ws, q, v, tau, 100, 1e-3, failing, count);
+  EXPECT_EQ(stopped.status, mk::StepStatus::invalid_input);
+  EXPECT_EQ(stopped.failed_step, 7);
+  EXPECT_EQ(stopped.steps_taken, 7);
+  EXPECT_EQ(mk::recorded_states(10, 3), 5);  // 0, 3, 6, 9 and the last, 10
+  EXPECT_THROW(mk::JointPD<Prototype>(dyn, target, gains, Prototype::Joints::Constant(NAN)), std::invalid_argument);
+}
+
+// ComputedTorque with the simulated arm's own model turns the arm into e'' + kd e' + kp e = 0: from
+// an offset start at rest on a constant path, the error decays as that linear system's does, up to
+// the force held over each step while the stiff elastic and damping forces change: first order in dt.
+TEST(DynamicsPhysics, ComputedTorqueWithTheArmsOwnModelGivesTheLinearErrorDynamics) {
+  const auto dyn = mk::paper::prototype_dynamics(mk::paper::prototype_arm<double, mk::Modal<11>>());
+  const double duration = 0.2, kp = 100, kd = 20;  // critically damped: e(t) = e0 (1 + 10 t) exp(-10 t)
+  const double linear = 0.005 * (1 + 10 * duration) * std::exp(-10 * duration);
+  const Prototype::Joints goal = Prototype::Joints::Constant(0.03);
+  auto deviation = [&](double dt) {
+    const int steps = static_cast<int>(std::lround(duration / dt));
+    std::vector<double> path_q, zeros(static_cast<std::size_t>(9 * steps), 0.0);
+    for (int i = 0; i < steps; ++i) path_q.insert(path_q.end(), goal.data(), goal.data() + 9);
+    mk::ComputedTorque<Prototype> control(dyn, path_q.data(), zeros.data(), zeros.data(), steps,
+                                          Prototype::Joints::Constant(kp), Prototype::Joints::Constant(kd));
+    mk::DynamicsWorkspace<Prototype> ws(dyn);
+    Prototype::Joints q = goal + Prototype::Joints::Constant(0.005), v = Prototype::Joints::Zero(), tau;
+    auto none = [](int, const Prototype::Joints&, const Prototype::Joints&) {};
+    const mk::RolloutReport report = mk::try_rollout(dyn, ws, q, v, tau, steps, dt, control, none, mk::Integrator::rk4);
+    EXPECT_EQ(report.status, mk::StepStatus::ok);
+    return (q - goal).array().abs().maxCoeff() - linear;
+  };
+  const double coarse = deviation(1e-4), fine = deviation(5e-5);
+  std::cout << "computed torque: error at 0.2 s off the linear " << linear << " by " << coarse << " (dt 1e-4), " << fine
+            << " (dt 5e-5)\n";
+  EXPECT_NEAR(fine / coarse, 0.5, 0.15);  // measured 0.59: first order, with some of the second
+  EXPECT_LT(std::abs(fine), 0.2 * linear);
 }

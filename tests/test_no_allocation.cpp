@@ -243,6 +243,16 @@ void expect_dynamics_allocation_free(const Arm& arm) {
   }
   typename Arm::Joints settled = q;
   EXPECT_EQ(mk::test::count_allocations([&] { mk::try_equilibrium(dyn, ws, tau, settled); }), 0) << "statics";
+  // A rollout with each controller (built at set-up, which allocates).
+  const typename Arm::Joints gains = Arm::Joints::Constant(arm.num_joints(), 100.0);
+  const mk::JointPD<Arm> pd(dyn, q, gains, gains / 100);
+  const std::vector<double> path(static_cast<std::size_t>(10 * arm.num_joints()), 0.02);
+  mk::ComputedTorque<Arm> computed(dyn, path.data(), path.data(), path.data(), 10, gains, gains / 10);
+  auto none = [](int, const typename Arm::Joints&, const typename Arm::Joints&) {};
+  EXPECT_EQ(mk::test::count_allocations([&] { mk::try_rollout(dyn, ws, x, xd, tau, 10, 1e-3, pd, none); }), 0)
+      << "rollout with JointPD";
+  EXPECT_EQ(mk::test::count_allocations([&] { mk::try_rollout(dyn, ws, x, xd, tau, 10, 1e-3, computed, none); }), 0)
+      << "rollout with ComputedTorque";
   mk::DerivativeWorkspace<Arm> dws(dyn);
   typename mk::DynamicsWorkspace<Arm>::MassMatrix dq = M, dv = M, dtau = M;
   EXPECT_EQ(mk::test::count_allocations([&] {

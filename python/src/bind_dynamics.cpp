@@ -96,12 +96,13 @@ Eigen::VectorXd per_joint_gains(nb::handle value, const char* name, int n) {
 // ---- modalkin.SectionPhysics, TipBody
 
 Eigen::VectorXd joint_values(nb::handle value, const char* name) {
-  if (PyFloat_Check(value.ptr()) || PyLong_Check(value.ptr())) return Eigen::VectorXd::Constant(1, nb::cast<double>(value));
+  if (PyFloat_Check(value.ptr()) || PyLong_Check(value.ptr()))
+    return Eigen::VectorXd::Constant(1, nb::cast<double>(value));
   const InArray a = as_float64(value, name);
   if (a.ndim() != 1 || a.shape(0) == 0) {
-    throw nb::value_error((std::string(name) + ": a number, or one value per joint of the section (got shape " +
-                           shape_text(a) + ")")
-                              .c_str());
+    throw nb::value_error(
+        (std::string(name) + ": a number, or one value per joint of the section (got shape " + shape_text(a) + ")")
+            .c_str());
   }
   return to_vector(a);
 }
@@ -164,15 +165,15 @@ void bind_physics(nb::module_& m) {
                           "A section's physical parameters (SI units: kg, m, s, N, rad). docs/dynamics.md derives\n"
                           "what each means in the energies. Checked where Dynamics is built, as in C++ (ValueError\n"
                           "naming the section and the field): mass and slice inertia must be set.")
-      .def("__init__", &construct_physics, "mass"_a, "slice_inertia"_a.none() = nb::none(),
-           "bending_stiffness"_a = 0.0, "axial_stiffness"_a = 0.0, "rest_arc_length"_a = kNaN,
-           "joint_stiffness"_a = 0.0, "joint_damping"_a = 0.0, "limit_stiffness"_a = 0.0, "limit_tolerance"_a = 0.05,
-           nb::kw_only(), "disc_radius"_a.none() = nb::none(),
-           nb::sig("def __init__(self, mass: float, slice_inertia: numpy.typing.ArrayLike | None = None, "
-                   "bending_stiffness: float = 0.0, axial_stiffness: float = 0.0, rest_arc_length: float = nan, "
-                   "joint_stiffness: float | numpy.typing.ArrayLike = 0.0, joint_damping: float | "
-                   "numpy.typing.ArrayLike = 0.0, limit_stiffness: float = 0.0, limit_tolerance: float = 0.05, *, "
-                   "disc_radius: float | None = None) -> None"),
+      .def("__init__", &construct_physics, "mass"_a, "slice_inertia"_a.none() = nb::none(), "bending_stiffness"_a = 0.0,
+           "axial_stiffness"_a = 0.0, "rest_arc_length"_a = kNaN, "joint_stiffness"_a = 0.0, "joint_damping"_a = 0.0,
+           "limit_stiffness"_a = 0.0, "limit_tolerance"_a = 0.05, nb::kw_only(), "disc_radius"_a.none() = nb::none(),
+           nb::sig(
+               "def __init__(self, mass: float, slice_inertia: numpy.typing.ArrayLike | None = None, "
+               "bending_stiffness: float = 0.0, axial_stiffness: float = 0.0, rest_arc_length: float = float('nan'), "
+               "joint_stiffness: float | numpy.typing.ArrayLike = 0.0, joint_damping: float | "
+               "numpy.typing.ArrayLike = 0.0, limit_stiffness: float = 0.0, limit_tolerance: float = 0.05, *, "
+               "disc_radius: float | None = None) -> None"),
            "mass: kg, the section's, spread evenly along it (> 0).\n"
            "slice_inertia: kg m^2, (3,): the slices' rotational inertia about their centres, summed over the\n"
            "section, in the slice frame (x, y across, z along the backbone); or disc_radius (m): a thin disc\n"
@@ -200,11 +201,11 @@ void bind_physics(nb::module_& m) {
       .def_rw("limit_tolerance", &PhysicsSpec::limit_tolerance, "a fraction of the joint's range")
       .def("__reduce__",
            [](const PhysicsSpec& p) {
-             return nb::make_tuple(nb::type<PhysicsSpec>(),
-                                   nb::make_tuple(p.mass, from_vector(p.slice_inertia), p.bending_stiffness,
-                                                  p.axial_stiffness, p.rest_arc_length,
-                                                  values_object(p.joint_stiffness), values_object(p.joint_damping),
-                                                  p.limit_stiffness, p.limit_tolerance));
+             return nb::make_tuple(
+                 nb::type<PhysicsSpec>(),
+                 nb::make_tuple(p.mass, from_vector(p.slice_inertia), p.bending_stiffness, p.axial_stiffness,
+                                p.rest_arc_length, values_object(p.joint_stiffness), values_object(p.joint_damping),
+                                p.limit_stiffness, p.limit_tolerance));
            })
       .def("__repr__", [](const PhysicsSpec& p) {
         return "SectionPhysics(mass=" + number(p.mass) + ", slice_inertia=[" + number(p.slice_inertia[0]) + ", " +
@@ -215,15 +216,13 @@ void bind_physics(nb::module_& m) {
             ", limit_tolerance=" + number(p.limit_tolerance) + ")";
       });
 
-  m.def(
-      "prototype_section_physics",
-      &prototype_physics,
-      "radius"_a = paper::prototype_section<double>().radius,
-      "The prototype's section physics (docs/dynamics.md): 0.05 kg, a disc of the given radius per slice,\n"
-      "EI = 0.00375 N m^2, 700 N/m and 15 N s/m per actuator, 1e6 N/m beyond the limits (ROBIO 2011).");
+  m.def("prototype_section_physics", &prototype_physics, "radius"_a = paper::prototype_section<double>().radius,
+        "The prototype's section physics (docs/dynamics.md): 0.05 kg, a disc of the given radius per slice,\n"
+        "EI = 0.00375 N m^2, 700 N/m and 15 N s/m per actuator, 1e6 N/m beyond the limits (ROBIO 2011).");
 
   using Body = TipBody<double>;
-  nb::class_<Body>(m, "TipBody", "A rigid body fixed to a section's tip frame (after its joint offset): a plate, a payload.")
+  nb::class_<Body>(m, "TipBody",
+                   "A rigid body fixed to a section's tip frame (after its joint offset): a plate, a payload.")
       .def(
           "__init__",
           [](Body* b, double mass, nb::handle center, nb::handle inertia) {
@@ -268,7 +267,8 @@ void bind_physics(nb::module_& m) {
       .def_ro("gravity", &Energies<double>::gravity, "the gravitational potential (0 at the base's height)")
       .def_ro("elastic", &Energies<double>::elastic, "bending, axial, joint springs and the limit penalty")
       .def_prop_ro(
-          "total", [](const Energies<double>& e) { return e.total(); }, "their sum: constant in undamped, unforced motion")
+          "total", [](const Energies<double>& e) { return e.total(); },
+          "their sum: constant in undamped, unforced motion")
       .def("__repr__", [](const Energies<double>& e) {
         return "Energies(kinetic=" + number(e.kinetic) + ", gravity=" + number(e.gravity) +
             ", elastic=" + number(e.elastic) + ")";
@@ -280,19 +280,21 @@ void bind_physics(nb::module_& m) {
 void construct_dynamics(PyDynamics* self, nb::object arm, nb::sequence physics, nb::handle tips, nb::handle gravity,
                         int nodes) {
   PyArm* a = nullptr;
-  if (!nb::try_cast(arm, a) || a == nullptr) throw nb::type_error(("arm: a modalkin.Arm, got " + class_name(arm)).c_str());
+  if (!nb::try_cast(arm, a) || a == nullptr)
+    throw nb::type_error(("arm: a modalkin.Arm, got " + class_name(arm)).c_str());
   PyDynamics made;
   made.arm = arm;
   const std::size_t N = static_cast<std::size_t>(a->impl->num_sections());
   if (nb::len(physics) != N) {
-    throw nb::value_error(("physics: " + std::to_string(nb::len(physics)) + " SectionPhysics for " +
-                           std::to_string(N) + " sections (one per section)")
+    throw nb::value_error(("physics: " + std::to_string(nb::len(physics)) + " SectionPhysics for " + std::to_string(N) +
+                           " sections (one per section)")
                               .c_str());
   }
   for (std::size_t k = 0; k < N; ++k) {
     PhysicsSpec p;
     if (!nb::try_cast(physics[k], p)) {
-      throw nb::type_error(("physics[" + std::to_string(k) + "]: a SectionPhysics, got " + class_name(physics[k])).c_str());
+      throw nb::type_error(
+          ("physics[" + std::to_string(k) + "]: a SectionPhysics, got " + class_name(physics[k])).c_str());
     }
     made.spec.physics.push_back(p);
   }
@@ -456,7 +458,8 @@ struct ForceArgument {
 
 const PyDynamics& dynamics_of(nb::handle h, const char* what) {
   PyDynamics* d = nullptr;
-  if (!nb::try_cast(h, d) || d == nullptr) throw nb::type_error((std::string(what) + ": a modalkin.Dynamics, got " + class_name(h)).c_str());
+  if (!nb::try_cast(h, d) || d == nullptr)
+    throw nb::type_error((std::string(what) + ": a modalkin.Dynamics, got " + class_name(h)).c_str());
   return *d;
 }
 
@@ -499,8 +502,7 @@ void path_array(const nb::object& value, const char* name, int steps, long n, In
   data = held.data();
 }
 
-void force_argument(ForceArgument& f, nb::handle forces, const AnyDynamics& dyn, std::size_t M, int steps,
-                    bool batch) {
+void force_argument(ForceArgument& f, nb::handle forces, const AnyDynamics& dyn, std::size_t M, int steps, bool batch) {
   const long n = dyn.num_joints();
   if (forces.is_none()) return;
   PyPD* pd = nullptr;
@@ -512,8 +514,8 @@ void force_argument(ForceArgument& f, nb::handle forces, const AnyDynamics& dyn,
     const std::size_t d = target.ndim();
     if (!((d == 1 || d == 2) && target.shape(d - 1) == static_cast<std::size_t>(n) &&
           (d == 1 || target.shape(0) == M || target.shape(0) == 1))) {
-      throw nb::value_error(("PD.target has shape " + shape_text(target) + ": expected (n,) or (M, n) with n = " +
-                             std::to_string(n) + ", M = " + std::to_string(M))
+      throw nb::value_error(("PD.target has shape " + shape_text(target) +
+                             ": expected (n,) or (M, n) with n = " + std::to_string(n) + ", M = " + std::to_string(M))
                                 .c_str());
     }
     require_finite(target, "PD", "target");
@@ -537,7 +539,8 @@ void force_argument(ForceArgument& f, nb::handle forces, const AnyDynamics& dyn,
     if (!ct->model.is_none()) {
       const PyDynamics& model = dynamics_of(ct->model, "ComputedTorque.model");
       if (typeid(*model.impl) != typeid(dyn) || model.impl->num_joints() != dyn.num_joints()) {
-        throw nb::value_error("ComputedTorque.model: the dynamics of an arm of the simulated one's kind, model and size");
+        throw nb::value_error(
+            "ComputedTorque.model: the dynamics of an arm of the simulated one's kind, model and size");
       }
       f.spec.controller_model = model.impl.get();
     }
@@ -571,7 +574,8 @@ void force_argument(ForceArgument& f, nb::handle forces, const AnyDynamics& dyn,
   f.values = as_float64(forces, "forces");
   require_finite(f.values, "simulate", "forces");
   if (!batch && f.values.ndim() == 3) {
-    throw nb::value_error(("forces has shape " + shape_text(f.values) + " for one rollout: (n,) or (steps, n)").c_str());
+    throw nb::value_error(
+        ("forces has shape " + shape_text(f.values) + " for one rollout: (n,) or (steps, n)").c_str());
   }
   broadcast_rows(f, f.values, M, steps, n, "forces");
   f.spec.type = f.spec.step_stride == 0 ? ForceSpec::Type::constant : ForceSpec::Type::schedule;
@@ -599,12 +603,14 @@ PyTrajectory simulate(nb::handle dynamics, nb::handle q0, nb::handle v0, nb::han
       models.push_back(d.impl.get());
     }
   } else {
-    throw nb::type_error(("simulate: dynamics is a modalkin.Dynamics or a sequence of them, got " + class_name(dynamics)).c_str());
+    throw nb::type_error(
+        ("simulate: dynamics is a modalkin.Dynamics or a sequence of them, got " + class_name(dynamics)).c_str());
   }
   const AnyDynamics& dyn = *first->impl;
   const long n = dyn.num_joints();
   if (!(dt > 0) || !std::isfinite(dt)) throw nb::value_error("simulate: dt must be finite and > 0 (s)");
-  if (!(duration >= 0) || !std::isfinite(duration)) throw nb::value_error("simulate: duration must be finite and >= 0 (s)");
+  if (!(duration >= 0) || !std::isfinite(duration))
+    throw nb::value_error("simulate: duration must be finite and >= 0 (s)");
   if (record_every < 1) throw nb::value_error("simulate: record_every must be >= 1");
   const double step_count = std::floor(duration / dt + 0.5);
   if (step_count > 1e9) throw nb::value_error("simulate: more than 10^9 steps (duration / dt)");
@@ -619,9 +625,9 @@ PyTrajectory simulate(nb::handle dynamics, nb::handle q0, nb::handle v0, nb::han
   }
   const std::size_t M = !models.empty() ? models.size() : Q0.ndim() == 2 ? Q0.shape(0) : 1;
   if (Q0.ndim() == 2 && Q0.shape(0) != M) {
-    throw nb::value_error(("q0 has " + std::to_string(Q0.shape(0)) + " rows for " + std::to_string(M) +
-                           " dynamics: one per rollout")
-                              .c_str());
+    throw nb::value_error(
+        ("q0 has " + std::to_string(Q0.shape(0)) + " rows for " + std::to_string(M) + " dynamics: one per rollout")
+            .c_str());
   }
   require_finite(Q0, "simulate", "q0");
   InArray V0;
@@ -745,22 +751,23 @@ void bind_dynamics(nb::module_& m) {
       .def("__reduce__", [](const PyPD& p) {
         return nb::make_tuple(nb::type<PyPD>(), nb::make_tuple(p.target, p.kp, p.kd, p.hold_against_gravity));
       });
-  nb::class_<PyComputedTorque>(m, "ComputedTorque",
-                               "A computed-torque controller for simulate(): tau = ID(q, v, a_d + kp (q_d - q) + kd (v_d\n"
-                               "- v)) along a path given per step, by the inverse dynamics of `model` (None: each\n"
-                               "rollout's own, a perfect model; else a nominal one). Runs in C++, without the GIL.")
+  nb::class_<PyComputedTorque>(
+      m, "ComputedTorque",
+      "A computed-torque controller for simulate(): tau = ID(q, v, a_d + kp (q_d - q) + kd (v_d\n"
+      "- v)) along a path given per step, by the inverse dynamics of `model` (None: each\n"
+      "rollout's own, a perfect model; else a nominal one). Runs in C++, without the GIL.")
       .def(
           "__init__",
           [](PyComputedTorque* c, nb::object q, nb::object v, nb::object a, nb::object kp, nb::object kd,
              nb::object model) {
-            new (c) PyComputedTorque{std::move(q), std::move(v), std::move(a), std::move(kp), std::move(kd),
-                                     std::move(model)};
+            new (c) PyComputedTorque{std::move(q),  std::move(v),  std::move(a),
+                                     std::move(kp), std::move(kd), std::move(model)};
           },
           "q"_a, "v"_a.none() = nb::none(), "a"_a.none() = nb::none(), "kp"_a = 100.0, "kd"_a = 20.0,
           "model"_a.none() = nb::none(),
           nb::sig("def __init__(self, q: numpy.typing.ArrayLike, v: numpy.typing.ArrayLike | None = None, a: "
                   "numpy.typing.ArrayLike | None = None, kp: float | numpy.typing.ArrayLike = 100.0, kd: float | "
-                  "numpy.typing.ArrayLike = 20.0, model: Dynamics | None = None) -> None"),
+                  "numpy.typing.ArrayLike = 20.0, model: 'Dynamics | None' = None) -> None"),
           "q, v, a: the desired joints, rates and accelerations, (steps, n), one row per step (v, a None:\n"
           "zero). kp, kd: per joint, 1/s^2 and 1/s (the error dynamics e'' + kd e' + kp e = 0).")
       .def_ro("q", &PyComputedTorque::q)
@@ -805,8 +812,8 @@ void bind_dynamics(nb::module_& m) {
            })
       .def("__repr__", [](const PyTrajectory& t) {
         return "modalkin.Trajectory(t: " + nb::cast<std::string>(nb::repr(t.t.attr("shape"))) +
-            ", q: " + nb::cast<std::string>(nb::repr(t.q.attr("shape"))) + ", status=" +
-            nb::cast<std::string>(nb::repr(t.status)) + ")";
+            ", q: " + nb::cast<std::string>(nb::repr(t.q.attr("shape"))) +
+            ", status=" + nb::cast<std::string>(nb::repr(t.status)) + ")";
       });
 
   const std::string vec = "def {0}(self, q: " + array_like;
@@ -844,7 +851,8 @@ void bind_dynamics(nb::module_& m) {
                        .c_str()),
            "q_ddot = M(q)^-1 (tau - h(q, v)), (n,).")
       .def("energies", &energies, "q"_a, "v"_a.none() = nb::none(),
-           nb::sig(("def energies(self, q: " + array_like + ", v: " + array_like + " | None = None) -> Energies").c_str()),
+           nb::sig(
+               ("def energies(self, q: " + array_like + ", v: " + array_like + " | None = None) -> Energies").c_str()),
            "The kinetic, gravitational and elastic energies at (q, v) (v None: at rest), J.")
       .def("holding_forces", &holding_forces, "q"_a,
            nb::sig(("def holding_forces(self, q: " + array_like + ") -> " + ndarray).c_str()),
@@ -870,7 +878,8 @@ void bind_dynamics(nb::module_& m) {
       .def("least_tensions", &least_tensions, "tau"_a, "pretension"_a = 0.0,
            "max_tension"_a = std::numeric_limits<double>::infinity(),
            nb::sig(("def least_tensions(self, tau: " + array_like +
-                    ", pretension: float = 0.0, max_tension: float = inf) -> tuple[" + ndarray + ", TensionStatus]")
+                    ", pretension: float = 0.0, max_tension: float = float('inf')) -> tuple[" + ndarray +
+                    ", TensionStatus]")
                        .c_str()),
            "Tendon pairs: the least tendon tensions >= 0 (N, four per section at 0, 90, 180, 270 degrees,\n"
            "routed through the proximal sections) whose joint forces are tau, plus a pretension; status\n"
@@ -878,9 +887,8 @@ void bind_dynamics(nb::module_& m) {
       .def(
           "simulate",
           [](nb::handle self, nb::handle q0, nb::handle v0, nb::handle forces, double duration, double dt,
-             Integrator integrator, int record_every, int threads) {
-            return simulate(self, q0, v0, forces, duration, dt, integrator, record_every, threads);
-          },
+             Integrator integrator, int record_every,
+             int threads) { return simulate(self, q0, v0, forces, duration, dt, integrator, record_every, threads); },
           "q0"_a, "v0"_a.none() = nb::none(), "forces"_a.none() = nb::none(), nb::kw_only(), "duration"_a = 1.0,
           "dt"_a = 1e-3, "integrator"_a = Integrator::semi_implicit_euler, "record_every"_a = 1, "threads"_a = 1,
           nb::sig(("def simulate(self, q0: " + array_like + ", v0: " + array_like +

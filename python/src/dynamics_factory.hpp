@@ -12,7 +12,7 @@
 
 namespace modalkin::python {
 
-class AnyDynamics;   // dynamics_interface.hpp
+class AnyDynamics;  // dynamics_interface.hpp
 struct DynamicsSpec;
 
 template <class Model>

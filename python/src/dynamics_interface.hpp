@@ -37,7 +37,7 @@ struct PhysicsSpec {
 };
 
 struct DynamicsSpec {
-  std::vector<PhysicsSpec> physics;  // one per section
+  std::vector<PhysicsSpec> physics;   // one per section
   std::vector<TipBody<double>> tips;  // one per section, or none
   Eigen::Vector3d gravity = Eigen::Vector3d(0, 0, -9.81);
   int nodes = 0;  // 0: the model's own count
@@ -51,7 +51,7 @@ struct ForceSpec {
   const double* data = nullptr;  // constant or schedule forces, or the PD targets (as constant)
   std::ptrdiff_t rollout_stride = 0, step_stride = 0, joint_stride = 1;
   Eigen::VectorXd kp, kd;
-  bool hold_against_gravity = true;  // PD
+  bool hold_against_gravity = true;                                      // PD
   const double *path_q = nullptr, *path_v = nullptr, *path_a = nullptr;  // computed torque: C order, steps x n
   std::size_t path_rows = 0;
   const AnyDynamics* controller_model = nullptr;  // computed torque: null for each rollout's own
@@ -100,10 +100,9 @@ class AnyDynamics {
 
   // M rollouts from rows of q0 and v0; models: M dynamics of this one's type (domain randomisation),
   // or null for this one. A callback force runs them one after another on this thread.
-  virtual void rollouts(Workers* workers, std::size_t M, const AnyDynamics* const* models,
-                        BatchArray<const double> q0, BatchArray<const double> v0, const ForceSpec& force, int steps,
-                        double dt, Integrator integrator, int record_every,
-                        const RolloutOutputs& out) const noexcept = 0;
+  virtual void rollouts(Workers* workers, std::size_t M, const AnyDynamics* const* models, BatchArray<const double> q0,
+                        BatchArray<const double> v0, const ForceSpec& force, int steps, double dt,
+                        Integrator integrator, int record_every, const RolloutOutputs& out) const noexcept = 0;
 };
 
 }  // namespace modalkin::python

@@ -5,8 +5,8 @@
 namespace modalkin::python {
 
 template AnyDynamics* new_dynamics(const Arm<double, Eigen::Dynamic, Exact, SegmentedExtensors>&, const char*,
-                                                    const DynamicsSpec&);
+                                   const DynamicsSpec&);
 template AnyDynamics* new_dynamics(const Arm<double, Eigen::Dynamic, Modal<11>, SegmentedExtensors>&, const char*,
-                                                    const DynamicsSpec&);
+                                   const DynamicsSpec&);
 
 }  // namespace modalkin::python

@@ -146,8 +146,8 @@ class TypedDynamics final : public AnyDynamics {
     return out;
   }
 
-  static void per_joint(const Eigen::VectorXd& given, typename SectionPhysics<double, kDof>::Vector& out,
-                        std::size_t k, const char* field) {
+  static void per_joint(const Eigen::VectorXd& given, typename SectionPhysics<double, kDof>::Vector& out, std::size_t k,
+                        const char* field) {
     if (given.size() == 1) {
       out.setConstant(given[0]);
     } else if (given.size() == kDof) {
@@ -198,7 +198,7 @@ class TypedDynamics final : public AnyDynamics {
       };
       auto row_of = [&](int i) noexcept {
         return force.data + static_cast<std::ptrdiff_t>(r) * force.rollout_stride +
-               static_cast<std::ptrdiff_t>(i) * force.step_stride;
+            static_cast<std::ptrdiff_t>(i) * force.step_stride;
       };
       auto from_array = [&](int i, double, const Joints&, const Joints&, Joints& t) noexcept {
         const double* row = row_of(i);

@@ -19,7 +19,9 @@ def test_quickstart():
     assert "SolveResult(status=converged" in out.stdout
 
 
-@pytest.mark.parametrize("script, extra", [("spiral_tracking.py", []), ("workspace_cloud.py", ["20000"])])
+@pytest.mark.parametrize("script, extra", [("spiral_tracking.py", []), ("workspace_cloud.py", ["20000"]),
+                                           ("payload_sag.py", []), ("holding_tensions.py", []),
+                                           ("step_ringing.py", []), ("randomised_rollouts.py", ["200"])])
 def test_figure_examples(tmp_path, script, extra):
     pytest.importorskip("matplotlib")
     png = tmp_path / (script[:-3] + ".png")
@@ -28,3 +30,7 @@ def test_figure_examples(tmp_path, script, extra):
     assert png.stat().st_size > 20_000  # drawn, not a blank canvas
     if script == "spiral_tracking.py":
         assert out.stdout.startswith("100/100 converged")
+    if script in ("payload_sag.py", "step_ringing.py"):
+        assert "converged" in out.stdout, out.stdout
+    if script == "holding_tensions.py":
+        assert out.stdout.rstrip().endswith("(ok)"), out.stdout

@@ -55,7 +55,14 @@ class ComputedTorque {
   // outlives the controller. model: the controller's dynamics, which it keeps a reference to.
   ComputedTorque(const ArmDynamics<A>& model, const double* path_q, const double* path_v, const double* path_a,
                  std::size_t rows, const Joints& kp, const Joints& kd)
-      : model_(&model), ws_(model), q_(path_q), v_(path_v), a_(path_a), rows_(rows), kp_(kp), kd_(kd),
+      : model_(&model),
+        ws_(model),
+        q_(path_q),
+        v_(path_v),
+        a_(path_a),
+        rows_(rows),
+        kp_(kp),
+        kd_(kd),
         desired_(Joints::Zero(model.num_joints())) {
     const int n = model.num_joints();
     if (kp.size() != n || kd.size() != n || !kp.allFinite() || !kd.allFinite() || path_q == nullptr ||
