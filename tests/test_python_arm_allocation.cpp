@@ -6,6 +6,7 @@
 
 #include "allocation_counter.hpp"  // first: it configures Eigen
 #include "../python/src/typed_arm.hpp"
+#include "../python/src/typed_dynamics.hpp"  // the module's instantiate_dynamics_*.cpp: here, implicitly
 #include "test_support.hpp"
 
 namespace mk = modalkin;
@@ -30,9 +31,31 @@ void expect_typed_arm_allocation_free(const ArmType& arm) {
     });
     EXPECT_EQ(allocations, 0) << "trial " << trial;
   }
+  // The dynamics' single calls, as the binding makes them: into the scratch of the arm's size.
+  mk::python::DynamicsSpec spec;
+  mk::python::PhysicsSpec physics;
+  physics.mass = 0.05;
+  physics.slice_inertia = Eigen::Vector3d(1e-6, 1e-6, 2e-6);
+  physics.joint_stiffness = Eigen::VectorXd::Constant(1, 100.0);
+  spec.physics.assign(static_cast<std::size_t>(bound.num_sections()), physics);
+  const std::unique_ptr<mk::python::AnyDynamics> dynamics(bound.new_dynamics(spec));
+  const int m = dynamics->num_joints();
+  std::vector<double> M(static_cast<std::size_t>(m * m)), out(static_cast<std::size_t>(m));
+  Eigen::VectorXd &x = dynamics->scratch(0), &v = dynamics->scratch(1), &f = dynamics->scratch(2);
+  x = 0.5 * (dynamics->lower_limits() + dynamics->upper_limits());
+  v.setConstant(0.01);
+  f.setConstant(0.5);
+  mk::Energies<double> e;
+  const long allocations = mk::test::count_allocations([&] {
+    EXPECT_EQ(dynamics->mass_matrix(x, M.data()), mk::Status::ok);
+    EXPECT_EQ(dynamics->forward_dynamics(x, v, f, out.data()), mk::Status::ok);
+    EXPECT_EQ(dynamics->inverse_dynamics(x, v, f, out.data()), mk::Status::ok);
+    EXPECT_EQ(dynamics->energies(x, v, e), mk::Status::ok);
+  });
+  EXPECT_EQ(allocations, 0) << "dynamics";
 }
 
-TEST(PythonArm, PoseAndJacobianAllocateNothing) {
+TEST(PythonArm, KinematicsAndDynamicsAllocateNothing) {
   constexpr double pi = 3.14159265358979323846;
   using Inextensible = mk::Arm<double, Eigen::Dynamic, mk::Exact, mk::InextensibleBending>;
   using Pairs = mk::Arm<double, Eigen::Dynamic, mk::Modal<11>, mk::TendonPairs>;
