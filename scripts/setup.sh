@@ -25,7 +25,7 @@ if [ ! -x .venv/bin/python3 ]; then
 fi
 stamp=.venv/.requirements
 requirements=(codegen/requirements.txt scripts/requirements-figures.txt python/requirements-build.txt
-              python/requirements-test.txt python/requirements-view.txt)
+              python/requirements-test.txt python/requirements-view.txt python/requirements-ray.txt)
 wanted=$(cat "${requirements[@]}")
 if [ ! -f "$stamp" ] || [ "$(cat "$stamp")" != "$wanted" ]; then
   .venv/bin/python3 -m pip install -q --disable-pip-version-check "${requirements[@]/#/-r}"

@@ -29,32 +29,34 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 std::string class_name(nb::handle h) { return nb::cast<std::string>(nb::handle(h.type()).attr("__name__")); }
 
-// The first non-finite entry of a float64 array, named: "q[2] = nan".
-void require_finite(const InArray& a, const std::string& what, const std::string& name) {
-  std::size_t rows = a.ndim() >= 1 ? a.shape(0) : 1;
-  std::size_t inner = 1;
-  for (std::size_t d = 1; d < a.ndim(); ++d) inner *= a.shape(d);
-  for (std::size_t r = 0; r < rows; ++r) {
-    for (std::size_t k = 0; k < inner; ++k) {
-      std::ptrdiff_t offset = a.ndim() >= 1 ? static_cast<std::ptrdiff_t>(r) * a.stride(0) : 0;
-      std::size_t rest = k;
-      std::string index = a.ndim() >= 1 ? "[" + std::to_string(r) + "]" : "";
-      for (std::size_t d = a.ndim(); d-- > 1;) {
-        offset += static_cast<std::ptrdiff_t>(rest % a.shape(d)) * a.stride(d);
-        rest /= a.shape(d);
-      }
-      if (!std::isfinite(a.data()[offset])) {
-        rest = k;
-        std::string inner_index;
-        for (std::size_t d = a.ndim(); d-- > 1;) {
-          inner_index = "[" + std::to_string(rest % a.shape(d)) + "]" + inner_index;
-          rest /= a.shape(d);
-        }
-        std::ostringstream m;
-        m << what << ": " << name << index << inner_index << " = " << a.data()[offset] << ": must be finite";
-        throw nb::value_error(m.str().c_str());
-      }
+[[noreturn]] void not_finite(const InArray& a, const char* what, const char* name, const std::size_t* index,
+                             double value) {
+  std::ostringstream m;
+  m << what << ": " << name;
+  for (std::size_t d = 0; d < a.ndim(); ++d) m << "[" << index[d] << "]";
+  m << " = " << value << ": must be finite";
+  throw nb::value_error(m.str().c_str());
+}
+
+// The first non-finite entry of a float64 array, named: "q[2] = nan". Hot: one pass over the entries
+// (the last index fastest), the message only built for the entry that fails.
+void require_finite(const InArray& a, const char* what, const char* name) {
+  const std::size_t ndim = a.ndim();
+  for (std::size_t d = 0; d < ndim; ++d) {
+    if (a.shape(d) == 0) return;
+  }
+  std::size_t index[InArray::kMaxDims] = {};
+  std::ptrdiff_t offset = 0;
+  for (;;) {
+    if (!std::isfinite(a.data()[offset])) not_finite(a, what, name, index, a.data()[offset]);
+    std::size_t d = ndim;
+    for (; d > 0; --d) {
+      offset += a.stride(d - 1);
+      if (++index[d - 1] < a.shape(d - 1)) break;
+      offset -= a.stride(d - 1) * static_cast<std::ptrdiff_t>(a.shape(d - 1));
+      index[d - 1] = 0;
     }
+    if (d == 0) return;
   }
 }
 

@@ -131,3 +131,105 @@ def test_an_arm_of_ones_own():
         assert viewer.scenario_report.startswith("Arc: 100/100")
         viewer.model_dropdown.value = "msf5"  # the prototype again, with a model its bends outrun: said in the panel
         assert "**Warning:**" in viewer._arm_note.content and "beyond its accuracy" in viewer._arm_note.content
+
+
+def colour_pixels(png, colours, threshold=0.995):
+    """Pixels within a band of any of the hex colours' directions (the energy plot's lines)."""
+    import matplotlib.image
+
+    image = (matplotlib.image.imread(png)[:, :, :3] * 255).astype(int)
+    norm = np.linalg.norm(image, axis=2) + 1e-9
+    found = 0
+    for colour in colours:
+        c = np.array([int(colour[i:i + 2], 16) for i in (1, 3, 5)])
+        found += int((((image @ c) / (norm * np.linalg.norm(c)) > threshold) & (norm > 80)).sum())
+    return found
+
+
+def test_dynamics_mode_in_a_browser(tmp_path):
+    """The dynamics mode: the bent prototype hung under gravity swings down between two screenshots with
+    the force sliders at rest, keeps real time, draws its energy, answers a slider within 100 ms, comes to
+    rest at the statics answer, sags further with a payload, follows a dragged target by computed torque,
+    and gives tendon tensions for a tendon arm."""
+    import time
+
+    import matplotlib.image
+
+    import modalkin as mk
+    from modalkin.view.viewer import ENERGY_COLORS
+
+    with Viewer(port=0) as viewer:
+        viewer.set_joint(1, 0.05)
+        upright = viewer.arm
+        live = viewer.start_dynamics(play=False)
+        rest_tip = viewer.arm.pose(live.q)[:3, 3]
+        first = browser.screenshot(viewer.url, tmp_path / "at_rest.png", size=(1280, 1000))
+        assert section_pixels(first) > 800 and live.time == 0.0
+
+        live.play()
+        started, simulated0 = time.perf_counter(), live.time
+        time.sleep(5.0)
+        wall, simulated = time.perf_counter() - started, live.time - simulated0
+        assert abs(simulated / wall - 1.0) <= 0.05, f"{simulated:.3f} s simulated in {wall:.3f} s"
+        assert live.status == mk.StepStatus.ok and np.array_equal(live.tau, live.rest_forces)
+        assert np.linalg.norm(viewer.arm.pose(live.q)[:3, 3] - rest_tip) > 0.05, "it did not move under gravity"
+        second = browser.screenshot(viewer.url, tmp_path / "under_gravity.png", size=(1280, 1000))
+        assert np.abs(matplotlib.image.imread(first) - matplotlib.image.imread(second)).max() > 0.2
+        t, kinetic, potential, total = viewer.energy_plot.data
+        assert len(t) > 100 and np.all(np.diff(t) > 0) and np.all(np.isfinite(total)) and kinetic.max() > 0
+        assert colour_pixels(second, ENERGY_COLORS) > 150, "the energy plot is not on the page"
+        assert "simulated / wall time" in viewer._dynamics_note.content
+
+        # A force slider as the panel moves it: in the simulation's applied forces by its next frame.
+        delays = []
+        for j, push in ((0, 1.0), (4, -1.0), (8, 0.5)):
+            value = float(live.rest_forces[j] + push)
+            moved = time.perf_counter()
+            viewer.set_force(j, value)
+            while live.applied_tau[j] != value and time.perf_counter() - moved < 1.0:
+                time.sleep(0.001)
+            delays.append(time.perf_counter() - moved)
+        assert max(delays) < 0.1, f"slider moves reflected after {delays} s"
+        for j in (0, 4, 8):
+            viewer.set_force(j, float(live.rest_forces[j]))
+
+        # At rest, where the statics says (the time scale only speeds the wait).
+        live.set_time_scale(4.0)
+        deadline = time.perf_counter() + 25.0
+        while time.perf_counter() < deadline:
+            q_statics, status = live.statics()
+            if np.abs(live.v).max() < 1e-3 and np.abs(live.q - q_statics).max() < 1e-4:
+                break
+            time.sleep(0.25)
+        q_statics, status = viewer.show_statics()
+        assert status == mk.StaticsStatus.converged
+        assert np.abs(live.q - q_statics).max() < 1e-4 and np.abs(live.v).max() < 1e-3, (live.q - q_statics, live.v)
+        assert abs(live.real_time_factor() - 1.0) <= 0.05 and len(viewer._ghosts) == 2
+        tip = viewer.arm.pose(q_statics)[:3, 3]
+        viewer._payload_slider.value = 50.0  # g
+        assert live.payload == 0.05
+        assert viewer.arm.pose(live.statics()[0])[2, 3] < tip[2] - 1e-3  # hanging lower with 50 g
+
+        # A dragged target, followed by computed torque.
+        goal = viewer.arm.pose(live.q)[:3, 3] + [0.03, 0.02, 0.0]
+        s = viewer.move_target(goal)
+        assert s.mode == "computed torque" and s.result.ok
+        time.sleep(1.5)  # 6 s simulated: the path takes 0.6 s
+        assert np.linalg.norm(viewer.arm.pose(live.q)[:3, 3] - goal) < 1e-4
+        assert "computed torque follows the target" in viewer._dynamics_note.content
+        if os.environ.get("MODALKIN_VIEWER_SCREENSHOT"):  # docs/viewer.md's, by this same path
+            viewer.show_statics()
+            path = Path(os.environ["MODALKIN_VIEWER_SCREENSHOT"]).with_name("viewer_dynamics.png")
+            browser.screenshot(viewer.url, path, size=(1400, 1000))
+
+        viewer.stop_dynamics()
+        assert viewer.live is None and viewer.arm is upright and not viewer._ghosts
+        assert viewer._joints_folder.visible and viewer.q[1] == 0.05
+
+        viewer.kind_dropdown.value = "tendon pairs, routed motors: 3 sections"
+        live = viewer.start_dynamics()
+        time.sleep(1.0)
+        assert live.status == mk.StepStatus.ok and live.time > 0.5
+        tensions, tension_status = live.tensions
+        assert tensions.shape == (12,) and np.all(tensions >= 0) and tension_status == mk.TensionStatus.ok
+        assert "tendon tensions (N)" in viewer._dynamics_note.content

@@ -1,8 +1,10 @@
 """The viewer: a viser server drawing a modalkin arm, with a slider per joint variable, a draggable
-target solved by modalkin's IK on every move, the paper's scenarios and a workspace cloud.
+target solved by modalkin's IK on every move, the paper's scenarios, a workspace cloud, and a dynamics
+mode (live.py): the arm hanging under gravity, simulated at real time.
 
 Everything the panel does is also a method (set_joint, set_joints, move_target, play, show_workspace,
-select_arm), so scripts, notebooks and tests drive the same code the browser does.
+select_arm, start_dynamics, show_statics, ...), so scripts, notebooks and tests drive the same code the
+browser does.
 """
 
 import math
@@ -15,9 +17,11 @@ from dataclasses import dataclass
 import numpy as np
 import viser
 from viser import transforms
+from viser import uplot
 
 import modalkin as mk
 
+from . import live as live_mode
 from . import scenarios as paper_scenarios
 from .tube import ring_faces, tube_vertices
 
@@ -31,6 +35,8 @@ SIDES = 16  # vertices around the tube
 POINTS_PER_SECTION = 24  # backbone frames per section
 COLORS = [(232, 121, 44), (62, 140, 200), (95, 180, 110), (170, 110, 190)]  # sections, cycled
 UNREACHED = (200, 60, 60)
+STATICS_GHOST, KINEMATIC_GHOST = (120, 120, 120), (110, 170, 230)
+ENERGY_COLORS = ("#d9534f", "#5b8def", "#333333")  # kinetic, potential, total
 
 
 def _rz(angle):
@@ -107,6 +113,7 @@ class Viewer:
         self._syncing = False  # set while the sliders follow q, so that their callbacks leave q alone
         self.mode = "position"
         self.last_solve: Solve | None = None
+        self.statics_answer = None  # (q, StaticsStatus) of the last show_statics
         self.solve_times: list[float] = []  # seconds of every solve since the start
         self.scenario_report = ""
         self.scenarios = paper_scenarios.all_scenarios()
@@ -115,6 +122,11 @@ class Viewer:
         self._workspace = None
         self._arm_nodes = {}  # name -> scene handle: the tube's sections and the joints
         self._scenario_nodes = []  # a scenario's path and objects
+        self.live: live_mode.LiveSimulation | None = None  # the dynamics mode, while it runs
+        self._kinematic_state = None  # (arm, q) to return to from the dynamics mode
+        self._force_sliders = []
+        self._ghosts = []
+        self._live_frames = 0
         self._build_panel(model)
         self._build_scene()
         self.select_arm(DEFAULT_ARM if arm is None else None, model, arm=arm)
@@ -204,9 +216,74 @@ class Viewer:
         self._workspace_note.content = f"{count:,} configurations: {seconds * 1e3:.0f} ms for the batch pose"
         return tips
 
+    # ---- the dynamics mode ---------------------------------------------------------------------------
+    def start_dynamics(self, *, play: bool = True) -> "live_mode.LiveSimulation":
+        """Hangs the current arm from the ceiling under gravity and simulates it live from the current
+        pose at rest, the force sliders at the forces that hold that pose without gravity."""
+        self.stop_playback()
+        self.stop_dynamics()
+        with self._lock:
+            self._kinematic_state = (self.arm, self.q.copy())
+            simulation = live_mode.LiveSimulation(self, self.arm, self.q)
+            self.arm, self.q = simulation.arm, simulation.q.copy()
+            self._clear_arm()
+            self._draw_arm(converged=True)
+            for folder in self._kinematics_folders():  # the joints are the simulation's now
+                folder.visible = False
+            self._build_force_sliders(simulation)
+            self._payload_slider.value = 0.0
+            self._time_scale_slider.value = 1.0
+            self._dynamics_controls.visible = True
+            self._target_to_tip()
+            self.live = simulation
+        if play:
+            simulation.play()
+        return simulation
+
+    def stop_dynamics(self) -> None:
+        """Ends the dynamics mode: the arm and pose from before it, kinematics again."""
+        simulation, self.live = self.live, None
+        if simulation is None:
+            return
+        simulation.close()
+        with self._lock:
+            self.arm, self.q = self._kinematic_state
+            self._remove_ghosts()
+            for slider in self._force_sliders:
+                slider.remove()
+            self._force_sliders = []
+            for folder in self._kinematics_folders():
+                folder.visible = True
+            self._dynamics_controls.visible = False
+            self._clear_arm()
+            self._draw_arm(converged=True)
+            self._dynamics_note.content = ""
+
+    def set_force(self, j: int, value: float) -> None:
+        """Moves force slider j (N or N m), as the panel does: the simulation takes it on its next frame."""
+        self._force_sliders[j].value = float(value)
+
+    def show_statics(self):
+        """Draws the statics answer under the current forces, gravity and payload (grey), beside the pose
+        the same forces hold without gravity (blue): returns (q, StaticsStatus) of the first."""
+        if self.live is None:
+            raise RuntimeError("show_statics: start_dynamics() first")
+        q, status = self.live.statics()
+        q_kinematic, _ = self.live.kinematic_pose()
+        with self._lock:
+            self._remove_ghosts()
+            scene = self.server.scene
+            self._ghosts = [
+                live_mode.ghost_mesh(scene, "/ghost/statics", self.arm, q, 1.02 * self._radius, SIDES, STATICS_GHOST, 0.35),
+                live_mode.ghost_mesh(scene, "/ghost/kinematic", self.arm, q_kinematic, 1.02 * self._radius, SIDES,
+                                     KINEMATIC_GHOST, 0.25)]
+        self.statics_answer = (q, status)
+        return q, status
+
     def select_arm(self, name: str | None, model: str | None = None, *, arm: mk.Arm | None = None) -> None:
         """Switches the arm: one of ARMS by name (with a model name), or any arm the package builds."""
         self.stop_playback()
+        self.stop_dynamics()
         with self._lock:
             model = model or self.model_dropdown.value
             with warnings.catch_warnings(record=True) as caught:  # shown in the panel, where the user looks
@@ -229,6 +306,7 @@ class Viewer:
 
     def stop(self) -> None:
         self.stop_playback()
+        self.stop_dynamics()
         self.server.stop()
 
     def __enter__(self):
@@ -248,23 +326,130 @@ class Viewer:
         self.model_dropdown.on_update(
             lambda _: self.select_arm(self.kind_dropdown.value) if self._custom_arm is None else None)
         self._joints_folder = gui.add_folder("Joints (forward kinematics)")
-        with gui.add_folder("Target (inverse kinematics)"):
+        with gui.add_folder("Dynamics (gravity on)"):
+            start = gui.add_button("Simulate: hang it under gravity")
+            self._dynamics_controls = gui.add_folder("Simulation", visible=False)
+            with self._dynamics_controls:
+                play = gui.add_button_group("Run", ("Play", "Pause", "Reset", "Statics", "Back to kinematics"))
+                self._time_scale_slider = gui.add_slider("Time scale", 0.1, 2.0, 0.05, 1.0)
+                self._payload_slider = gui.add_slider("Payload (g)", 0.0, 100.0, 1.0, 0.0)
+                self._dynamics_note = gui.add_markdown("")
+                self.energy_plot = gui.add_uplot(
+                    (np.array([0.0, 1.0]), np.zeros(2), np.zeros(2), np.zeros(2)),  # x must span a range
+                    (uplot.Series(label="t (s)"),
+                     *(uplot.Series(label=label, stroke=color, width=2)
+                       for label, color in zip(("kinetic", "potential", "total"), ENERGY_COLORS))),
+                    title="Energy (J): potential = gravity + elastic - tau q", scales={"x": uplot.Scale(time=False)},
+                    aspect=1.6)
+                self._forces_folder = gui.add_folder("Forces (the kind's own terms)")
+        start.on_click(lambda _: self.start_dynamics())
+        play.on_click(lambda event: self._on_run(event.target.value))
+        self._time_scale_slider.on_update(
+            lambda _: self.live.set_time_scale(self._time_scale_slider.value) if self.live else None)
+        self._payload_slider.on_update(
+            lambda _: self.live.set_payload(self._payload_slider.value / 1000) if self.live else None)
+        self._target_folder = gui.add_folder("Target (inverse kinematics)")
+        with self._target_folder:
             self.mode_dropdown = gui.add_dropdown("Mode", MODES, initial_value=self.mode)
             to_tip = gui.add_button("Target to the tip")
             self.status = gui.add_markdown("")
         self.mode_dropdown.on_update(self._on_mode)
         to_tip.on_click(lambda _: self._target_to_tip())
-        with gui.add_folder("The paper's scenarios"):
+        self._scenarios_folder = gui.add_folder("The paper's scenarios")
+        with self._scenarios_folder:
             for name in self.scenarios:
                 gui.add_button(name).on_click(lambda _, name=name: self.play(name))
             gui.add_button("Stop").on_click(lambda _: self._stop_playback.set())
             self._scenario_note = gui.add_markdown("")
-        with gui.add_folder("Workspace"):
+        self._workspace_folder = gui.add_folder("Workspace")
+        with self._workspace_folder:
             sample = gui.add_button("Sample 100,000 configurations")
             hide = gui.add_button("Hide")
             self._workspace_note = gui.add_markdown("")
         sample.on_click(lambda _: self.show_workspace())
         hide.on_click(lambda _: self._hide_workspace())
+
+    def _build_force_sliders(self, simulation):
+        for slider in self._force_sliders:
+            slider.remove()
+        self._force_sliders = []
+        w = simulation.weightless
+        # The range: the forces that hold every joint at its limits without gravity, and the gravity
+        # load at the start, with a margin.
+        at_lower, at_upper = w.holding_forces(simulation.arm.lower_limits), w.holding_forces(simulation.arm.upper_limits)
+        load = np.abs(simulation.dynamics.holding_forces(simulation.q) - simulation.rest_forces)
+        with self._forces_folder:
+            for j, name in enumerate(simulation.arm.joint_names):
+                tau0 = float(simulation.rest_forces[j])
+                low = min(at_lower[j], at_upper[j], tau0 - 2 * load[j])
+                high = max(at_lower[j], at_upper[j], tau0 + 2 * load[j])
+                margin = 0.25 * max(high - low, 1e-3)
+                slider = self.server.gui.add_slider(live_mode.force_label(name), float(low - margin),
+                                                    float(high + margin), float((high - low + 2 * margin) / 600), tau0)
+                slider.on_update(lambda _: self._on_force())
+                self._force_sliders.append(slider)
+
+    def _on_force(self):
+        if self.live is not None:
+            self.live.set_forces([s.value for s in self._force_sliders])
+
+    def _on_run(self, choice):
+        if self.live is None:
+            return
+        if choice == "Play":
+            self.live.play()
+        elif choice == "Pause":
+            self.live.pause()
+        elif choice == "Reset":
+            self.live.reset()
+            for slider, tau in zip(self._force_sliders, self.live.rest_forces):
+                slider.value = float(tau)
+        elif choice == "Statics":
+            self.show_statics()
+        else:
+            self.stop_dynamics()
+
+    def _kinematics_folders(self):
+        return self._joints_folder, self._target_folder, self._scenarios_folder, self._workspace_folder
+
+    def _remove_ghosts(self):
+        for ghost in self._ghosts:
+            ghost.remove()
+        self._ghosts = []
+
+    def _draw_live(self, q, status):
+        """A frame of the dynamics mode (the simulation's thread calls it): the arm; the status and the
+        energy plot at a third of the frame rate."""
+        simulation = self.live
+        if simulation is None:
+            return
+        with self._lock:
+            self.q = q
+            self._draw_arm(converged=status in (mk.StepStatus.ok, mk.StepStatus.beyond_limits))
+            self._live_frames += 1
+            if self._live_frames % 3:
+                return
+            e = simulation.energy
+            if len(e["t"]) >= 2:
+                self.energy_plot.data = tuple(np.asarray(e[k], dtype=float) for k in ("t", "kinetic", "potential",
+                                                                                     "total"))
+            self._dynamics_note.content = self._live_text(simulation, status)
+
+    @staticmethod
+    def _live_text(simulation, status) -> str:
+        rtf = simulation.real_time_factor()
+        text = (f"**{status.name}** t = {simulation.time:.2f} s, simulated / wall time "
+                f"{rtf:.3f} x the scale {simulation.time_scale:g}")
+        if simulation.lagging:
+            text += f"  \n{simulation.lagging} frame(s) could not keep real time (dropped)"
+        if simulation._path is not None:
+            text += "  \ncomputed torque follows the target"
+        if simulation.tensions is not None:
+            tensions, tension_status = simulation.tensions
+            text += f"  \ntendon tensions (N): {np.array2string(tensions, precision=2)} ({tension_status.name})"
+        if status not in (mk.StepStatus.ok, mk.StepStatus.beyond_limits):
+            text += "  \nstopped: Reset to start again"
+        return text
 
     def _hide_workspace(self):
         if self._workspace is not None:
@@ -366,6 +551,11 @@ class Viewer:
 
     def _solve_for_target(self) -> Solve:
         p = np.array(self.target.position, dtype=float)
+        if self.live is not None:  # dynamics: position IK, then computed torque along a path to it
+            started = time.perf_counter()
+            r = self.live.follow(p)
+            self.last_solve = Solve("computed torque", r, time.perf_counter() - started)
+            return self.last_solve
         R = transforms.SO3(np.array(self.target.wxyz, dtype=float)).as_matrix()
         return self._solve(self.mode, p, R, None)
 
