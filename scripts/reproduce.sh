@@ -28,10 +28,11 @@ done
 for example in payload_sag holding_tensions step_ringing randomised_rollouts; do  # the dynamics' first questions
   .venv/bin/python3 python/examples/$example.py "$out/python_$example.png"
 done
+.venv/bin/python3 python/examples/ray_rollouts.py "$out/python_ray_rollouts.png"  # a local Ray cluster, 1 and 2 workers
 .venv/bin/python3 python/bench/bench_python.py --benchmarks build/release/bench/modalkin_benchmarks --out "$out"
 .venv/bin/python3 python/bench/bench_dynamics.py --benchmarks build/release/bench/modalkin_benchmarks --out "$out"
 .venv/bin/python3 python/bench/bench_viewer.py --out "$out"  # the viewer's solve per move of the target
-# The viewer's screenshot, by its browser test's own path (headless Chromium).
+# The viewer's screenshots (kinematics, and viewer_dynamics.png), by its browser test's own path (headless Chromium).
 MODALKIN_VIEWER_SCREENSHOT="$out/viewer.png" .venv/bin/python3 -m pytest -q -p no:cacheprovider \
   python/tests/test_viewer.py
 echo "reproduce: report in $out/report.md, figures in $out/*.png"

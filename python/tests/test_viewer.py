@@ -194,7 +194,7 @@ def test_dynamics_mode_in_a_browser(tmp_path):
             viewer.set_force(j, float(live.rest_forces[j]))
 
         # At rest, where the statics says (the time scale only speeds the wait).
-        live.set_time_scale(4.0)
+        viewer.set_time_scale(4.0)
         deadline = time.perf_counter() + 25.0
         while time.perf_counter() < deadline:
             q_statics, status = live.statics()
@@ -206,9 +206,14 @@ def test_dynamics_mode_in_a_browser(tmp_path):
         assert np.abs(live.q - q_statics).max() < 1e-4 and np.abs(live.v).max() < 1e-3, (live.q - q_statics, live.v)
         assert abs(live.real_time_factor() - 1.0) <= 0.05 and len(viewer._ghosts) == 2
         tip = viewer.arm.pose(q_statics)[:3, 3]
-        viewer._payload_slider.value = 50.0  # g
+        viewer.set_payload(50.0)  # g
         assert live.payload == 0.05
         assert viewer.arm.pose(live.statics()[0])[2, 3] < tip[2] - 1e-3  # hanging lower with 50 g
+        if os.environ.get("MODALKIN_VIEWER_SCREENSHOT"):  # docs/viewer.md's, by this same path
+            time.sleep(1.5)
+            viewer.show_statics()
+            path = Path(os.environ["MODALKIN_VIEWER_SCREENSHOT"]).with_name("viewer_dynamics.png")
+            browser.screenshot(viewer.url, path, size=(1400, 1000))
 
         # A dragged target, followed by computed torque.
         goal = viewer.arm.pose(live.q)[:3, 3] + [0.03, 0.02, 0.0]
@@ -217,10 +222,6 @@ def test_dynamics_mode_in_a_browser(tmp_path):
         time.sleep(1.5)  # 6 s simulated: the path takes 0.6 s
         assert np.linalg.norm(viewer.arm.pose(live.q)[:3, 3] - goal) < 1e-4
         assert "computed torque follows the target" in viewer._dynamics_note.content
-        if os.environ.get("MODALKIN_VIEWER_SCREENSHOT"):  # docs/viewer.md's, by this same path
-            viewer.show_statics()
-            path = Path(os.environ["MODALKIN_VIEWER_SCREENSHOT"]).with_name("viewer_dynamics.png")
-            browser.screenshot(viewer.url, path, size=(1400, 1000))
 
         viewer.stop_dynamics()
         assert viewer.live is None and viewer.arm is upright and not viewer._ghosts

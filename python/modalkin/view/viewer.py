@@ -263,6 +263,14 @@ class Viewer:
         """Moves force slider j (N or N m), as the panel does: the simulation takes it on its next frame."""
         self._force_sliders[j].value = float(value)
 
+    def set_time_scale(self, scale: float) -> None:
+        """Moves the time scale slider: simulated seconds per wall second."""
+        self._time_scale_slider.value = float(scale)
+
+    def set_payload(self, grams: float) -> None:
+        """Moves the payload slider (g): a point mass at the tip."""
+        self._payload_slider.value = float(grams)
+
     def show_statics(self):
         """Draws the statics answer under the current forces, gravity and payload (grey), beside the pose
         the same forces hold without gravity (blue): returns (q, StaticsStatus) of the first."""
@@ -331,7 +339,7 @@ class Viewer:
             self._dynamics_controls = gui.add_folder("Simulation", visible=False)
             with self._dynamics_controls:
                 play = gui.add_button_group("Run", ("Play", "Pause", "Reset", "Statics", "Back to kinematics"))
-                self._time_scale_slider = gui.add_slider("Time scale", 0.1, 2.0, 0.05, 1.0)
+                self._time_scale_slider = gui.add_slider("Time scale", 0.1, 4.0, 0.05, 1.0)
                 self._payload_slider = gui.add_slider("Payload (g)", 0.0, 100.0, 1.0, 0.0)
                 self._dynamics_note = gui.add_markdown("")
                 self.energy_plot = gui.add_uplot(
@@ -384,8 +392,8 @@ class Viewer:
                 low = min(at_lower[j], at_upper[j], tau0 - 2 * load[j])
                 high = max(at_lower[j], at_upper[j], tau0 + 2 * load[j])
                 margin = 0.25 * max(high - low, 1e-3)
-                slider = self.server.gui.add_slider(live_mode.force_label(name), float(low - margin),
-                                                    float(high + margin), float((high - low + 2 * margin) / 600), tau0)
+                low, high = math.floor(100 * (low - margin)) / 100, math.ceil(100 * (high + margin)) / 100
+                slider = self.server.gui.add_slider(live_mode.force_label(name), low, high, (high - low) / 600, tau0)
                 slider.on_update(lambda _: self._on_force())
                 self._force_sliders.append(slider)
 
