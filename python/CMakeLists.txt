@@ -21,6 +21,15 @@ nanobind_add_module(_modalkin NOMINSIZE NB_SUPPRESS_WARNINGS
   src/instantiate_dynamics_extensors.cpp src/instantiate_dynamics_extensible_bending.cpp
   src/instantiate_dynamics_inextensible_bending.cpp src/instantiate_dynamics_tendon_pairs.cpp
   src/instantiate_dynamics_segmented_extensors.cpp)
+# numpy's C headers for arrays.cpp alone (numpy arrays in and out without the buffer protocol): the numpy
+# of this configure's Python, as for nanobind (pyproject.toml's build requirements have it).
+execute_process(COMMAND "${Python_EXECUTABLE}" -c "import numpy; print(numpy.get_include())"
+                OUTPUT_STRIP_TRAILING_WHITESPACE OUTPUT_VARIABLE numpy_include RESULT_VARIABLE numpy_missing)
+if(numpy_missing)
+  message(FATAL_ERROR "modalkin: MODALKIN_BUILD_PYTHON needs numpy in ${Python_EXECUTABLE} "
+                      "(pip install . brings it; scripts/requirements-figures.txt pins it)")
+endif()
+set_source_files_properties(src/arrays.cpp PROPERTIES INCLUDE_DIRECTORIES "${numpy_include}")
 target_link_libraries(_modalkin PRIVATE modalkin::nlopt modalkin_warnings modalkin_native)  # native: MODALKIN_NATIVE
 target_compile_features(_modalkin PRIVATE cxx_std_17)
 

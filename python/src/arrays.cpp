@@ -4,6 +4,12 @@
 #include <sstream>
 #include <utility>
 
+// numpy's C API for this file alone (CMake gives it numpy's headers): numpy arrays in and out without
+// the buffer protocol, which costs numpy a format string and a lookup per view (the dynamics' single
+// calls take three arrays and return one: python/bench/bench_dynamics.py).
+#define NPY_NO_DEPRECATED_API NPY_1_7_API_VERSION
+#include <numpy/arrayobject.h>
+
 namespace modalkin::python {
 
 using namespace nb::literals;
@@ -12,7 +18,7 @@ namespace {
 
 // Leaked on purpose: Python objects must not be released after the interpreter has finalised.
 struct Numpy {
-  nb::handle empty, asarray, ascontiguousarray;
+  nb::handle asarray, ascontiguousarray;
   nb::handle dtypes[4];
 };
 Numpy* numpy = nullptr;
@@ -35,12 +41,11 @@ bool is_float64(const Py_buffer& view) {
 
 void import_numpy() {
   if (numpy != nullptr) return;
+  if (_import_array() < 0) throw nb::python_error();
   nb::module_ np = nb::module_::import_("numpy");
   const auto keep = [&](const char* name) { return nb::object(np.attr(name)).release(); };
-  numpy = new Numpy{keep("empty"),
-                    keep("asarray"),
-                    keep("ascontiguousarray"),
-                    {keep("float64"), keep("bool_"), keep("uint8"), keep("int32")}};
+  numpy = new Numpy{
+      keep("asarray"), keep("ascontiguousarray"), {keep("float64"), keep("bool_"), keep("uint8"), keep("int32")}};
 }
 
 InArray& InArray::operator=(InArray&& other) noexcept {
@@ -77,6 +82,24 @@ InArray InArray::contiguous(const double* data, std::initializer_list<std::size_
 }
 
 InArray as_float64(nb::handle value, const char* name) {
+  if (PyArray_Check(value.ptr())) {  // a native-order, aligned float64 numpy array: its fields read directly
+    auto* array = reinterpret_cast<PyArrayObject*>(value.ptr());
+    const int ndim = PyArray_NDIM(array);
+    bool direct = PyArray_TYPE(array) == NPY_DOUBLE && PyArray_ISNOTSWAPPED(array) && PyArray_ISALIGNED(array) &&
+        ndim <= static_cast<int>(InArray::kMaxDims);
+    for (int i = 0; direct && i < ndim; ++i) direct = PyArray_STRIDES(array)[i] % 8 == 0;
+    if (direct) {
+      InArray a;
+      a.converted_ = nb::borrow(value);  // the view keeps the array alive, as a buffer view would
+      a.data_ = static_cast<const double*>(PyArray_DATA(array));
+      a.ndim_ = static_cast<std::size_t>(ndim);
+      for (int i = 0; i < ndim; ++i) {
+        a.shape_[i] = static_cast<std::size_t>(PyArray_DIMS(array)[i]);
+        a.stride_[i] = PyArray_STRIDES(array)[i] / 8;
+      }
+      return a;
+    }
+  }
   nb::object converted;
   nb::handle source = value;
   if (is_sequence(value)) {
@@ -203,15 +226,14 @@ Eigen::Isometry3d to_transform(const InArray& a, std::size_t row) {
 }
 
 OutArray new_array(std::initializer_list<std::size_t> shape, DType dtype) {
-  nb::object dims = nb::steal(PyTuple_New(static_cast<Py_ssize_t>(shape.size())));
-  Py_ssize_t i = 0;
-  for (std::size_t n : shape) PyTuple_SET_ITEM(dims.ptr(), i++, PyLong_FromSize_t(n));
-  nb::object array = numpy->empty(dims, numpy->dtypes[static_cast<int>(dtype)]);
-  Py_buffer view;
-  if (PyObject_GetBuffer(array.ptr(), &view, PyBUF_WRITABLE | PyBUF_C_CONTIGUOUS) != 0) throw nb::python_error();
-  void* data = view.buf;  // numpy's storage: it stays where it is for the array's life
-  PyBuffer_Release(&view);
-  return OutArray(std::move(array), data);
+  static constexpr int kTypes[] = {NPY_DOUBLE, NPY_BOOL, NPY_UINT8, NPY_INT32};  // DType's order
+  npy_intp dims[InArray::kMaxDims];
+  int ndim = 0;
+  for (std::size_t n : shape) dims[ndim++] = static_cast<npy_intp>(n);
+  PyObject* array = PyArray_SimpleNew(ndim, dims, kTypes[static_cast<int>(dtype)]);  // C order
+  if (array == nullptr) throw nb::python_error();
+  // numpy's storage: it stays where it is for the array's life.
+  return OutArray(nb::steal(array), PyArray_DATA(reinterpret_cast<PyArrayObject*>(array)));
 }
 
 OutArray out_array(nb::handle out, std::initializer_list<std::size_t> shape) {

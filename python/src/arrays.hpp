@@ -1,14 +1,14 @@
 #pragma once
-// numpy in and out for the bindings, through Python's buffer protocol.
+// numpy in and out for the bindings: numpy arrays through numpy's C API, other objects through
+// Python's buffer protocol (arrays.cpp alone sees numpy's headers).
 //
 // In: float64 arrays at any strides are read where they lie (no copy); Python sequences of numbers
 // are converted; any other dtype is a TypeError naming it (no silent float32 or integer conversion);
 // a wrong shape is a ValueError naming the argument, the shape it has and the one wanted.
-// Out: new C-order numpy arrays (numpy.empty), written in place.
+// Out: new C-order numpy arrays, written in place.
 //
-// Why by hand: nanobind's ndarray import and export cost 0.3 and 0.9 us per array on this machine
-// (measured with timeit on arm.within_limits(q) and arm.lower_limits), five times the arm's pose;
-// a buffer view and a numpy.empty call cost a fifth of that (python/bench/bench_python.py).
+// Why by hand: nanobind's ndarray import and export, and even a buffer view, cost numpy a format
+// string and a lookup per array; the dynamics' single calls take three arrays (docs/python.md).
 
 #include <cstddef>
 #include <cstdint>
