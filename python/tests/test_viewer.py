@@ -234,3 +234,4 @@ def test_dynamics_mode_in_a_browser(tmp_path):
         tensions, tension_status = live.tensions
         assert tensions.shape == (12,) and np.all(tensions >= 0) and tension_status == mk.TensionStatus.ok
         assert "tendon tensions (N)" in viewer._dynamics_note.content
+        assert "from straight" in viewer._dynamics_note.content  # its motors' map is not in Python yet

@@ -83,7 +83,11 @@ class LiveSimulation:
         self.arm = hanging_arm(kinematic_arm)
         self.physics = physics_of(self.arm)
         self.weightless = mk.Dynamics(self.arm, self.physics, gravity=[0.0, 0.0, 0.0])
-        self.q_kinematic = self.arm.project_to_limits(np.asarray(q_kinematic, dtype=float))
+        # A routed arm's q are its motors, which Python cannot yet map to its sections' joints: it starts
+        # straight instead (said in the panel's status).
+        self.starts_straight = kinematic_arm.routed
+        q_start = self.arm.zero_joints() if self.starts_straight else np.asarray(q_kinematic, dtype=float)
+        self.q_kinematic = self.arm.project_to_limits(q_start)
         self.rest_forces = self.weightless.holding_forces(self.q_kinematic)  # hold it weightless
         self.tau = self.rest_forces.copy()
         self.payload = 0.0

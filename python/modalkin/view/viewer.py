@@ -448,6 +448,8 @@ class Viewer:
         rtf = simulation.real_time_factor()
         text = (f"**{status.name}** t = {simulation.time:.2f} s, simulated / wall time "
                 f"{rtf:.3f} x the scale {simulation.time_scale:g}")
+        if simulation.starts_straight:
+            text += "  \na routed arm: simulated in its sections' own joints, from straight"
         if simulation.lagging:
             text += f"  \n{simulation.lagging} frame(s) could not keep real time (dropped)"
         if simulation._path is not None:
