@@ -146,11 +146,25 @@ def colour_pixels(png, colours, threshold=0.995):
     return found
 
 
+# The number box of the slider labelled %r: focused with its text selected, its value returned (None
+# before the panel has it).
+FORCE_BOX = """(() => {
+  const label = [...document.querySelectorAll('*')].find(e => e.childElementCount == 0 && e.textContent.trim() == %r);
+  let row = label;
+  while (row && !row.querySelector('input:not([type=range]):not([type=hidden])')) row = row.parentElement;
+  if (!row) return null;
+  const box = row.querySelector('input:not([type=range]):not([type=hidden])');
+  box.focus();
+  box.select();
+  return box.value;
+})()"""
+
+
 def test_dynamics_mode_in_a_browser(tmp_path):
     """The dynamics mode: the bent prototype hung under gravity swings down between two screenshots with
     the force sliders at rest, keeps real time, draws its energy, answers a slider within 100 ms, comes to
     rest at the statics answer, sags further with a payload, follows a dragged target by computed torque,
-    and gives tendon tensions for a tendon arm."""
+    and gives tendon tensions for a tendon arm. Forces typed into the page reach the simulation."""
     import time
 
     import matplotlib.image
@@ -190,7 +204,32 @@ def test_dynamics_mode_in_a_browser(tmp_path):
                 time.sleep(0.001)
             delays.append(time.perf_counter() - moved)
         assert max(delays) < 0.1, f"slider moves reflected after {delays} s"
-        for j in (0, 4, 8):
+
+        # The same typed into the page (its slider's number box), while it draws the live arm.
+        from modalkin.view.live import force_label
+
+        with browser.Page(viewer.url) as page:
+
+            def typed(j, value, wait):
+                """Types value into force j's box; the seconds until the simulation applies it."""
+                box = FORCE_BOX % force_label(viewer.arm.joint_names[j])
+                deadline = time.perf_counter() + 60
+                while page.evaluate(box) is None and time.perf_counter() < deadline:  # the panel is built
+                    time.sleep(0.1)
+                moved = time.perf_counter()
+                page.type_text(f"{value:g}", enter=True)
+                while abs(live.applied_tau[j] - value) > viewer._force_sliders[j].step:
+                    if time.perf_counter() - moved > wait:
+                        raise AssertionError(f"force {j} typed as {value:g} in the page: not applied after {wait} s")
+                    time.sleep(0.001)
+                return time.perf_counter() - moved
+
+            typed(2, float(round(live.rest_forces[2]) + 1), 30.0)  # the page's first frames are slow to draw
+            # Each must arrive; how fast is reported, not asserted: a loaded machine's page (software
+            # WebGL, tests in parallel) takes from 50 ms to seconds, the simulation's part above.
+            page_delays = [typed(j, float(round(live.rest_forces[j]) + 2), 15.0) for j in (0, 4, 8, 1, 5)]
+            print("typed in the page, applied after (s):", [round(d, 3) for d in page_delays])
+        for j in range(len(viewer._force_sliders)):
             viewer.set_force(j, float(live.rest_forces[j]))
 
         # At rest, where the statics says (the time scale only speeds the wait).

@@ -34,3 +34,85 @@ def screenshot(url: str, path, *, size=(1280, 800), wait_ms: int = 20000, timeou
     if run.returncode != 0 or not path.exists():
         raise RuntimeError(f"chromium failed ({run.returncode}): {run.stderr[-2000:]}")
     return path
+
+
+class Page:
+    """A page open in headless Chromium and driven through its DevTools protocol (over `websockets`,
+    which viser brings): JavaScript evaluated in the page, text typed as a user types it. What the
+    dynamics mode's browser test measures the page's responsiveness with."""
+
+    def __init__(self, url: str, *, size=(1280, 1000), timeout: float = 60.0):
+        import json
+        import time
+        import urllib.request
+
+        from websockets.sync.client import connect
+
+        browser = chromium()
+        if browser is None:
+            raise RuntimeError("no Chromium found (Debian: apt-get install chromium)")
+        self._profile = tempfile.TemporaryDirectory()
+        command = [browser, *FLAGS, f"--user-data-dir={self._profile.name}", f"--window-size={size[0]},{size[1]}",
+                   "--remote-debugging-port=0", url]
+        self._process = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        port_file = Path(self._profile.name) / "DevToolsActivePort"
+        deadline = time.monotonic() + timeout
+        while not (port_file.exists() and port_file.read_text().count("\n") >= 1):
+            if time.monotonic() > deadline or self._process.poll() is not None:
+                self.close()
+                raise RuntimeError("chromium did not open its DevTools port")
+            time.sleep(0.05)
+        port = int(port_file.read_text().split()[0])
+        while True:  # the page's target appears once the tab is created
+            with urllib.request.urlopen(f"http://127.0.0.1:{port}/json/list", timeout=timeout) as listing:
+                pages = [t for t in json.load(listing) if t.get("type") == "page"]
+            if pages or time.monotonic() > deadline:
+                break
+            time.sleep(0.05)
+        if not pages:
+            self.close()
+            raise RuntimeError("chromium opened no page")
+        self._socket = connect(pages[0]["webSocketDebuggerUrl"], max_size=None, open_timeout=timeout)
+        self._next = 0
+        self.call("Emulation.setFocusEmulationEnabled", enabled=True)  # headless: keys reach the focus
+
+    def call(self, method: str, **params):
+        """One DevTools command; its result (events in between are skipped)."""
+        import json
+
+        self._next += 1
+        self._socket.send(json.dumps({"id": self._next, "method": method, "params": params}))
+        while True:
+            message = json.loads(self._socket.recv(timeout=60))
+            if message.get("id") == self._next:
+                if "error" in message:
+                    raise RuntimeError(f"{method}: {message['error']}")
+                return message["result"]
+
+    def evaluate(self, expression: str):
+        """The value of a JavaScript expression in the page (JSON-serialisable)."""
+        result = self.call("Runtime.evaluate", expression=expression, returnByValue=True, awaitPromise=True)
+        if "exceptionDetails" in result:
+            raise RuntimeError(f"{expression[:80]}: {result['exceptionDetails'].get('text')}")
+        return result["result"].get("value")
+
+    def type_text(self, text: str, *, enter: bool = False) -> None:
+        """Types text into the focused element, as a keyboard does (then Enter, if asked)."""
+        self.call("Input.insertText", text=text)
+        if enter:
+            for kind in ("keyDown", "keyUp"):
+                self.call("Input.dispatchKeyEvent", type=kind, key="Enter", code="Enter", windowsVirtualKeyCode=13)
+
+    def close(self) -> None:
+        socket = getattr(self, "_socket", None)
+        if socket is not None:
+            socket.close()
+        self._process.kill()
+        self._process.wait()
+        self._profile.cleanup()
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
