@@ -229,12 +229,12 @@ def test_dynamics_mode_in_a_browser(tmp_path):
             # WebGL, tests in parallel) takes from 50 ms to seconds, the simulation's part above.
             page_delays = [typed(j, float(round(live.rest_forces[j]) + 2), 15.0) for j in (0, 4, 8, 1, 5)]
             print("typed in the page, applied after (s):", [round(d, 3) for d in page_delays])
-        for j in range(len(viewer._force_sliders)):
-            viewer.set_force(j, float(live.rest_forces[j]))
+        viewer._on_run("Reset")  # the panel's Reset: the start pose at rest, the sliders at rest
+        assert live.time == 0.0 and all(s.value == f for s, f in zip(viewer._force_sliders, live.rest_forces))
 
         # At rest, where the statics says (the time scale only speeds the wait).
         viewer.set_time_scale(4.0)
-        deadline = time.perf_counter() + 25.0
+        deadline = time.perf_counter() + 40.0
         while time.perf_counter() < deadline:
             q_statics, status = live.statics()
             if np.abs(live.v).max() < 1e-3 and np.abs(live.q - q_statics).max() < 1e-4:

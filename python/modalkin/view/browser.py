@@ -1,7 +1,9 @@
-"""A screenshot of a page in headless Chromium (Debian's `chromium`), WebGL in software (SwiftShader):
-what the viewer's test and the README's screenshot use."""
+"""Headless Chromium (Debian's `chromium`), WebGL in software (SwiftShader): a page's screenshot, and a
+page driven through the DevTools protocol (Page). What the viewer's tests and its screenshots use."""
 
+import os
 import shutil
+import signal
 import subprocess
 import tempfile
 from pathlib import Path
@@ -51,10 +53,13 @@ class Page:
         browser = chromium()
         if browser is None:
             raise RuntimeError("no Chromium found (Debian: apt-get install chromium)")
-        self._profile = tempfile.TemporaryDirectory()
+        # Chromium's helper processes outlive a killed browser for a moment, writing to the profile:
+        # they are killed as a group, and what they leave behind does not fail the cleanup.
+        self._profile = tempfile.TemporaryDirectory(ignore_cleanup_errors=True)
         command = [browser, *FLAGS, f"--user-data-dir={self._profile.name}", f"--window-size={size[0]},{size[1]}",
                    "--remote-debugging-port=0", url]
-        self._process = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        self._process = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                                         start_new_session=True)
         port_file = Path(self._profile.name) / "DevToolsActivePort"
         deadline = time.monotonic() + timeout
         while not (port_file.exists() and port_file.read_text().count("\n") >= 1):
@@ -107,7 +112,10 @@ class Page:
         socket = getattr(self, "_socket", None)
         if socket is not None:
             socket.close()
-        self._process.kill()
+        try:
+            os.killpg(self._process.pid, signal.SIGKILL)
+        except ProcessLookupError:
+            pass
         self._process.wait()
         self._profile.cleanup()
 
