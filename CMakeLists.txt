@@ -15,6 +15,7 @@ option(MODALKIN_REFERENCE_TESTS "Build the tests that check results against inde
 option(MODALKIN_WERROR "Treat warnings as errors (CI)" OFF)
 option(MODALKIN_WITH_NLOPT "Provide modalkin::nlopt, the NLopt pose solver" ON)
 option(MODALKIN_NATIVE "Compile the benchmarks and examples for this machine's CPU (-march=native)" OFF)
+option(MODALKIN_WITH_ARM_FILE "Provide modalkin::arm_file, arm description files (needs nlohmann-json)" ON)
 option(MODALKIN_BUILD_PYTHON "Build the Python extension (pip install . sets it; needs nanobind)" OFF)
 
 if(PROJECT_IS_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
@@ -47,6 +48,19 @@ if(MODALKIN_WITH_NLOPT)
   target_link_libraries(modalkin_nlopt INTERFACE modalkin modalkin::NLoptC)
 endif()
 
+# Arm files (modalkin/io/arm_file.hpp) need a JSON library; only this target does.
+if(MODALKIN_WITH_ARM_FILE)
+  find_package(nlohmann_json 3.9 QUIET)
+  if(NOT nlohmann_json_FOUND)
+    message(FATAL_ERROR "modalkin: nlohmann-json was not found (Debian: apt-get install nlohmann-json3-dev); "
+                        "configure with -DMODALKIN_WITH_ARM_FILE=OFF to build without arm files")
+  endif()
+  add_library(modalkin_arm_file INTERFACE)
+  add_library(modalkin::arm_file ALIAS modalkin_arm_file)
+  set_target_properties(modalkin_arm_file PROPERTIES EXPORT_NAME arm_file)
+  target_link_libraries(modalkin_arm_file INTERFACE modalkin nlohmann_json::nlohmann_json)
+endif()
+
 # Warnings for everything built here (not part of the exported targets).
 add_library(modalkin_warnings INTERFACE)
 target_compile_options(modalkin_warnings INTERFACE -Wall -Wextra -Wpedantic $<$<BOOL:${MODALKIN_WERROR}>:-Werror>)
@@ -68,6 +82,10 @@ if(MODALKIN_WITH_NLOPT)
   install(TARGETS modalkin_nlopt EXPORT modalkinNLoptTargets)
   install(EXPORT modalkinNLoptTargets NAMESPACE modalkin:: DESTINATION ${config_dir})
 endif()
+if(MODALKIN_WITH_ARM_FILE)
+  install(TARGETS modalkin_arm_file EXPORT modalkinArmFileTargets)
+  install(EXPORT modalkinArmFileTargets NAMESPACE modalkin:: DESTINATION ${config_dir})
+endif()
 configure_package_config_file(cmake/modalkinConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/modalkinConfig.cmake
   INSTALL_DESTINATION ${config_dir})
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/modalkinConfigVersion.cmake
@@ -86,8 +104,9 @@ if(MODALKIN_BUILD_EXAMPLES)
   add_subdirectory(examples)
 endif()
 if(MODALKIN_BUILD_PYTHON)
-  if(NOT MODALKIN_WITH_NLOPT)
-    message(FATAL_ERROR "modalkin: the Python extension needs the pose solver (MODALKIN_WITH_NLOPT=ON)")
+  if(NOT MODALKIN_WITH_NLOPT OR NOT MODALKIN_WITH_ARM_FILE)
+    message(FATAL_ERROR "modalkin: the Python extension needs the pose solver and arm files "
+                        "(MODALKIN_WITH_NLOPT=ON, MODALKIN_WITH_ARM_FILE=ON)")
   endif()
   add_subdirectory(python)
 endif()

@@ -15,7 +15,7 @@ find_package(nanobind CONFIG REQUIRED PATHS ${nanobind_ROOT} NO_DEFAULT_PATH)
 # One file per section kind instantiates its arm for every model; they compile in parallel.
 nanobind_add_module(_modalkin NOMINSIZE NB_SUPPRESS_WARNINGS
   src/module.cpp src/arrays.cpp src/thread_pool.cpp src/model_list.cpp
-  src/bind_types.cpp src/bind_arm.cpp src/bind_solvers.cpp src/bind_geometry.cpp src/bind_dynamics.cpp
+  src/bind_types.cpp src/bind_arm.cpp src/bind_solvers.cpp src/bind_geometry.cpp src/bind_dynamics.cpp src/bind_arm_file.cpp
   src/instantiate_extensors.cpp src/instantiate_extensible_bending.cpp src/instantiate_inextensible_bending.cpp
   src/instantiate_tendon_pairs.cpp src/instantiate_routed_tendon_pairs.cpp src/instantiate_segmented_extensors.cpp
   src/instantiate_dynamics_extensors.cpp src/instantiate_dynamics_extensible_bending.cpp
@@ -30,7 +30,7 @@ if(numpy_missing)
                       "(pip install . brings it; scripts/requirements-figures.txt pins it)")
 endif()
 set_source_files_properties(src/arrays.cpp PROPERTIES INCLUDE_DIRECTORIES "${numpy_include}")
-target_link_libraries(_modalkin PRIVATE modalkin::nlopt modalkin_warnings modalkin_native)  # native: MODALKIN_NATIVE
+target_link_libraries(_modalkin PRIVATE modalkin::nlopt modalkin::arm_file modalkin_warnings modalkin_native)  # native: MODALKIN_NATIVE
 target_compile_features(_modalkin PRIVATE cxx_std_17)
 
 # The type stubs, generated from the built module (so they cannot drift from it), and py.typed. The
@@ -52,5 +52,6 @@ add_custom_command(OUTPUT ${package_dir}/modalkin/_build.py
 add_custom_target(_modalkin_fingerprint ALL DEPENDS ${package_dir}/modalkin/_build.py)
 
 install(TARGETS _modalkin LIBRARY DESTINATION modalkin COMPONENT python)
+install(FILES ${PROJECT_SOURCE_DIR}/arms/paper_prototype.json DESTINATION modalkin/arms COMPONENT python)
 install(FILES ${package_dir}/modalkin/_build.py DESTINATION modalkin COMPONENT python)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/_modalkin.pyi ${CMAKE_CURRENT_BINARY_DIR}/py.typed DESTINATION modalkin COMPONENT python)

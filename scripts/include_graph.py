@@ -27,7 +27,7 @@ LAYERS = [
     ["arm"],
     ["kinematics"],
     ["ik", "dynamics"],
-    ["batch", "analysis"],
+    ["batch", "analysis", "io"],
     ["paper"],
 ]
 ROLE = {
@@ -42,6 +42,7 @@ ROLE = {
     "dynamics": "physical parameters, equations of motion, energies, integrators (ArmDynamics)",
     "batch": "many configurations at once: SIMD lanes and threads",
     "analysis": "model accuracy, order selection, box maximum",
+    "io": "the arm as a description, and arm files (arm_file.hpp: JSON, link modalkin::arm_file)",
     "paper": "the paper's prototype, scenarios and its order 11 (namespace modalkin::paper)",
 }
 RANK = {folder: rank for rank, layer in enumerate(LAYERS) for folder in layer}
@@ -99,8 +100,9 @@ def render(edges) -> str:
             out.append(f"| {rank} | `{folder}/` | {ROLE[folder]} |")
     out += [
         "",
-        "`modalkin/modalkin.hpp` includes every layer but two: the NLopt pose solver (`ik/pose.hpp`, link",
-        "`modalkin::nlopt`) and the paper's reproduction (`paper/`). Bodies of longer algorithms sit in a",
+        "`modalkin/modalkin.hpp` includes every layer but three: the NLopt pose solver (`ik/pose.hpp`, link",
+        "`modalkin::nlopt`), arm files (`io/`, link `modalkin::arm_file` for nlohmann-json's `arm_file.hpp`)",
+        "and the paper's reproduction (`paper/`). Bodies of longer algorithms sit in a",
         "`detail/` folder beside their declarations.",
         "",
     ]

@@ -8,7 +8,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 packages=(build-essential cmake ninja-build libeigen3-dev libnlopt-dev libnlopt-cxx-dev libgtest-dev
-          libbenchmark-dev python3 python3-venv python3-dev chromium clang-format)
+          libbenchmark-dev nlohmann-json3-dev python3 python3-venv python3-dev chromium clang-format)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -18,12 +18,22 @@ The dynamics (docs/dynamics.md), SI units::
     dyn = modalkin.prototype_dynamics(arm)           # or modalkin.Dynamics(arm, physics, tips)
     a = dyn.forward_dynamics(q, v, tau)              # q_ddot under the actuator forces tau, N
     run = modalkin.simulate(dyn, q0, duration=1.0)   # rollouts; q0 (M, n) for M at once
+
+Arm files (docs/arm_file.md): an arm, and its physics, in a versioned JSON file that C++ reads too::
+
+    arm = modalkin.Arm.load("my_arm.json")            # dyn = modalkin.Dynamics.load("my_arm.json")
+    arm.save("copy.json")                            # the same arm to the last bit when loaded
+    modalkin.PAPER_PROTOTYPE_FILE                    # the paper's prototype, as a file
 """
+
+from pathlib import Path as _Path
+
 
 from ._modalkin import (
     ActuatorFit,
     ActuatorLayout,
     Arm,
+    ArmFileError,
     BatchSolveResult,
     ComputedTorque,
     Dynamics,
@@ -70,10 +80,14 @@ from ._modalkin import (
 
 __version__ = "0.1.0"
 
+# The paper's prototype (arms/paper_prototype.json), installed with the package.
+PAPER_PROTOTYPE_FILE = _Path(__file__).with_name("arms") / "paper_prototype.json"
+
 __all__ = [
     "ActuatorFit",
     "ActuatorLayout",
     "Arm",
+    "ArmFileError",
     "BatchSolveResult",
     "ComputedTorque",
     "Dynamics",

@@ -7,13 +7,11 @@
 #include <vector>
 
 #include "arm_interface.hpp"
+#include "modalkin/io/arm_description.hpp"
 
 namespace modalkin::python {
 
-using SectionsOfAnyKind =
-    std::variant<std::vector<SectionParameters<double>>, std::vector<ExtensibleBendingParameters<double>>,
-                 std::vector<InextensibleBendingParameters<double>>, std::vector<TendonPairsParameters<double>>,
-                 std::vector<SegmentedSectionParameters<double>>>;
+using io::SectionsOfAnyKind;
 
 struct PyArm {
   std::shared_ptr<const AnyArm> impl;
@@ -32,6 +30,10 @@ bool is_truncated_model(const std::string& model);
 // Fills the accuracy fields and warns (UserWarning) when the model misses the library's bar over the
 // arm's feasible set; raises when warnings are errors.
 void check_model_accuracy(PyArm& arm);
+
+// The arm of these sections (their kind is the variant's), as modalkin.Arm(...) builds it: checked,
+// and warning when its model is used beyond its accuracy. Throws std::invalid_argument.
+PyArm make_arm_object(SectionsOfAnyKind sections, const ArmSpec& spec, const std::string& model, bool routed);
 
 // The Workers for a batch call with `threads` threads: null for 1 (the calling thread alone); 0 means
 // one per hardware thread. Pools are made once per thread count and shared by every call (Workers

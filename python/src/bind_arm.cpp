@@ -265,6 +265,29 @@ bool is_truncated_model(const std::string& model) {
   return model != "msf" + std::to_string(generated::msf_full_precision_order);
 }
 
+PyArm make_arm_object(SectionsOfAnyKind sections, const ArmSpec& spec, const std::string& model, bool routed) {
+  PyArm made;
+  made.routed = routed;
+  if (routed && !std::holds_alternative<std::vector<TendonPairsParameters<double>>>(sections)) {
+    throw std::invalid_argument("modalkin: routing through proximal sections is for tendon_pairs sections");
+  }
+  if (auto* s = std::get_if<std::vector<SectionParameters<double>>>(&sections)) {
+    made.impl = make_extensors_arm(model, *s, spec);
+  } else if (auto* s = std::get_if<std::vector<ExtensibleBendingParameters<double>>>(&sections)) {
+    made.impl = make_extensible_bending_arm(model, *s, spec);
+  } else if (auto* s = std::get_if<std::vector<InextensibleBendingParameters<double>>>(&sections)) {
+    made.impl = make_inextensible_bending_arm(model, *s, spec);
+  } else if (auto* s = std::get_if<std::vector<TendonPairsParameters<double>>>(&sections)) {
+    made.impl = routed ? make_routed_tendon_pairs_arm(model, *s, spec) : make_tendon_pairs_arm(model, *s, spec);
+  } else {
+    made.impl =
+        make_segmented_extensors_arm(model, std::get<std::vector<SegmentedSectionParameters<double>>>(sections), spec);
+  }
+  made.sections = std::move(sections);
+  check_model_accuracy(made);
+  return made;
+}
+
 void check_model_accuracy(PyArm& arm) {
   if (!is_truncated_model(arm.impl->model())) return;
   const std::vector<SectionAccuracy> report = arm.impl->model_accuracy(15);
@@ -294,39 +317,27 @@ void construct(PyArm* self, nb::sequence sections, nb::handle joint_offsets, nb:
   if (count == 0) throw nb::value_error("sections: an arm needs at least one section");
   const ArmSpec spec = spec_of(count, joint_offsets, base);
   nb::handle first = sections[0];
-  PyArm made;
-  made.routed = routed;
   if (routed && !nb::isinstance<TendonPairsParameters<double>>(first)) {
     throw nb::value_error("routed=True: routing through proximal sections is for TendonPairsParameters sections");
   }
+  SectionsOfAnyKind list;
   if (nb::isinstance<SectionParameters<double>>(first)) {
-    auto s = sections_of<SectionParameters<double>>(sections, "SectionParameters");
-    made.impl = make_extensors_arm(model, s, spec);
-    made.sections = std::move(s);
+    list = sections_of<SectionParameters<double>>(sections, "SectionParameters");
   } else if (nb::isinstance<ExtensibleBendingParameters<double>>(first)) {
-    auto s = sections_of<ExtensibleBendingParameters<double>>(sections, "ExtensibleBendingParameters");
-    made.impl = make_extensible_bending_arm(model, s, spec);
-    made.sections = std::move(s);
+    list = sections_of<ExtensibleBendingParameters<double>>(sections, "ExtensibleBendingParameters");
   } else if (nb::isinstance<InextensibleBendingParameters<double>>(first)) {
-    auto s = sections_of<InextensibleBendingParameters<double>>(sections, "InextensibleBendingParameters");
-    made.impl = make_inextensible_bending_arm(model, s, spec);
-    made.sections = std::move(s);
+    list = sections_of<InextensibleBendingParameters<double>>(sections, "InextensibleBendingParameters");
   } else if (nb::isinstance<TendonPairsParameters<double>>(first)) {
-    auto s = sections_of<TendonPairsParameters<double>>(sections, "TendonPairsParameters");
-    made.impl = routed ? make_routed_tendon_pairs_arm(model, s, spec) : make_tendon_pairs_arm(model, s, spec);
-    made.sections = std::move(s);
+    list = sections_of<TendonPairsParameters<double>>(sections, "TendonPairsParameters");
   } else if (nb::isinstance<SegmentedSectionParameters<double>>(first)) {
-    auto s = sections_of<SegmentedSectionParameters<double>>(sections, "SegmentedSectionParameters");
-    made.impl = make_segmented_extensors_arm(model, s, spec);
-    made.sections = std::move(s);
+    list = sections_of<SegmentedSectionParameters<double>>(sections, "SegmentedSectionParameters");
   } else {
     throw nb::type_error(("sections[0] is a " + nb::cast<std::string>(nb::handle(first.type()).attr("__name__")) +
                           ": expected SectionParameters, ExtensibleBendingParameters, InextensibleBendingParameters, "
                           "TendonPairsParameters or SegmentedSectionParameters")
                              .c_str());
   }
-  check_model_accuracy(made);
-  new (self) PyArm(std::move(made));
+  new (self) PyArm(make_arm_object(std::move(list), spec, model, routed));
 }
 
 std::string repr(const PyArm& self) {
@@ -479,6 +490,22 @@ void bind_arm(nb::module_& m) {
           "base", [](const PyArm& self) { return from_transform(self.impl->base()); },
           nb::sig(("def base(self) -> " + ndarray).c_str()), "(4, 4): the base mount.")
       .def_prop_ro("sections", &sections_list, "The sections' parameters (copies).")
+      .def_static(
+          "load", [](nb::handle path) { return load_arm_file(path, false); }, "path"_a,
+          nb::sig("def load(path: str | os.PathLike[str]) -> Arm"),
+          "The arm an arm file describes (docs/arm_file.md; its physics, if any, are Dynamics.load's).\n"
+          "Raises ArmFileError (a ValueError) naming the file, line and field of what is wrong.")
+      .def_static(
+          "from_dict", [](nb::handle description) { return arm_from_dict(description, false); }, "description"_a,
+          nb::sig("def from_dict(description: dict[str, typing.Any]) -> Arm"),
+          "The arm of an arm file's content as a dict (json.load's, or to_dict()'s); errors as load().")
+      .def(
+          "save", [](nb::handle self, nb::handle path) { save_arm_file(self, path); }, "path"_a,
+          nb::sig("def save(self, path: str | os.PathLike[str]) -> None"),
+          "Writes the arm file of this arm (SI units): Arm.load reads back the same arm to the last bit.")
+      .def(
+          "to_dict", [](nb::handle self) { return arm_to_dict(self); },
+          nb::sig("def to_dict(self) -> dict[str, typing.Any]"), "What save() writes, as a dict.")
       .def("__reduce__",
            [](const PyArm& self) {  // pickle (multiprocessing): rebuilt from its description
              const nb::object arm = nb::cast(self, nb::rv_policy::reference);

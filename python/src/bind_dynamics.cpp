@@ -833,6 +833,23 @@ void bind_dynamics(nb::module_& m) {
            "in the world frame. nodes: Gauss-Legendre nodes per section (0: the model's exact count).\n"
            "Raises ValueError naming the section and field of an invalid parameter, or for a model without\n"
            "compiled dynamics.")
+      .def_static(
+          "load", [](nb::handle path) { return load_arm_file(path, true); }, "path"_a,
+          nb::sig("def load(path: str | os.PathLike[str]) -> Dynamics"),
+          "The dynamics an arm file describes: its arm and each section's physics (docs/arm_file.md).\n"
+          "Raises ArmFileError (a ValueError) naming the file, line and field of what is wrong.")
+      .def_static(
+          "from_dict", [](nb::handle description) { return arm_from_dict(description, true); }, "description"_a,
+          nb::sig("def from_dict(description: dict[str, typing.Any]) -> Dynamics"),
+          "The dynamics of an arm file's content as a dict; errors as load().")
+      .def(
+          "save", [](nb::handle self, nb::handle path) { save_arm_file(self, path); }, "path"_a,
+          nb::sig("def save(self, path: str | os.PathLike[str]) -> None"),
+          "Writes the arm file of this arm and its physics: Dynamics.load reads back the same dynamics to\n"
+          "the last bit.")
+      .def(
+          "to_dict", [](nb::handle self) { return arm_to_dict(self); },
+          nb::sig("def to_dict(self) -> dict[str, typing.Any]"), "What save() writes, as a dict.")
       .def("mass_matrix", &mass_matrix, "q"_a,
            nb::sig(("def mass_matrix(self, q: " + array_like + ") -> " + ndarray).c_str()),
            "M(q), (n, n), symmetric positive definite.")

@@ -16,5 +16,13 @@ void bind_solvers(nb::module_& m);   // solve_position, solve_pose, ... and thei
 void bind_dynamics(nb::module_& m);  // Dynamics, SectionPhysics, simulate and the controllers (bind_dynamics.cpp)
 void bind_geometry(
     nb::module_& m);  // configuration-space conversions, ZXZ angles, actuator layouts (bind_geometry.cpp)
+void bind_arm_file(nb::module_& m);  // ArmFileError (bind_arm_file.cpp)
+
+// Arm files (bind_arm_file.cpp), for the methods of Arm and Dynamics: load and from_dict give an Arm,
+// or a Dynamics with `dynamics`; save and to_dict take either.
+nb::object load_arm_file(nb::handle path, bool dynamics);
+nb::object arm_from_dict(nb::handle description, bool dynamics);
+void save_arm_file(nb::handle self, nb::handle path);
+nb::object arm_to_dict(nb::handle self);
 
 }  // namespace modalkin::python

@@ -8,12 +8,13 @@
 #include <type_traits>
 
 #include "modalkin/models/exact.hpp"
+#include "modalkin/io/arm_description.hpp"
 #include "modalkin/models/modal.hpp"
 
 namespace modalkin::python {
 
-class AnyDynamics;  // dynamics_interface.hpp
-struct DynamicsSpec;
+class AnyDynamics;                            // dynamics_interface.hpp
+using DynamicsSpec = io::PhysicsDescription;  // the physics, tips, gravity and nodes
 
 template <class Model>
 inline constexpr bool kHasDynamics = std::is_same_v<Model, Exact> || std::is_same_v<Model, Modal<11>>;

@@ -25,23 +25,9 @@
 
 namespace modalkin::python {
 
-// A section's physical parameters whatever its kind's joint count (SectionPhysics<double, Dof> once
-// the kind is known): joint_stiffness and joint_damping have one value for every joint, or one each.
-struct PhysicsSpec {
-  double mass = std::numeric_limits<double>::quiet_NaN();
-  Eigen::Vector3d slice_inertia = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
-  double bending_stiffness = 0, axial_stiffness = 0;
-  double rest_arc_length = std::numeric_limits<double>::quiet_NaN();
-  Eigen::VectorXd joint_stiffness = Eigen::VectorXd::Zero(1), joint_damping = Eigen::VectorXd::Zero(1);
-  double limit_stiffness = 0, limit_tolerance = 0.05;
-};
-
-struct DynamicsSpec {
-  std::vector<PhysicsSpec> physics;   // one per section
-  std::vector<TipBody<double>> tips;  // one per section, or none
-  Eigen::Vector3d gravity = Eigen::Vector3d(0, 0, -9.81);
-  int nodes = 0;  // 0: the model's own count
-};
+// A section's physical parameters whatever its kind's joint count, and what makes a dynamics of an
+// arm: the library's own (io/arm_description.hpp), which an arm file holds.
+using PhysicsSpec = io::SectionPhysicsOfAnyKind;
 
 // Where a rollout's generalised force comes from. Arrays are read where they lie: element j of
 // rollout r at step i at data[r * rollout_stride + i * step_stride + j * joint_stride].

@@ -11,17 +11,9 @@
 #include "modalkin/models/curve_parametric.hpp"
 #include "modalkin/models/exact.hpp"
 #include "modalkin/models/modal.hpp"
+#include "modalkin/models/model_name.hpp"
 
 namespace modalkin::python {
-
-template <class Model>
-std::string model_name() {
-  if constexpr (std::is_same_v<Model, CurveParametric> || std::is_same_v<Model, Exact>) {
-    return Model::name();
-  } else {
-    return "msf" + std::to_string(Model::order);
-  }
-}
 
 namespace detail {
 template <class F, int... Orders>

@@ -5,6 +5,7 @@
 NB_MODULE(_modalkin, m) {
   m.doc() = "modalkin: modal kinematics for multisection continuum arms (Godage et al. 2015), from C++.";
   modalkin::python::import_numpy();
+  modalkin::python::bind_arm_file(m);
   modalkin::python::bind_types(m);
   modalkin::python::bind_arm(m);
   modalkin::python::bind_solvers(m);

@@ -126,37 +126,10 @@ class TypedDynamics final : public AnyDynamics {
  private:
   static Dynamics make(const Chain& arm, const DynamicsSpec& spec) {
     typename Dynamics::PhysicsList physics;
-    for (std::size_t k = 0; k < spec.physics.size(); ++k) physics.push_back(section_physics(spec.physics[k], k));
+    for (std::size_t k = 0; k < spec.physics.size(); ++k) physics.push_back(spec.physics[k].template for_kind<kDof>(k));
     typename Dynamics::BodyList tips(spec.tips.begin(), spec.tips.end());
     return Dynamics(arm, physics, tips, spec.gravity,
                     spec.nodes > 0 ? spec.nodes : quadrature_nodes<typename Chain::Model>());
-  }
-
-  static SectionPhysics<double, kDof> section_physics(const PhysicsSpec& p, std::size_t k) {
-    SectionPhysics<double, kDof> out;
-    out.mass = p.mass;
-    out.slice_inertia = p.slice_inertia;
-    out.bending_stiffness = p.bending_stiffness;
-    out.axial_stiffness = p.axial_stiffness;
-    out.rest_arc_length = p.rest_arc_length;
-    out.limit_stiffness = p.limit_stiffness;
-    out.limit_tolerance = p.limit_tolerance;
-    per_joint(p.joint_stiffness, out.joint_stiffness, k, "joint_stiffness");
-    per_joint(p.joint_damping, out.joint_damping, k, "joint_damping");
-    return out;
-  }
-
-  static void per_joint(const Eigen::VectorXd& given, typename SectionPhysics<double, kDof>::Vector& out, std::size_t k,
-                        const char* field) {
-    if (given.size() == 1) {
-      out.setConstant(given[0]);
-    } else if (given.size() == kDof) {
-      out = given;
-    } else {
-      throw std::invalid_argument("modalkin: section " + std::to_string(k + 1) + ": " + field + " has " +
-                                  std::to_string(given.size()) + " values: one for every joint, or one each (" +
-                                  std::to_string(kDof) + ")");
-    }
   }
 
   Status written(Status s, double* out) const noexcept {

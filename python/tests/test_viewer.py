@@ -233,9 +233,9 @@ def test_dynamics_mode_in_a_browser(tmp_path):
         assert live.time == 0.0 and all(s.value == f for s, f in zip(viewer._force_sliders, live.rest_forces))
 
         # At rest, where the statics says (the time scale only speeds the wait).
-        viewer.set_time_scale(4.0)
-        deadline = time.perf_counter() + 40.0
-        while time.perf_counter() < deadline:
+        viewer.set_time_scale(4.0)  # 40 s of wall time on a quiet machine; a loaded one simulates slower
+        deadline = time.perf_counter() + 150.0
+        while time.perf_counter() < deadline and live.time < 160.0:
             q_statics, status = live.statics()
             if np.abs(live.v).max() < 1e-3 and np.abs(live.q - q_statics).max() < 1e-4:
                 break
@@ -274,3 +274,58 @@ def test_dynamics_mode_in_a_browser(tmp_path):
         assert tensions.shape == (12,) and np.all(tensions >= 0) and tension_status == mk.TensionStatus.ok
         assert "tendon tensions (N)" in viewer._dynamics_note.content
         assert "from straight" in viewer._dynamics_note.content  # its motors' map is not in Python yet
+
+
+def test_an_arm_file_in_a_browser(tmp_path):
+    """python -m modalkin.view --arm my_arm.json: the file's arm is on the page, its physics are the
+    dynamics mode's; a file with a mistake is refused before a server starts, naming the field."""
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    import modalkin as mk
+
+    arm = mk.Arm([mk.TendonPairsParameters(length=0.15, radius=0.0125, max_pull=0.015)] * 3, model="exact",
+                 routed=True)
+    physics = [mk.SectionPhysics(0.05, disc_radius=0.0125, bending_stiffness=0.015, joint_damping=30.0,
+                                 limit_stiffness=1e4)] * 3
+    path = tmp_path / "tendon_arm.json"
+    mk.Dynamics(arm, physics).save(path)
+
+    bad = tmp_path / "bad.json"
+    bad.write_text(path.read_text().replace('"radius": 0.0125', '"radius": "12.5 mm"', 1))
+    refused = subprocess.run([sys.executable, "-m", "modalkin.view", "--arm", str(bad), "--port", "0"],
+                             capture_output=True, text=True, timeout=120)
+    assert refused.returncode == 2 and "/sections/0/radius" in refused.stderr, refused.stderr
+
+    with Viewer(port=0) as viewer:  # the same call the command line makes, checked from Python
+        viewer.open_arm_file(path)
+        assert viewer.arm.routed and viewer.arm.kind == "tendon_pairs" and viewer.arm_file == str(path)
+        viewer.start_dynamics()
+        assert viewer.live.physics[0].bending_stiffness == 0.015 and viewer.live.physics[2].joint_damping == 30.0
+        viewer.stop_dynamics()
+        viewer.select_arm("prototype: 3 extensor sections")  # the panel's arms drop the file's physics
+        assert viewer.arm_file is None
+
+    process = subprocess.Popen([sys.executable, "-m", "modalkin.view", "--arm", str(path), "--port", "0"],
+                               stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True)
+    try:
+        line = ""
+        while "modalkin viewer on" not in line:
+            line = process.stdout.readline()
+            assert line, "the viewer exited before serving"
+        url = line.split(" on ")[1].split()[0]
+        with browser.Page(url) as page:
+            deadline = time.perf_counter() + 60
+            shown = "(document.body ? document.body.innerText : '').includes('tendon_arm.json')"
+            while not page.evaluate(shown) and time.perf_counter() < deadline:
+                time.sleep(0.2)
+            assert page.evaluate(shown), "the arm file's name is not in the page's panel"
+        shot = browser.screenshot(url, tmp_path / "arm_file.png")
+        drawn = section_pixels(shot)
+        assert drawn > 800, f"the file's arm is not on the page ({drawn} pixels of its colours)"
+        process.send_signal(signal.SIGINT)
+        assert process.wait(timeout=30) == 0
+    finally:
+        process.kill()

@@ -78,10 +78,12 @@ class LiveSimulation:
     """The running simulation behind the dynamics panel; the viewer owns it (Viewer.live). Every control
     is also a method, so that tests and scripts drive what the browser does."""
 
-    def __init__(self, viewer, kinematic_arm: mk.Arm, q_kinematic: np.ndarray):
+    def __init__(self, viewer, kinematic_arm: mk.Arm, q_kinematic: np.ndarray, physics=None, tips=None):
+        """physics, tips: the arm's own (an arm file's), else physics_of's and no tip bodies."""
         self.viewer = viewer
         self.arm = hanging_arm(kinematic_arm)
-        self.physics = physics_of(self.arm)
+        self.physics = list(physics) if physics is not None else physics_of(self.arm)
+        self.tips = list(tips) if tips is not None else [mk.TipBody()] * self.arm.num_sections
         self.weightless = mk.Dynamics(self.arm, self.physics, gravity=[0.0, 0.0, 0.0])
         # A routed arm's q are its motors, which Python cannot yet map to its sections' joints: it starts
         # straight instead (said in the panel's status).
@@ -189,7 +191,8 @@ class LiveSimulation:
 
     # ---- the loop ----------------------------------------------------------------------------------
     def _dynamics(self):
-        tips = [mk.TipBody()] * (self.arm.num_sections - 1) + [mk.TipBody(self.payload)]
+        last = self.tips[-1]  # the payload joins the last section's tip body
+        tips = self.tips[:-1] + [mk.TipBody(last.mass + self.payload, last.center, last.inertia)]
         return mk.Dynamics(self.arm, self.physics, tips)
 
     def _loop(self):

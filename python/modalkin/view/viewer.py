@@ -7,7 +7,9 @@ select_arm, start_dynamics, show_statics, ...), so scripts, notebooks and tests 
 browser does.
 """
 
+import json
 import math
+import os
 import socket
 import threading
 import time
@@ -66,6 +68,12 @@ ARMS = {
 DEFAULT_ARM = "prototype: 3 extensor sections"
 
 
+def _has_physics(path) -> bool:
+    """Whether an arm file (read by Arm.load already) gives its sections' physics."""
+    with open(path, encoding="utf-8") as f:
+        return all("physics" in section for section in json.load(f)["sections"])
+
+
 @dataclass
 class Solve:
     """The last solve: what was asked, the solver's result and how long the C++ call took."""
@@ -118,6 +126,8 @@ class Viewer:
         self.scenario_report = ""
         self.scenarios = paper_scenarios.all_scenarios()
         self._custom_arm = arm
+        self._file_physics = None  # (physics, tips) of an arm file, for the dynamics mode
+        self.arm_file = None  # the path of the arm file shown, if any
         self._sliders = []
         self._workspace = None
         self._arm_nodes = {}  # name -> scene handle: the tube's sections and the joints
@@ -224,7 +234,8 @@ class Viewer:
         self.stop_dynamics()
         with self._lock:
             self._kinematic_state = (self.arm, self.q.copy())
-            simulation = live_mode.LiveSimulation(self, self.arm, self.q)
+            physics, tips = self._file_physics if self._file_physics else (None, None)
+            simulation = live_mode.LiveSimulation(self, self.arm, self.q, physics, tips)
             self.arm, self.q = simulation.arm, simulation.q.copy()
             self._clear_arm()
             self._draw_arm(converged=True)
@@ -288,8 +299,22 @@ class Viewer:
         self.statics_answer = (q, status)
         return q, status
 
+    def open_arm_file(self, path) -> None:
+        """Shows the arm of an arm file (docs/arm_file.md); its physics, if it has them, are the dynamics
+        mode's. Raises ArmFileError naming the file, line and field of what is wrong."""
+        arm = mk.Arm.load(path)
+        dynamics = mk.Dynamics.load(path) if _has_physics(path) else None
+        self._custom_arm = arm
+        self.select_arm(None, arm=arm)
+        with self._lock:
+            self._file_physics = (dynamics.physics, dynamics.tips) if dynamics is not None else None
+            self.arm_file = os.fspath(path)
+            self._arm_note.content = f"**{os.path.basename(self.arm_file)}**" + (
+                " (with its physics)" if dynamics is not None else "") + "\n\n" + self._arm_note.content
+
     def select_arm(self, name: str | None, model: str | None = None, *, arm: mk.Arm | None = None) -> None:
         """Switches the arm: one of ARMS by name (with a model name), or any arm the package builds."""
+        self._file_physics, self.arm_file = None, None
         self.stop_playback()
         self.stop_dynamics()
         with self._lock:

@@ -1,0 +1,180 @@
+"""Arm files from Python (docs/arm_file.md): every kind and the prototype saved and loaded give the same
+poses and dynamics to the last bit; a mistake in a file is an ArmFileError naming the file, line and
+field; dicts, numpy values and paths are taken as a user would pass them."""
+
+import json
+
+import numpy as np
+import pytest
+
+import modalkin as mk
+
+
+def rz(angle, z=0.0):
+    T = np.eye(4)
+    c, s = np.cos(angle), np.sin(angle)
+    T[:2, :2] = [[c, -s], [s, c]]
+    T[2, 3] = z
+    return T
+
+
+def tilted(rng):
+    """A rigid transform with every entry in play (not exactly representable in a short decimal)."""
+    axis = rng.normal(size=3)
+    axis /= np.linalg.norm(axis)
+    angle = rng.uniform(0.1, 1.0)
+    K = np.array([[0, -axis[2], axis[1]], [axis[2], 0, -axis[0]], [-axis[1], axis[0], 0]])
+    T = np.eye(4)
+    T[:3, :3] = np.eye(3) + np.sin(angle) * K + (1 - np.cos(angle)) * K @ K
+    T[:3, 3] = rng.normal(scale=0.01, size=3)
+    return T
+
+
+SECTIONS = {
+    "extensors": [mk.SectionParameters(0.15, 0.0125, -0.01, 0.06), mk.SectionParameters(0.13, 0.011, 0.0, 0.05)],
+    "extensible_bending": [mk.ExtensibleBendingParameters(max_bend=2.1, min_length=0.1, max_length=0.17)] * 2,
+    "inextensible_bending": [mk.InextensibleBendingParameters(length=0.14, max_bend=2.5),
+                             mk.InextensibleBendingParameters(length=0.1, max_bend=1.9)],
+    "tendon_pairs": [mk.TendonPairsParameters(length=0.12, radius=0.008, max_pull=0.012)] * 2,
+    "segmented_extensors": [mk.SegmentedSectionParameters(0.15, 0.0125, 0.0, 0.06, 5)] * 2,
+}
+
+
+def arms(rng):
+    for kind, sections in SECTIONS.items():
+        yield mk.Arm(sections, np.stack([tilted(rng) for _ in sections]), tilted(rng), model="exact")
+    yield mk.Arm(SECTIONS["tendon_pairs"], np.stack([rz(0.4), rz(1.1, 0.003)]), tilted(rng), model="exact",
+                 routed=True)
+
+
+def random_joints(arm, rng, rows=50):
+    lower, upper = arm.lower_limits, arm.upper_limits
+    return arm.project_to_limits(lower + rng.uniform(size=(rows, arm.num_joints)) * (upper - lower))
+
+
+def test_every_kind_comes_back_to_the_last_bit(tmp_path):
+    rng = np.random.default_rng(25)
+    for arm in arms(rng):
+        path = tmp_path / f"{arm.kind}.json"
+        arm.save(path)
+        again = mk.Arm.load(path)
+        assert (again.kind, again.model, again.routed) == (arm.kind, arm.model, arm.routed)
+        Q = random_joints(arm, rng)
+        for xi in (arm.num_sections, 0.7, 1.5):
+            assert np.array_equal(again.pose(Q, xi=xi), arm.pose(Q, xi=xi)), (arm.kind, xi)
+        assert np.array_equal(again.joint_offsets, arm.joint_offsets) and np.array_equal(again.base, arm.base)
+        assert again.to_dict() == arm.to_dict() == json.loads(path.read_text())
+        assert np.array_equal(mk.Arm.from_dict(arm.to_dict()).pose(Q), arm.pose(Q))
+
+
+def test_dynamics_come_back_to_the_last_bit(tmp_path):
+    rng = np.random.default_rng(3)
+    for arm in arms(rng):
+        physics = [mk.SectionPhysics(0.05 + 0.01 * k, disc_radius=0.01, bending_stiffness=0.004,
+                                     axial_stiffness=30.0 * k, joint_stiffness=rng.uniform(100, 700, arm.dof),
+                                     joint_damping=5.0, limit_stiffness=1e4) for k in range(arm.num_sections)]
+        tips = [mk.TipBody(), mk.TipBody(0.03, [0.001, 0.0, 0.01], np.diag([1e-6, 2e-6, 3e-6]))]
+        dyn = mk.Dynamics(arm, physics, tips, gravity=[0.5, -1.0, -9.7])
+        path = tmp_path / f"{arm.kind}_dynamics.json"
+        dyn.save(path)
+        again = mk.Dynamics.load(path)
+        assert np.array_equal(again.gravity, dyn.gravity) and again.num_nodes == dyn.num_nodes
+        for q in random_joints(arm, rng, rows=5):
+            q = np.asarray(q)
+            v = rng.normal(size=q.size) * 0.1
+            assert np.array_equal(again.mass_matrix(q), dyn.mass_matrix(q)), arm.kind
+            assert np.array_equal(again.bias_forces(q, v), dyn.bias_forces(q, v)), arm.kind
+        # The geometry alone reads too; Dynamics needs the physics.
+        assert np.array_equal(mk.Arm.load(path).joint_offsets, arm.joint_offsets)
+        arm.save(path)
+        with pytest.raises(mk.ArmFileError, match="no physics"):
+            mk.Dynamics.load(path)
+
+
+def test_the_prototype_file_is_the_papers_arm():
+    assert mk.PAPER_PROTOTYPE_FILE.is_file()
+    arm, paper = mk.Arm.load(mk.PAPER_PROTOTYPE_FILE), mk.prototype_arm()
+    Q = random_joints(paper, np.random.default_rng(2015))
+    assert np.array_equal(arm.pose(Q), paper.pose(Q))
+    dyn, paper_dyn = mk.Dynamics.load(str(mk.PAPER_PROTOTYPE_FILE)), mk.prototype_dynamics(paper)
+    q = Q[0]
+    assert np.array_equal(dyn.mass_matrix(q), paper_dyn.mass_matrix(q))
+    assert np.array_equal(dyn.bias_forces(q, q), paper_dyn.bias_forces(q, q))
+
+
+def write(tmp_path, text, name="my_arm.json"):
+    path = tmp_path / name
+    path.write_text(text)
+    return path
+
+
+SECTION = '{"length": 0.12, "radius": 0.008, "max_pull": 0.012}'
+HEAD = '{\n"modalkin_arm": 1,\n"kind": "tendon_pairs",\n'  # lines 1-3
+
+
+@pytest.mark.parametrize("text, field, line, says", [
+    ('{\n"modalkin_arm": 2\n}', "/modalkin_arm", 2, "schema version 2"),
+    ('{"kind": "tendon_pairs"}', "/", 1, "missing field 'modalkin_arm'"),
+    (HEAD + '"sections": [\n' + SECTION + ',\n{"length": 0.12,\n"max_pull": 0.012}]}', "/sections/1/radius", 6,
+     "missing field 'radius'"),
+    (HEAD + '"units": {"length": "m",\n"angle": "degrees"},\n"sections": [' + SECTION + "]}", "/units/angle", 5,
+     "unknown unit 'degrees'"),
+    (HEAD + '"sections": [\n{"length": 0.12, "radius": 0.008,\n"max_pull": "12 mm"}]}', "/sections/0/max_pull", 6,
+     "expected a number (length), got a string"),
+    ('{\n"modalkin_arm": 1,\n"kind": "tendon_pair",\n"sections": []}', "/kind", 3, "unknown kind 'tendon_pair'"),
+    (HEAD + '"sections": [' + SECTION + '],\n"modle": "exact"}', "/modle", 5, "unknown field 'modle'"),
+    (HEAD + '"sections": [' + SECTION + ',\n]}', "", 5, "not valid JSON"),
+])
+def test_a_mistake_names_the_file_line_and_field(tmp_path, text, field, line, says):
+    path = write(tmp_path, text)
+    with pytest.raises(mk.ArmFileError) as raised:
+        mk.Arm.load(path)
+    e = raised.value
+    assert isinstance(e, ValueError)
+    assert (e.source, e.line, e.field) == (str(path), line, field), str(e)
+    assert str(e).startswith(f"{path}:{line}: ") and says in str(e), str(e)
+
+
+def test_dicts_take_numpy_values_and_report_fields_without_lines():
+    d = mk.prototype_arm().to_dict()
+    d["sections"][0]["radius"] = np.float64(0.012)
+    d["base"] = {"translation": np.array([0.0, 0.0, 0.1])}
+    arm = mk.Arm.from_dict(d)
+    assert arm.sections[0].radius == 0.012 and arm.base[2, 3] == 0.1
+    d["sections"][2]["l_max"] = "0.06"
+    with pytest.raises(mk.ArmFileError) as raised:
+        mk.Arm.from_dict(d)
+    assert (raised.value.source, raised.value.line, raised.value.field) == ("<dict>", 0, "/sections/2/l_max")
+    with pytest.raises(TypeError):
+        mk.Arm.from_dict([1, 2])
+    with pytest.raises(TypeError):
+        mk.Arm.from_dict({"modalkin_arm": 1, "kind": object()})
+
+
+def test_units_and_a_hand_written_file(tmp_path):
+    """A file as a person writes it: millimetres and degrees, an axis-angle offset, defaults left out."""
+    path = write(tmp_path, """{
+      "modalkin_arm": 1,
+      "name": "a two-section tendon arm hanging from the ceiling",
+      "units": {"length": "mm", "angle": "deg"},
+      "kind": "tendon_pairs",
+      "routed": true,
+      "base": {"translation": [0, 0, 600], "rotation": {"axis": [1, 0, 0], "angle": 180}},
+      "sections": [
+        {"length": 180, "radius": 8, "max_pull": 12, "joint_offset": {"rotation": {"axis": [0, 0, 1], "angle": 45}}},
+        {"length": 150, "radius": 6, "max_pull": 10}
+      ]
+    }""")
+    arm = mk.Arm.load(path)
+    assert arm.routed and arm.model == "exact" and arm.sections[0].length == 0.18 and arm.sections[1].radius == 0.006
+    np.testing.assert_allclose(arm.base, [[1, 0, 0, 0], [0, -1, 0, 0], [0, 0, -1, 0.6], [0, 0, 0, 1]], atol=1e-15)
+    np.testing.assert_allclose(arm.joint_offsets[0][:3, :3] @ [1, 0, 0], [0.5**0.5, 0.5**0.5, 0], atol=1e-15)
+    np.testing.assert_allclose(arm.tip_pose(arm.zero_joints())[:3, 3], [0, 0, 0.6 - 0.33], atol=1e-15)
+
+
+def test_save_refuses_what_it_cannot_write(tmp_path):
+    arm = mk.prototype_arm()
+    with pytest.raises(mk.ArmFileError, match="cannot be written"):
+        arm.save(tmp_path / "no such folder" / "arm.json")
+    with pytest.raises(TypeError):
+        arm.save(42)

@@ -1,0 +1,232 @@
+// Arm files (io/arm_file.hpp): every kind, routing and physics written and read back rebuild the same
+// arm and dynamics to the last bit; the shipped prototype is the paper's; every mistake a file can
+// make is an ArmFileError naming the field and its line.
+#include <cstdio>
+#include <random>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "dynamics_arms.hpp"
+#include "modalkin/dynamics/dynamics.hpp"
+#include "modalkin/io/arm_file.hpp"
+#include "modalkin/paper/prototype.hpp"
+#include "modalkin/paper/prototype_dynamics.hpp"
+#include "test_support.hpp"
+
+namespace mk = modalkin;
+namespace io = modalkin::io;
+
+namespace {
+
+// Bit for bit: == on every entry, at random joints (in and beyond the limits) and points along the arm.
+template <class A>
+void expect_same_poses(const A& a, const A& b, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int trial = 0; trial < 20; ++trial) {
+    typename A::Joints q = a.zero_joints();
+    for (int j = 0; j < q.size(); ++j) q[j] = 0.02 * (u(rng) - 0.3);
+    const double xi = trial == 0 ? a.num_sections() : u(rng) * a.num_sections();
+    const Eigen::Matrix4d Ta = mk::pose(a, q, xi).matrix(), Tb = mk::pose(b, q, xi).matrix();
+    ASSERT_TRUE((Ta.array() == Tb.array()).all()) << "xi = " << xi << "\n" << Ta << "\n" << Tb;
+  }
+}
+
+template <class A>
+Eigen::MatrixXd mass_matrix_at(const mk::ArmDynamics<A>& dyn, const typename A::Joints& q) {
+  mk::DynamicsWorkspace<A> ws(dyn);
+  typename mk::DynamicsWorkspace<A>::MassMatrix M;
+  EXPECT_EQ(mk::try_mass_matrix(dyn, ws, q, M), mk::Status::ok);
+  return M;
+}
+
+template <class A>
+Eigen::VectorXd bias_at(const mk::ArmDynamics<A>& dyn, const typename A::Joints& q, const typename A::Joints& v) {
+  mk::DynamicsWorkspace<A> ws(dyn);
+  typename A::Joints h;
+  EXPECT_EQ(mk::try_bias_forces(dyn, ws, q, v, h), mk::Status::ok);
+  return h;
+}
+
+template <class A>
+void expect_same_dynamics(const mk::ArmDynamics<A>& a, const mk::ArmDynamics<A>& b, std::mt19937_64& rng) {
+  for (int trial = 0; trial < 5; ++trial) {
+    const auto q = mk::test::random_joints(a, rng);
+    const auto v = mk::test::random_velocity(a, rng);
+    ASSERT_TRUE((mass_matrix_at(a, q).array() == mass_matrix_at(b, q).array()).all());
+    ASSERT_TRUE((bias_at(a, q, v).array() == bias_at(b, q, v).array()).all());
+  }
+}
+
+template <class Kind>
+class ArmFileRoundTrip : public ::testing::Test {};
+using Kinds = ::testing::Types<mk::Extensors, mk::ExtensibleBending, mk::InextensibleBending, mk::TendonPairs,
+                               mk::SegmentedExtensors>;
+TYPED_TEST_SUITE(ArmFileRoundTrip, Kinds);
+
+TYPED_TEST(ArmFileRoundTrip, GeometryAndPhysicsComeBackToTheLastBit) {
+  using Kind = TypeParam;
+  using A = mk::Arm<double, Eigen::Dynamic, mk::Exact, Kind>;
+  std::mt19937_64 rng(25);
+  const A arm = mk::test::sample_arm<mk::Exact, Kind>(3, rng);
+  const mk::ArmDynamics<A> dyn = mk::test::sample_dynamics(arm, rng);
+
+  const std::string text = io::arm_description_json(io::describe(dyn));
+  const io::ArmDescription read = io::parse_arm_description(text, "round_trip.json");
+  EXPECT_STREQ(read.kind(), Kind::name());
+  EXPECT_EQ(read.model, "exact");
+  ASSERT_TRUE(read.has_physics);
+  const A again = io::make_arm<A>(read);
+  expect_same_poses(arm, again, rng);
+  expect_same_dynamics(dyn, io::make_dynamics(again, read), rng);
+  // Written again, the same text: nothing is lost or reformatted on the way.
+  EXPECT_EQ(io::arm_description_json(read), text);
+
+  // A fixed section count and another model read the same description's geometry.
+  using Fixed = mk::Arm<double, 3, mk::Modal<11>, Kind>;
+  io::ArmDescription as_msf = io::describe(arm);
+  as_msf.model = "msf11";
+  const io::ArmDescription back = io::parse_arm_description(io::arm_description_json(as_msf));
+  EXPECT_FALSE(back.has_physics);
+  const Fixed fixed = io::make_arm<Fixed>(back);
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_TRUE(fixed.joint_offsets()[k].matrix() == arm.joint_offsets()[k].matrix());
+  }
+  EXPECT_TRUE(fixed.base().matrix() == arm.base().matrix());
+}
+
+TEST(ArmFile, RoutedTendonArmsKeepTheirRouting) {
+  using Chain = mk::Arm<double, Eigen::Dynamic, mk::Exact, mk::TendonPairs>;
+  using Routed = mk::RoutedArm<Chain>;
+  std::mt19937_64 rng(7);
+  Chain::SectionList s;
+  Chain::OffsetList o;
+  for (int k = 0; k < 2; ++k) {
+    s.push_back(mk::test::KindSample<mk::TendonPairs>::section(k));
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.linear() = Eigen::AngleAxisd(0.4 + k, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    o.push_back(T);
+  }
+  const Routed routed{Chain(s, o, mk::test::random_mount(rng, 0.1))};
+  const io::ArmDescription d = io::parse_arm_description(io::arm_description_json(io::describe(routed)));
+  EXPECT_TRUE(d.routed);
+  const Routed again = io::make_arm<Routed>(d);
+  expect_same_poses(routed, again, rng);
+  EXPECT_THROW(io::make_arm<Chain>(d), std::invalid_argument);  // a routed file is not a plain chain
+}
+
+// The file in arms/ is the paper's prototype: the arm of paper/prototype.hpp and the physics of
+// paper/prototype_dynamics.hpp, to the last bit.
+TEST(ArmFile, ThePrototypeFileIsThePapersArm) {
+  using A = mk::Arm<double, 3, mk::ModalPaper>;
+  const io::ArmDescription d = io::read_arm_file(MODALKIN_ARMS_DIR "/paper_prototype.json");
+  const A from_file = io::make_arm<A>(d);
+  const A paper = mk::paper::prototype_arm<double, mk::ModalPaper>();
+  std::mt19937_64 rng(2015);
+  expect_same_poses(paper, from_file, rng);
+  expect_same_dynamics(mk::paper::prototype_dynamics(paper), io::make_dynamics(from_file, d), rng);
+}
+
+TEST(ArmFile, MillimetresAndDegreesReadAsMetresAndRadians) {
+  const std::string si = R"({"modalkin_arm": 1, "kind": "inextensible_bending",
+    "sections": [{"length": 0.15, "max_bend": 1.5707963267948966,
+                  "joint_offset": {"translation": [0.0, 0.0, 0.012], "rotation": {"axis": [0, 0, 1], "angle": 0.5235987755982988}}}]})";
+  const std::string mm = R"({"modalkin_arm": 1, "units": {"length": "mm", "angle": "deg"}, "kind": "inextensible_bending",
+    "sections": [{"length": 150, "max_bend": 90,
+                  "joint_offset": {"translation": [0, 0, 12], "rotation": {"axis": [0, 0, 1], "angle": 30}}}]})";
+  const io::ArmDescription a = io::parse_arm_description(si), b = io::parse_arm_description(mm);
+  const auto& pa = std::get<std::vector<mk::InextensibleBendingParameters<double>>>(a.sections)[0];
+  const auto& pb = std::get<std::vector<mk::InextensibleBendingParameters<double>>>(b.sections)[0];
+  EXPECT_EQ(pa.length, pb.length);  // divided, so exact
+  EXPECT_NEAR(pa.max_bend, pb.max_bend, 1e-15);
+  EXPECT_TRUE(a.joint_offsets[0].matrix().isApprox(b.joint_offsets[0].matrix(), 1e-15));
+}
+
+struct BadFile {
+  const char* what;
+  std::string text;
+  std::string field;
+  int line;
+  std::string says;
+};
+
+TEST(ArmFile, EveryMistakeNamesTheFieldAndItsLine) {
+  const std::string ok_section = R"({"rest_length": 0.15, "radius": 0.0125, "l_min": 0.0, "l_max": 0.06})";
+  const std::string head = "{\n\"modalkin_arm\": 1,\n\"kind\": \"extensors\",\n";  // lines 1-3
+  const std::vector<BadFile> cases = {
+      {"not an arm file", "{\"kind\": \"extensors\"}", "/", 1, "missing field 'modalkin_arm'"},
+      {"a newer schema", "{\n\"modalkin_arm\": 2\n}", "/modalkin_arm", 2, "schema version 2"},
+      {"the version as text", "{\"modalkin_arm\": \"1\"}", "/modalkin_arm", 1, "expected an integer"},
+      {"an unknown kind", "{\n\"modalkin_arm\": 1,\n\"kind\": \"extensor\"\n}", "/kind", 3, "unknown kind 'extensor'"},
+      {"a wrong unit word", "{\n\"modalkin_arm\": 1,\n\"units\": {\n\"length\": \"metres\"}}", "/units/length", 4,
+       "unknown unit 'metres'"},
+      {"no sections", head + "\"model\": \"msf11\"\n}", "/sections", 1, "missing field 'sections'"},
+      {"a missing field", head + "\"sections\": [\n" + ok_section + ",\n{\"rest_length\": 0.15,\n\"l_min\": 0, \"l_max\": 0.06}]}",
+       "/sections/1/radius", 6, "missing field 'radius'"},
+      {"a string for a number",
+       head + "\"sections\": [\n{\"rest_length\": 0.15,\n\"radius\": \"12.5 mm\", \"l_min\": 0, \"l_max\": 0.06}]}",
+       "/sections/0/radius", 6, "expected a number (length), got a string"},
+      {"a misspelt field", head + "\"sections\": [\n{\"rest_length\": 0.15, \"radius\": 0.0125, \"l_min\": 0,\n\"l_max\": 0.06,\n\"segmnets\": 4}]}",
+       "/sections/0/segmnets", 7, "unknown field 'segmnets'"},
+      {"an invalid parameter", head + "\"sections\": [\n{\"rest_length\": 0.15,\n\"radius\": -0.01, \"l_min\": 0, \"l_max\": 0.06}]}",
+       "/sections/0/radius", 6, "radius must be > 0"},
+      {"not a rotation", head + "\"sections\": [\n" + ok_section.substr(0, ok_section.size() - 1) +
+           ",\n\"joint_offset\": {\"rotation\": [[1, 0, 0], [0, 1, 0], [0, 0, 2]]}}]}",
+       "/sections/0/joint_offset/rotation", 6, "not a rotation matrix"},
+      {"a broken rotation row", head + "\"sections\": [\n" + ok_section.substr(0, ok_section.size() - 1) +
+           ",\n\"joint_offset\": {\"rotation\": [[1, 0, 0], [0, \"1\", 0], [0, 0, 1]]}}]}",
+       "/sections/0/joint_offset/rotation/1/1", 6, "expected a number, got a string"},
+      {"physics on some sections only",
+       head + "\"sections\": [\n" + ok_section + ",\n{\"rest_length\": 0.15, \"radius\": 0.0125, \"l_min\": 0, \"l_max\": 0.06,\n\"physics\": {\"mass\": 0.05, \"disc_radius\": 0.0125}}]}",
+       "/sections/1", 6, "every section or for none"},
+      {"a physics value", head + "\"sections\": [{\"rest_length\": 0.15, \"radius\": 0.0125, \"l_min\": 0, \"l_max\": 0.06,\n\"physics\": {\n\"mass\": -1, \"disc_radius\": 0.0125}}]}",
+       "/sections/0/physics", 5, "mass"},
+      {"routing on extensors", head + "\"routed\": true,\n\"sections\": [" + ok_section + "]}", "/routed", 4,
+       "routing is for tendon_pairs"},
+      {"a syntax error", head + "\"sections\": [\n" + ok_section + ",,\n]}", "", 5, "not valid JSON"},
+  };
+  for (const BadFile& c : cases) {
+    SCOPED_TRACE(c.what);
+    try {
+      io::parse_arm_description(c.text, "my_arm.json");
+      ADD_FAILURE() << "no error for:\n" << c.text;
+    } catch (const io::ArmFileError& e) {
+      const std::string what = e.what();
+      EXPECT_EQ(e.source(), "my_arm.json");
+      EXPECT_EQ(e.field(), c.field) << what;
+      EXPECT_EQ(e.line(), c.line) << what;
+      EXPECT_NE(what.find(c.says), std::string::npos) << what;
+      EXPECT_EQ(what.rfind("my_arm.json:" + std::to_string(c.line) + ": ", 0), 0u) << what;
+    }
+  }
+}
+
+TEST(ArmFile, DescriptionsMustMatchTheArmType) {
+  const io::ArmDescription d = io::read_arm_file(MODALKIN_ARMS_DIR "/paper_prototype.json");
+  EXPECT_THROW((io::make_arm<mk::Arm<double, 3, mk::Exact>>(d)), std::invalid_argument);      // model
+  EXPECT_THROW((io::make_arm<mk::Arm<double, 2, mk::ModalPaper>>(d)), std::invalid_argument);  // count
+  EXPECT_THROW((io::make_arm<mk::Arm<double, 3, mk::ModalPaper, mk::TendonPairs>>(d)), std::invalid_argument);
+  io::ArmDescription no_physics = d;
+  no_physics.has_physics = false;
+  EXPECT_THROW(io::make_dynamics(io::make_arm<mk::Arm<double, 3, mk::ModalPaper>>(no_physics), no_physics),
+               std::invalid_argument);
+}
+
+TEST(ArmFile, FilesAreWrittenAndReadBackAndMissingOnesSaySo) {
+  const io::ArmDescription d = io::read_arm_file(MODALKIN_ARMS_DIR "/paper_prototype.json");
+  const std::string path = ::testing::TempDir() + "modalkin_arm_file_test.json";
+  io::write_arm_file(d, path);
+  EXPECT_EQ(io::arm_description_json(io::read_arm_file(path)), io::arm_description_json(d));
+  std::remove(path.c_str());
+  try {
+    io::read_arm_file(path);
+    ADD_FAILURE() << "no error for a missing file";
+  } catch (const io::ArmFileError& e) {
+    EXPECT_EQ(std::string(e.what()), path + ": cannot be opened");
+  }
+  io::ArmDescription bad = d;
+  std::get<0>(bad.sections)[0].radius = std::nan("");
+  EXPECT_THROW(io::arm_description_json(bad), std::invalid_argument);  // never a file that cannot be read
+}
+
+}  // namespace
