@@ -131,7 +131,8 @@ TEST(ArmFile, MillimetresAndDegreesReadAsMetresAndRadians) {
   const std::string si = R"({"modalkin_arm": 1, "kind": "inextensible_bending",
     "sections": [{"length": 0.15, "max_bend": 1.5707963267948966,
                   "joint_offset": {"translation": [0.0, 0.0, 0.012], "rotation": {"axis": [0, 0, 1], "angle": 0.5235987755982988}}}]})";
-  const std::string mm = R"({"modalkin_arm": 1, "units": {"length": "mm", "angle": "deg"}, "kind": "inextensible_bending",
+  const std::string mm =
+      R"({"modalkin_arm": 1, "units": {"length": "mm", "angle": "deg"}, "kind": "inextensible_bending",
     "sections": [{"length": 150, "max_bend": 90,
                   "joint_offset": {"translation": [0, 0, 12], "rotation": {"axis": [0, 0, 1], "angle": 30}}}]})";
   const io::ArmDescription a = io::parse_arm_description(si), b = io::parse_arm_description(mm);
@@ -161,25 +162,37 @@ TEST(ArmFile, EveryMistakeNamesTheFieldAndItsLine) {
       {"a wrong unit word", "{\n\"modalkin_arm\": 1,\n\"units\": {\n\"length\": \"metres\"}}", "/units/length", 4,
        "unknown unit 'metres'"},
       {"no sections", head + "\"model\": \"msf11\"\n}", "/sections", 1, "missing field 'sections'"},
-      {"a missing field", head + "\"sections\": [\n" + ok_section + ",\n{\"rest_length\": 0.15,\n\"l_min\": 0, \"l_max\": 0.06}]}",
+      {"a missing field",
+       head + "\"sections\": [\n" + ok_section + ",\n{\"rest_length\": 0.15,\n\"l_min\": 0, \"l_max\": 0.06}]}",
        "/sections/1/radius", 6, "missing field 'radius'"},
       {"a string for a number",
        head + "\"sections\": [\n{\"rest_length\": 0.15,\n\"radius\": \"12.5 mm\", \"l_min\": 0, \"l_max\": 0.06}]}",
        "/sections/0/radius", 6, "expected a number (length), got a string"},
-      {"a misspelt field", head + "\"sections\": [\n{\"rest_length\": 0.15, \"radius\": 0.0125, \"l_min\": 0,\n\"l_max\": 0.06,\n\"segmnets\": 4}]}",
+      {"a misspelt field",
+       head +
+           "\"sections\": [\n{\"rest_length\": 0.15, \"radius\": 0.0125, \"l_min\": 0,\n\"l_max\": "
+           "0.06,\n\"segmnets\": 4}]}",
        "/sections/0/segmnets", 7, "unknown field 'segmnets'"},
-      {"an invalid parameter", head + "\"sections\": [\n{\"rest_length\": 0.15,\n\"radius\": -0.01, \"l_min\": 0, \"l_max\": 0.06}]}",
+      {"an invalid parameter",
+       head + "\"sections\": [\n{\"rest_length\": 0.15,\n\"radius\": -0.01, \"l_min\": 0, \"l_max\": 0.06}]}",
        "/sections/0/radius", 6, "radius must be > 0"},
-      {"not a rotation", head + "\"sections\": [\n" + ok_section.substr(0, ok_section.size() - 1) +
+      {"not a rotation",
+       head + "\"sections\": [\n" + ok_section.substr(0, ok_section.size() - 1) +
            ",\n\"joint_offset\": {\"rotation\": [[1, 0, 0], [0, 1, 0], [0, 0, 2]]}}]}",
        "/sections/0/joint_offset/rotation", 6, "not a rotation matrix"},
-      {"a broken rotation row", head + "\"sections\": [\n" + ok_section.substr(0, ok_section.size() - 1) +
+      {"a broken rotation row",
+       head + "\"sections\": [\n" + ok_section.substr(0, ok_section.size() - 1) +
            ",\n\"joint_offset\": {\"rotation\": [[1, 0, 0], [0, \"1\", 0], [0, 0, 1]]}}]}",
        "/sections/0/joint_offset/rotation/1/1", 6, "expected a number, got a string"},
       {"physics on some sections only",
-       head + "\"sections\": [\n" + ok_section + ",\n{\"rest_length\": 0.15, \"radius\": 0.0125, \"l_min\": 0, \"l_max\": 0.06,\n\"physics\": {\"mass\": 0.05, \"disc_radius\": 0.0125}}]}",
+       head + "\"sections\": [\n" + ok_section +
+           ",\n{\"rest_length\": 0.15, \"radius\": 0.0125, \"l_min\": 0, \"l_max\": 0.06,\n\"physics\": {\"mass\": "
+           "0.05, \"disc_radius\": 0.0125}}]}",
        "/sections/1", 6, "every section or for none"},
-      {"a physics value", head + "\"sections\": [{\"rest_length\": 0.15, \"radius\": 0.0125, \"l_min\": 0, \"l_max\": 0.06,\n\"physics\": {\n\"mass\": -1, \"disc_radius\": 0.0125}}]}",
+      {"a physics value",
+       head +
+           "\"sections\": [{\"rest_length\": 0.15, \"radius\": 0.0125, \"l_min\": 0, \"l_max\": 0.06,\n\"physics\": "
+           "{\n\"mass\": -1, \"disc_radius\": 0.0125}}]}",
        "/sections/0/physics", 5, "mass"},
       {"routing on extensors", head + "\"routed\": true,\n\"sections\": [" + ok_section + "]}", "/routed", 4,
        "routing is for tendon_pairs"},
@@ -203,7 +216,7 @@ TEST(ArmFile, EveryMistakeNamesTheFieldAndItsLine) {
 
 TEST(ArmFile, DescriptionsMustMatchTheArmType) {
   const io::ArmDescription d = io::read_arm_file(MODALKIN_ARMS_DIR "/paper_prototype.json");
-  EXPECT_THROW((io::make_arm<mk::Arm<double, 3, mk::Exact>>(d)), std::invalid_argument);      // model
+  EXPECT_THROW((io::make_arm<mk::Arm<double, 3, mk::Exact>>(d)), std::invalid_argument);       // model
   EXPECT_THROW((io::make_arm<mk::Arm<double, 2, mk::ModalPaper>>(d)), std::invalid_argument);  // count
   EXPECT_THROW((io::make_arm<mk::Arm<double, 3, mk::ModalPaper, mk::TendonPairs>>(d)), std::invalid_argument);
   io::ArmDescription no_physics = d;

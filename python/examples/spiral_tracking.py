@@ -1,5 +1,5 @@
 """The prototype tracking the paper's spiral (section 5.3, Figure 17) by position IK, warm-started from
-point to point, drawn with matplotlib: the arm's backbone every few points, the target and the tip.
+point to point, drawn with modalkin.plot: the arm's backbone every few points, the target and the tip.
 
     .venv/bin/python3 python/examples/spiral_tracking.py out/python_spiral.png
 """
@@ -14,32 +14,26 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 import modalkin as mk
-from modalkin import paper
+from modalkin import paper, plot
 
 
 def main(path):
     arm = mk.prototype_arm(model="msf11")
     targets = paper.spiral(100)
     q = np.random.default_rng(18).uniform(arm.lower_limits, arm.upper_limits)
-    tips, shapes, times, converged = [], [], [], 0
-    for k, target in enumerate(targets):
+    solved, times, converged = [], [], 0
+    for target in targets:
         started = time.perf_counter()
         r = mk.solve_position(arm, target, q)  # warm start: the previous point's answer
         times.append(time.perf_counter() - started)
         q = r.q
         converged += r.ok
-        tips.append(arm.pose(q)[:3, 3])
-        if k % 11 == 0 or k == len(targets) - 1:
-            shapes.append(arm.backbone(q, 61)[:, :3, 3])
-    tips = np.array(tips)
+        solved.append(q)
+    tips = arm.pose(np.array(solved))[:, :3, 3]
 
     fig = plt.figure(figsize=(7, 6))
-    ax = fig.add_subplot(projection="3d")
-    for shape in shapes:
-        ax.plot(*shape.T, color="0.55", lw=2)
-    ax.plot(*targets.T, "k.", ms=4, label="target (paper, section 5.3)")
-    ax.plot(*tips.T, "C3", lw=2, label="tip (msf11 position IK)")
-    ax.set(xlabel="x (m)", ylabel="y (m)", zlabel="z (m)", title="The prototype tracking the spiral")
+    ax = plot.solve_path(arm, np.array(solved), targets=targets, ax=fig.add_subplot(projection="3d"), shapes=10)
+    ax.set(xlabel="x (m)", ylabel="y (m)", zlabel="z (m)", title="The prototype tracking the spiral (msf11 position IK)")
     ax.legend(loc="upper left")
     fig.tight_layout()
     fig.savefig(path, dpi=120)

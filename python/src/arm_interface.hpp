@@ -49,6 +49,10 @@ class AnyArm {
   virtual std::string diagnose(const Vector& q, double xi) const = 0;
   virtual Eigen::Isometry3d joint_offset(int k) const = 0;
   virtual Eigen::Isometry3d base() const = 0;
+  // A routed arm's motor map: motor pulls mu = M q of its sections' own pulls q (the identity for a
+  // chain), and M^-1 (RoutedArm::motor_map, chain_joint_map).
+  virtual Eigen::MatrixXd motor_map() const = 0;
+  virtual Eigen::MatrixXd chain_joint_map() const = 0;
   // Offline (milliseconds): the model against the exact one over the feasible set, per section.
   virtual std::vector<SectionAccuracy> model_accuracy(int grid) const = 0;
   virtual int select_order(double max_error_percent, int grid) const = 0;

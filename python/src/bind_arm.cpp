@@ -353,6 +353,20 @@ std::string repr(const PyArm& self) {
   return s.str();
 }
 
+// q (n,) or (M, n) times A^T row by row: each row mapped by A.
+nb::object mapped(const PyArm& self, nb::handle q, const Eigen::MatrixXd& A, const char* what) {
+  const InArray Q = joints_argument(*self.impl, q);
+  const std::size_t rows = Q.ndim() == 2 ? Q.shape(0) : 1;
+  const std::size_t n = static_cast<std::size_t>(self.impl->num_joints());
+  OutArray out = Q.ndim() == 2 ? new_array({rows, n}) : new_array({n});
+  for (std::size_t r = 0; r < rows; ++r) {
+    const Eigen::VectorXd x = to_vector(Q, r);
+    if (!x.allFinite()) throw nb::value_error((std::string(what) + ": q must be finite").c_str());
+    Eigen::Map<Eigen::VectorXd>(out.data() + r * n, static_cast<Eigen::Index>(n)) = A * x;
+  }
+  return out.object();
+}
+
 nb::list sections_list(const PyArm& self) {
   nb::list out;
   std::visit(
@@ -447,6 +461,24 @@ void bind_arm(nb::module_& m) {
       .def_prop_ro(
           "routed", [](const PyArm& self) { return self.routed; },
           "True for tendon-pair sections commanded by motors routed through the proximal sections.")
+      .def_prop_ro(
+          "motor_map", [](const PyArm& self) { return from_matrix(self.impl->motor_map()); },
+          nb::sig(("def motor_map(self) -> " + ndarray).c_str()),
+          "(n, n): a routed arm's motor pulls from its sections' own, mu = M d (unit lower-triangular: a\n"
+          "distal tendon runs through the proximal sections); the identity for any other arm.")
+      .def(
+          "section_joints",
+          [](const PyArm& self, nb::handle q) {
+            return mapped(self, q, self.impl->chain_joint_map(), "section_joints");
+          },
+          "q"_a, nb::sig(("def section_joints(self, q: " + array_like + ") -> " + ndarray).c_str()),
+          "The sections' own joints d = M^-1 q of joints q, (n,) or (M, n): for a routed arm its motor pulls\n"
+          "mapped to each section's tendon pulls (what Dynamics and the section kind see); q itself otherwise.")
+      .def(
+          "motor_joints",
+          [](const PyArm& self, nb::handle d) { return mapped(self, d, self.impl->motor_map(), "motor_joints"); },
+          "d"_a, nb::sig(("def motor_joints(self, d: " + array_like + ") -> " + ndarray).c_str()),
+          "The arm's joints q = M d of its sections' own joints d, (n,) or (M, n): section_joints' inverse.")
       .def_prop_ro(
           "model", [](const PyArm& self) { return self.impl->model(); }, "The section model's name.")
       .def_prop_ro(

@@ -148,7 +148,8 @@ void bind_geometry(nb::module_& m) {
   nb::class_<Layout>(m, "ActuatorLayout",
                      "Where a section's actuators (tendons or extensors) sit: actuator m parallel to the backbone at\n"
                      "angle a_m (rad, from +x towards +y) and radius r_m (m). Its displacement for bending b and arc\n"
-                     "length s is d_m = (s - L) - r_m (bx cos a_m + by sin a_m).")
+                     "length s is d_m = (s - L) - r_m (bx cos a_m + by sin a_m): its length change, so a pulled\n"
+                     "tendon has d_m < 0 (a TendonPairs pull q is positive: the 0-degree tendon's d = -q1).")
       .def(nb::init<std::vector<double>, std::vector<double>>(), "angles"_a, "radii"_a,
            "Raises ValueError for fewer than 3 actuators, sizes that differ, a radius <= 0, or angles on one\n"
            "line through the axis.")
@@ -168,14 +169,15 @@ void bind_geometry(nb::module_& m) {
           },
           "b"_a, "extension"_a = 0.0,
           nb::sig(("def displacements(self, b: " + kArrayLike + ", extension: float = 0.0) -> " + kNDArray).c_str()),
-          "Every actuator's displacement (count,), m, for bending b (2,) rad and extension s - L (m).")
+          "Every actuator's displacement (count,), m, for bending b (2,) rad and extension s - L (m): its\n"
+          "length change, negative for a pulled (shortened) tendon.")
       .def(
           "fit",
           [](const Layout& l, nb::handle d, bool extensible) { return l.fit(vector_argument(d, "d"), extensible); },
           "d"_a, "extensible"_a = true,
           nb::sig(("def fit(self, d: " + kArrayLike + ", extensible: bool = True) -> ActuatorFit").c_str()),
-          "The least-squares configuration of displacements d (count,), m, and its residual; extensible=False\n"
-          "fixes s = L (tendons on an inextensible backbone).")
+          "The least-squares configuration of displacements d (count,), m (length changes: a pull is\n"
+          "negative), and its residual; extensible=False fixes s = L (tendons on an inextensible backbone).")
       .def(
           "configuration_of",
           [](const Layout& l, nb::handle d, bool extensible, double tolerance) {

@@ -149,23 +149,27 @@ void bind_types(nb::module_& m) {
   equality(inextensible);
 
   using Tendons = TendonPairsParameters<double>;
-  auto tendons = nb::class_<Tendons>(m, "TendonPairsParameters",
-                                     "Four tendons at 90 degrees in two antagonistic pairs (kind 'tendon_pairs'):\n"
-                                     "q = (d1, d2), m, the pulls of the pairs at 0 and 90 degrees; inextensible.")
-                     .def(nb::init<>())
-                     .def(
-                         "__init__",
-                         [](Tendons* p, double length, double radius, double max_pull) {
-                           new (p) Tendons{length, radius, max_pull};
-                         },
-                         "length"_a, "radius"_a, "max_pull"_a)
-                     .def_rw("length", &Tendons::length, "m: backbone arc length, > 0")
-                     .def_rw("radius", &Tendons::radius, "m: the tendons' distance from the axis, > 0")
-                     .def_rw("max_pull", &Tendons::max_pull, "m: largest |d| of each pair, > 0")
-                     .def("__repr__", [](const Tendons& p) {
-                       return "TendonPairsParameters(length=" + number(p.length) + ", radius=" + number(p.radius) +
-                           ", max_pull=" + number(p.max_pull) + ")";
-                     });
+  auto tendons =
+      nb::class_<Tendons>(m, "TendonPairsParameters",
+                          "Four tendons at 90 degrees in two antagonistic pairs (kind 'tendon_pairs'):\n"
+                          "q = (d1, d2), m, the pulls of the pairs at 0 and 90 degrees (positive: the tendon\n"
+                          "at 0 or 90 degrees shortened, bending the section towards it; negative: its\n"
+                          "antagonist's pull); inextensible. ActuatorLayout's displacements are length\n"
+                          "changes, -d1 for the 0-degree tendon.")
+          .def(nb::init<>())
+          .def(
+              "__init__",
+              [](Tendons* p, double length, double radius, double max_pull) {
+                new (p) Tendons{length, radius, max_pull};
+              },
+              "length"_a, "radius"_a, "max_pull"_a)
+          .def_rw("length", &Tendons::length, "m: backbone arc length, > 0")
+          .def_rw("radius", &Tendons::radius, "m: the tendons' distance from the axis, > 0")
+          .def_rw("max_pull", &Tendons::max_pull, "m: largest |d| of each pair, > 0")
+          .def("__repr__", [](const Tendons& p) {
+            return "TendonPairsParameters(length=" + number(p.length) + ", radius=" + number(p.radius) +
+                ", max_pull=" + number(p.max_pull) + ")";
+          });
   tendons.def("__reduce__", [](const Tendons& p) {
     return nb::make_tuple(nb::type<Tendons>(), nb::make_tuple(p.length, p.radius, p.max_pull));
   });

@@ -63,6 +63,20 @@ class TypedArm final : public AnyArm {
   std::string diagnose(const Vector& q, double xi) const override { return modalkin::diagnose(arm_, q, xi); }
   Eigen::Isometry3d joint_offset(int k) const override { return chain_of(arm_).joint_offset(k); }
   Eigen::Isometry3d base() const override { return chain_of(arm_).base(); }
+  Eigen::MatrixXd motor_map() const override {
+    if constexpr (kMapsJoints<ArmType>) {
+      return arm_.motor_map();
+    } else {
+      return Eigen::MatrixXd::Identity(arm_.num_joints(), arm_.num_joints());
+    }
+  }
+  Eigen::MatrixXd chain_joint_map() const override {
+    if constexpr (kMapsJoints<ArmType>) {
+      return arm_.chain_joint_map();
+    } else {
+      return Eigen::MatrixXd::Identity(arm_.num_joints(), arm_.num_joints());
+    }
+  }
 
   Vector& joints_scratch() const noexcept override { return joints_; }
 

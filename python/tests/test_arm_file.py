@@ -178,3 +178,37 @@ def test_save_refuses_what_it_cannot_write(tmp_path):
         arm.save(tmp_path / "no such folder" / "arm.json")
     with pytest.raises(TypeError):
         arm.save(42)
+
+
+def test_a_routed_arms_motor_map():
+    """A routed arm's motors and its sections' own pulls: mu = M d, the same poses either way."""
+    rng = np.random.default_rng(11)
+    routed = mk.Arm(SECTIONS["tendon_pairs"], np.stack([rz(0.4), rz(1.1, 0.003)]), tilted(rng), model="exact",
+                    routed=True)
+    chain = mk.Arm(routed.sections, routed.joint_offsets, routed.base, model="exact")
+    M = routed.motor_map
+    assert M.shape == (4, 4) and np.array_equal(np.diag(M), np.ones(4)) and not np.triu(M, 1).any()
+    assert M[2:, :2].any()  # the distal section's tendons run through the proximal one
+    mu = random_joints(routed, rng, rows=20)
+    d = routed.section_joints(mu)
+    np.testing.assert_allclose(routed.motor_joints(d), mu, atol=1e-15)
+    np.testing.assert_allclose(d, mu @ np.linalg.inv(M).T, atol=1e-15)
+    np.testing.assert_allclose(routed.pose(mu), chain.pose(d), atol=1e-15)
+    np.testing.assert_allclose(routed.section_joints(mu[0]), d[0], atol=0)
+    assert np.array_equal(chain.motor_map, np.eye(4)) and np.array_equal(chain.section_joints(d), d)
+    with pytest.raises(ValueError):
+        routed.section_joints(np.full(4, np.nan))
+    with pytest.raises(ValueError):
+        routed.section_joints(np.zeros(3))
+
+
+def test_the_pull_signs_agree_as_documented():
+    """A TendonPairs pull q is a shortening of its tendon; ActuatorLayout's displacement of that tendon is -q."""
+    r = 0.008
+    section = mk.TendonPairsParameters(length=0.12, radius=r, max_pull=0.012)
+    arm = mk.Arm([section], model="exact")
+    q = np.array([0.004, -0.002])
+    b = mk.section_configuration(arm.tip_pose(q)).b
+    d = mk.ActuatorLayout.evenly_spaced(4, r).displacements(b)
+    np.testing.assert_allclose(d, [-q[0], -q[1], q[0], q[1]], atol=1e-15)
+    assert arm.tip_pose(q)[0, 3] > 0  # pulled at 0 degrees: bent towards +x

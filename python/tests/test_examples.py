@@ -21,7 +21,8 @@ def test_quickstart():
 
 @pytest.mark.parametrize("script, extra", [("spiral_tracking.py", []), ("workspace_cloud.py", ["20000"]),
                                            ("payload_sag.py", []), ("holding_tensions.py", []),
-                                           ("step_ringing.py", []), ("randomised_rollouts.py", ["200"])])
+                                           ("step_ringing.py", []), ("randomised_rollouts.py", ["200"]),
+                                           ("plot_gallery.py", [])])
 def test_figure_examples(tmp_path, script, extra):
     pytest.importorskip("matplotlib")
     png = tmp_path / (script[:-3] + ".png")

@@ -94,21 +94,29 @@ def test_viewer_in_a_browser(tmp_path):
     assert not port_open(port), "the server is still running"
 
 
+def serve_from_command_line(*args):
+    """python -m modalkin.view on a free port, and its URL once it serves."""
+    import subprocess
+    import sys
+
+    process = subprocess.Popen([sys.executable, "-m", "modalkin.view", "--port", "0", *args], stdout=subprocess.PIPE,
+                               stderr=subprocess.DEVNULL, text=True)
+    line = ""
+    while "modalkin viewer on" not in line:
+        line = process.stdout.readline()
+        if not line:
+            process.kill()
+            raise AssertionError("the viewer exited before serving")
+    return process, line.split(" on ")[1].split()[0]
+
+
 def test_command_line():
     """python -m modalkin.view serves the page and stops on Ctrl-C."""
     import signal
-    import subprocess
-    import sys
     import urllib.request
 
-    process = subprocess.Popen([sys.executable, "-m", "modalkin.view", "--port", "0"], stdout=subprocess.PIPE,
-                               stderr=subprocess.DEVNULL, text=True)
+    process, url = serve_from_command_line()
     try:
-        line = ""
-        while "modalkin viewer on" not in line:
-            line = process.stdout.readline()
-            assert line, "the viewer exited before serving"
-        url = line.split(" on ")[1].split()[0]
         with urllib.request.urlopen(url, timeout=30) as page:
             assert page.status == 200 and b"<html" in page.read(2000).lower()
         process.send_signal(signal.SIGINT)
@@ -267,13 +275,18 @@ def test_dynamics_mode_in_a_browser(tmp_path):
         assert viewer._joints_folder.visible and viewer.q[1] == 0.05
 
         viewer.kind_dropdown.value = "tendon pairs, routed motors: 3 sections"
-        live = viewer.start_dynamics()
+        motors = viewer.q.copy()
+        live = viewer.start_dynamics(play=False)  # from the pose on screen, its motors mapped to the sections
+        from modalkin.view.live import CEILING
+        np.testing.assert_allclose(viewer.arm.pose(live.q), CEILING @ viewer._kinematic_state[0].pose(motors),
+                                   atol=1e-12)
+        live.play()
         time.sleep(1.0)
         assert live.status == mk.StepStatus.ok and live.time > 0.5
         tensions, tension_status = live.tensions
         assert tensions.shape == (12,) and np.all(tensions >= 0) and tension_status == mk.TensionStatus.ok
         assert "tendon tensions (N)" in viewer._dynamics_note.content
-        assert "from straight" in viewer._dynamics_note.content  # its motors' map is not in Python yet
+        assert "its motors mapped" in viewer._dynamics_note.content
 
 
 def test_an_arm_file_in_a_browser(tmp_path):
@@ -308,14 +321,8 @@ def test_an_arm_file_in_a_browser(tmp_path):
         viewer.select_arm("prototype: 3 extensor sections")  # the panel's arms drop the file's physics
         assert viewer.arm_file is None
 
-    process = subprocess.Popen([sys.executable, "-m", "modalkin.view", "--arm", str(path), "--port", "0"],
-                               stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True)
+    process, url = serve_from_command_line("--arm", str(path))
     try:
-        line = ""
-        while "modalkin viewer on" not in line:
-            line = process.stdout.readline()
-            assert line, "the viewer exited before serving"
-        url = line.split(" on ")[1].split()[0]
         with browser.Page(url) as page:
             deadline = time.perf_counter() + 60
             shown = "(document.body ? document.body.innerText : '').includes('tendon_arm.json')"

@@ -37,9 +37,8 @@ using SectionsOfAnyKind =
     std::variant<std::vector<SectionParameters<double>>, std::vector<ExtensibleBendingParameters<double>>,
                  std::vector<InextensibleBendingParameters<double>>, std::vector<TendonPairsParameters<double>>,
                  std::vector<SegmentedSectionParameters<double>>>;
-inline constexpr const char* kKindNames[] = {Extensors::name(), ExtensibleBending::name(),
-                                             InextensibleBending::name(), TendonPairs::name(),
-                                             SegmentedExtensors::name()};
+inline constexpr const char* kKindNames[] = {Extensors::name(), ExtensibleBending::name(), InextensibleBending::name(),
+                                             TendonPairs::name(), SegmentedExtensors::name()};
 
 // A section's physical parameters whatever its kind's joint count: joint_stiffness and joint_damping
 // hold one value for every joint, or one each. for_kind<Dof> gives the typed SectionPhysics.
@@ -145,8 +144,7 @@ Chain make_chain(const ArmDescription& d) {
     }
   }
   if (d.joint_offsets.size() != n) {
-    mismatch("has " + std::to_string(d.joint_offsets.size()) + " joint offsets for " + std::to_string(n) +
-             " sections");
+    mismatch("has " + std::to_string(d.joint_offsets.size()) + " joint offsets for " + std::to_string(n) + " sections");
   }
   typename Chain::SectionList s{};
   typename Chain::OffsetList o{};

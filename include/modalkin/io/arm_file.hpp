@@ -20,7 +20,6 @@
 
 namespace modalkin::io {
 
-
 // The description in a text: `source` names it in errors (a file's path, "<dict>", ...), and so do
 // its lines unless the text is not the user's (report_lines false: errors say line 0).
 inline ArmDescription parse_arm_description(std::string_view text, const std::string& source = "<text>",
@@ -44,7 +43,9 @@ inline ArmDescription read_arm_file(const std::string& path) {
 inline std::string arm_description_json(const ArmDescription& d) {
   using detail::arm_file::Json;
   const std::size_t n = d.num_sections();
-  if (d.joint_offsets.size() != n) throw std::invalid_argument("modalkin: arm description: joint offsets for " + std::to_string(d.joint_offsets.size()) + " of " + std::to_string(n) + " sections");
+  if (d.joint_offsets.size() != n)
+    throw std::invalid_argument("modalkin: arm description: joint offsets for " +
+                                std::to_string(d.joint_offsets.size()) + " of " + std::to_string(n) + " sections");
   if (d.has_physics && (d.physics.physics.size() != n || (!d.physics.tips.empty() && d.physics.tips.size() != n))) {
     throw std::invalid_argument("modalkin: arm description: physics or tip bodies not one per section");
   }

@@ -17,7 +17,7 @@ class ArmFileError : public std::runtime_error {
         field_(std::move(field)),
         line_(line) {}
   const std::string& source() const noexcept { return source_; }
-  int line() const noexcept { return line_; }            // 1-based; 0 when not known
+  int line() const noexcept { return line_; }                   // 1-based; 0 when not known
   const std::string& field() const noexcept { return field_; }  // a JSON pointer, "" for the whole file
 
  private:

@@ -19,7 +19,7 @@ import numpy as np
 
 import modalkin as mk
 
-from .tube import ring_faces, tube_vertices
+from ..tube import ring_faces, tube_vertices
 
 CEILING = np.array([[1.0, 0, 0, 0], [0, -1.0, 0, 0], [0, 0, -1.0, 0.6], [0, 0, 0, 1.0]])  # 0.6 m up, z down
 DT = 1e-3  # s, the step
@@ -85,11 +85,9 @@ class LiveSimulation:
         self.physics = list(physics) if physics is not None else physics_of(self.arm)
         self.tips = list(tips) if tips is not None else [mk.TipBody()] * self.arm.num_sections
         self.weightless = mk.Dynamics(self.arm, self.physics, gravity=[0.0, 0.0, 0.0])
-        # A routed arm's q are its motors, which Python cannot yet map to its sections' joints: it starts
-        # straight instead (said in the panel's status).
-        self.starts_straight = kinematic_arm.routed
-        q_start = self.arm.zero_joints() if self.starts_straight else np.asarray(q_kinematic, dtype=float)
-        self.q_kinematic = self.arm.project_to_limits(q_start)
+        # A routed arm's q are its motors; its dynamics are in its sections' own pulls, the same shape.
+        self.maps_motors = kinematic_arm.routed
+        self.q_kinematic = self.arm.project_to_limits(kinematic_arm.section_joints(q_kinematic))
         self.rest_forces = self.weightless.holding_forces(self.q_kinematic)  # hold it weightless
         self.tau = self.rest_forces.copy()
         self.payload = 0.0

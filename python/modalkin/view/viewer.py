@@ -25,7 +25,7 @@ import modalkin as mk
 
 from . import live as live_mode
 from . import scenarios as paper_scenarios
-from .tube import ring_faces, tube_vertices
+from ..tube import ring_faces, tube_vertices
 
 MODES = ("position", "pose", "aim")
 FRAME = 1 / 60  # s: what "responsive" is measured against
@@ -473,8 +473,8 @@ class Viewer:
         rtf = simulation.real_time_factor()
         text = (f"**{status.name}** t = {simulation.time:.2f} s, simulated / wall time "
                 f"{rtf:.3f} x the scale {simulation.time_scale:g}")
-        if simulation.starts_straight:
-            text += "  \na routed arm: simulated in its sections' own joints, from straight"
+        if simulation.maps_motors:
+            text += "  \na routed arm: simulated in its sections' own tendon pulls (its motors mapped)"
         if simulation.lagging:
             text += f"  \n{simulation.lagging} frame(s) could not keep real time (dropped)"
         if simulation._path is not None:

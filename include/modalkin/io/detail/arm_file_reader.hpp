@@ -26,13 +26,17 @@ bool with_kind(const std::string& name, F&& f) {
 }
 
 // Each kind's parameters by their C++ field names; lengths and angles in the file's units.
-inline SectionParameters<double> read_section(Reader& r, const Units& u, Extensors) {
-  SectionParameters<double> p;
+template <class Parameters>  // the extensor fields, shared by the segmented kind
+Parameters read_extensor_fields(Reader& r, const Units& u) {
+  Parameters p;
   p.rest_length = u.length(r.number("rest_length", "length"));
   p.radius = u.length(r.number("radius", "length"));
   p.l_min = u.length(r.number("l_min", "length"));
   p.l_max = u.length(r.number("l_max", "length"));
   return p;
+}
+inline SectionParameters<double> read_section(Reader& r, const Units& u, Extensors) {
+  return read_extensor_fields<SectionParameters<double>>(r, u);
 }
 inline ExtensibleBendingParameters<double> read_section(Reader& r, const Units& u, ExtensibleBending) {
   ExtensibleBendingParameters<double> p;
@@ -55,11 +59,7 @@ inline TendonPairsParameters<double> read_section(Reader& r, const Units& u, Ten
   return p;
 }
 inline SegmentedSectionParameters<double> read_section(Reader& r, const Units& u, SegmentedExtensors) {
-  SegmentedSectionParameters<double> p;
-  p.rest_length = u.length(r.number("rest_length", "length"));
-  p.radius = u.length(r.number("radius", "length"));
-  p.l_min = u.length(r.number("l_min", "length"));
-  p.l_max = u.length(r.number("l_max", "length"));
+  auto p = read_extensor_fields<SegmentedSectionParameters<double>>(r, u);
   p.segments = r.integer("segments", "rigid links");
   return p;
 }
@@ -87,7 +87,8 @@ template <int Dof>
 SectionPhysicsOfAnyKind read_physics(Reader r, std::size_t k) {
   SectionPhysicsOfAnyKind p;
   p.mass = r.number("mass", "kg");
-  if (r.has("slice_inertia") && r.has("disc_radius")) r.fail("disc_radius", "give slice_inertia or disc_radius, not both");
+  if (r.has("slice_inertia") && r.has("disc_radius"))
+    r.fail("disc_radius", "give slice_inertia or disc_radius, not both");
   if (r.has("disc_radius")) {
     const double radius = r.number("disc_radius", "m");
     p.slice_inertia = p.mass * radius * radius * Eigen::Vector3d(0.25, 0.25, 0.5);
@@ -105,8 +106,9 @@ SectionPhysicsOfAnyKind read_physics(Reader r, std::size_t k) {
     } else {
       out = r.numbers(key, 0, "per joint");
       if (out.size() != 1 && out.size() != Dof) {
-        r.fail(key, "has " + std::to_string(out.size()) + " values: one for every joint, or one each (" +
-                        std::to_string(Dof) + ")");
+        r.fail(key,
+               "has " + std::to_string(out.size()) + " values: one for every joint, or one each (" +
+                   std::to_string(Dof) + ")");
       }
     }
   };
@@ -148,8 +150,9 @@ inline ArmDescription read_description(const LocatedJson& doc, const std::string
   if (!top.has("modalkin_arm")) top.fail("", "missing field 'modalkin_arm' (the schema version): not an arm file");
   const int version = top.integer("modalkin_arm", "schema version");
   if (version != kArmFileVersion) {
-    top.fail("modalkin_arm", "schema version " + std::to_string(version) + ": this modalkin reads version " +
-                                 std::to_string(kArmFileVersion));
+    top.fail("modalkin_arm",
+             "schema version " + std::to_string(version) + ": this modalkin reads version " +
+                 std::to_string(kArmFileVersion));
   }
   ArmDescription d;
   if (top.has("name")) d.name = top.text("name");
@@ -161,9 +164,10 @@ inline ArmDescription read_description(const LocatedJson& doc, const std::string
   if (top.has("base")) d.base = read_transform(top.child("base"), u);
 
   if (!with_kind(kind, [](auto) {})) {
-    top.fail("kind", "unknown kind '" + kind +
-                         "': expected extensors, extensible_bending, inextensible_bending, tendon_pairs or "
-                         "segmented_extensors");
+    top.fail("kind",
+             "unknown kind '" + kind +
+                 "': expected extensors, extensible_bending, inextensible_bending, tendon_pairs or "
+                 "segmented_extensors");
   }
   const Json& list = top.get("sections");
   if (!list.is_array() || list.empty()) top.fail("sections", "expected an array of one or more sections");
@@ -183,8 +187,9 @@ inline ArmDescription read_description(const LocatedJson& doc, const std::string
                                                       : Eigen::Isometry3d::Identity());
       if (i == 0) physics_given = r.has("physics");
       if (r.has("physics") != physics_given) {
-        r.fail("", "physics is given for every section or for none (section 1 " +
-                       std::string(physics_given ? "has it" : "has none") + ")");
+        r.fail("",
+               "physics is given for every section or for none (section 1 " +
+                   std::string(physics_given ? "has it" : "has none") + ")");
       }
       if (physics_given) d.physics.physics.push_back(read_physics<Kind::kDof>(r.child("physics"), i));
       if (r.has("tip_body")) {

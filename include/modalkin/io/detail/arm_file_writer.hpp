@@ -37,12 +37,14 @@ inline Json transform_json(const Eigen::Isometry3d& T) {
 }
 inline bool is_identity(const Eigen::Isometry3d& T) { return T.matrix().isIdentity(0); }
 
-inline void write_section(Json& s, const SectionParameters<double>& p) {
+template <class Parameters>  // the extensor fields, shared by the segmented kind
+void write_extensor_fields(Json& s, const Parameters& p) {
   s["rest_length"] = p.rest_length;
   s["radius"] = p.radius;
   s["l_min"] = p.l_min;
   s["l_max"] = p.l_max;
 }
+inline void write_section(Json& s, const SectionParameters<double>& p) { write_extensor_fields(s, p); }
 inline void write_section(Json& s, const ExtensibleBendingParameters<double>& p) {
   s["max_bend"] = p.max_bend;
   s["min_length"] = p.min_length;
@@ -58,10 +60,7 @@ inline void write_section(Json& s, const TendonPairsParameters<double>& p) {
   s["max_pull"] = p.max_pull;
 }
 inline void write_section(Json& s, const SegmentedSectionParameters<double>& p) {
-  s["rest_length"] = p.rest_length;
-  s["radius"] = p.radius;
-  s["l_min"] = p.l_min;
-  s["l_max"] = p.l_max;
+  write_extensor_fields(s, p);
   s["segments"] = p.segments;
 }
 

@@ -71,8 +71,9 @@ class Reader {
   int integer(const std::string& key, const char* what) {
     const Json& v = get(key);
     if (!v.is_number_integer() || v.get<long long>() < -(1LL << 30) || v.get<long long>() > (1LL << 30)) {
-      fail(key, std::string("expected an integer (") + what + "), got " + type_words(v) +
-                    (v.is_number() ? " that is not one" : ""));
+      fail(key,
+           std::string("expected an integer (") + what + "), got " + type_words(v) +
+               (v.is_number() ? " that is not one" : ""));
     }
     return v.get<int>();
   }
@@ -91,8 +92,9 @@ class Reader {
   Eigen::VectorXd numbers(const std::string& key, Eigen::Index n, const char* what, Convert convert) {
     const Json& v = get(key);
     if (!v.is_array() || (n > 0 && static_cast<Eigen::Index>(v.size()) != n) || v.empty()) {
-      fail(key, "expected " + (n > 0 ? std::to_string(n) + " numbers" : std::string("one or more numbers")) + " [" +
-                    what + "], got " + (v.is_array() ? std::to_string(v.size()) + " values" : type_words(v)));
+      fail(key,
+           "expected " + (n > 0 ? std::to_string(n) + " numbers" : std::string("one or more numbers")) + " [" + what +
+               "], got " + (v.is_array() ? std::to_string(v.size()) + " values" : type_words(v)));
     }
     Eigen::VectorXd out(static_cast<Eigen::Index>(v.size()));
     for (std::size_t i = 0; i < v.size(); ++i) {
@@ -174,7 +176,8 @@ inline Eigen::Isometry3d read_transform(Reader r, const Units& u) {
     } else if (v.is_array() && v.size() == 3) {
       for (std::size_t i = 0; i < 3; ++i) {
         const std::string row = "rotation/" + std::to_string(i);
-        if (!v[i].is_array() || v[i].size() != 3) r.fail(row, "expected a row of 3 numbers, got " + Reader::type_words(v[i]));
+        if (!v[i].is_array() || v[i].size() != 3)
+          r.fail(row, "expected a row of 3 numbers, got " + Reader::type_words(v[i]));
         for (std::size_t j = 0; j < 3; ++j) {
           if (!v[i][j].is_number()) {
             r.fail(row + "/" + std::to_string(j), "expected a number, got " + Reader::type_words(v[i][j]));
@@ -190,8 +193,9 @@ inline Eigen::Isometry3d read_transform(Reader r, const Units& u) {
         r.fail("rotation", m.str());
       }
     } else {
-      r.fail("rotation", "expected a 3 x 3 matrix [[...], [...], [...]] or {\"axis\": [x, y, z], \"angle\": a}, got " +
-                             Reader::type_words(v));
+      r.fail("rotation",
+             "expected a 3 x 3 matrix [[...], [...], [...]] or {\"axis\": [x, y, z], \"angle\": a}, got " +
+                 Reader::type_words(v));
     }
   }
   r.done({"translation", "rotation"});

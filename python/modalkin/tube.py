@@ -1,4 +1,5 @@
-"""The arm's backbone as a swept tube: a ring of vertices in each backbone frame's x-y plane."""
+"""The arm's backbone as a swept tube: a ring of vertices in each backbone frame's x-y plane (the viewer's
+meshes and modalkin.plot's surfaces)."""
 
 import numpy as np
 import numpy.typing as npt
