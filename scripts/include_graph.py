@@ -26,7 +26,7 @@ LAYERS = [
     ["kinds"],
     ["arm"],
     ["kinematics"],
-    ["ik", "dynamics"],
+    ["ik", "dynamics", "sensing"],
     ["batch", "analysis", "io"],
     ["paper"],
 ]
@@ -40,6 +40,7 @@ ROLE = {
     "kinematics": "pose, Jacobians, pose derivatives, backbone; the workspace",
     "ik": "position and pose IK (NLopt), options and results",
     "dynamics": "physical parameters, equations of motion, energies, integrators (ArmDynamics)",
+    "sensing": "shape sensing: tracker observations read back as joints, with covariance and fit checks",
     "batch": "many configurations at once: SIMD lanes and threads",
     "analysis": "model accuracy, order selection, box maximum",
     "io": "the arm as a description, and arm files (arm_file.hpp: JSON, link modalkin::arm_file)",

@@ -10,6 +10,7 @@
 #include "modalkin/dynamics/dynamics.hpp"
 #include "modalkin/dynamics/statics.hpp"
 #include "modalkin/paper/prototype_dynamics.hpp"
+#include "modalkin/sensing/shape_sensing.hpp"
 #include "test_support.hpp"
 
 namespace mk = modalkin;
@@ -192,6 +193,20 @@ void expect_runtime_allocation_free(const Arm& arm) {
   EXPECT_GT(converged, 0);
   expect_out_of_reach_allocation_free<Arm>(
       [&](const Eigen::Vector3d& far) { return mk::solve_position(arm, solver, far, start).status; });
+
+  // Shape sensing at a tracker's rate: the estimate reused, sized by its first call.
+  mk::Observationsd tips;
+  for (int k = 1; k <= arm.num_sections(); ++k) {
+    tips.frames.push_back(
+        {double(k), mk::pose(arm, q, double(k), mk::JointFrame::before_offset), Eigen::Isometry3d::Identity()});
+  }
+  mk::SensingWorkspace<Arm> sensing(arm);
+  mk::ShapeEstimateOf<Arm> estimate;
+  mk::try_estimate_shape(arm, sensing, tips, &start, estimate);
+  mk::SensingStatus read = mk::SensingStatus::invalid_input;
+  EXPECT_EQ(mk::test::count_allocations([&] { read = mk::try_estimate_shape(arm, sensing, tips, &q, estimate); }), 0)
+      << "shape sensing";
+  EXPECT_EQ(read, mk::SensingStatus::ok);
 }
 
 TEST(NoAllocation, RuntimeSectionCountGivenAWorkspace) {

@@ -228,7 +228,6 @@ TEST(SectionKinds, SectionConfigurationReadsBackAConstantCurvatureTransform) {
   for (int n = 0; n < 500; ++n) {
     Eigen::Vector2d b(bend(rng), bend(rng));
     if (n % 50 == 0) b *= 1e-10 * (n / 50);  // at and next to straight
-    if (b.norm() >= 3.1) continue;           // the z axis tells bends below 180 degrees
     const double s = length(rng);
     const auto fit = mk::section_configuration(webster_jones_b(b, s, 1.0));
     EXPECT_LT((fit.b - b).norm(), 1e-12) << b.transpose();

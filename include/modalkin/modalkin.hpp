@@ -24,6 +24,7 @@
 #include "modalkin/models/curve_parametric.hpp"
 #include "modalkin/models/exact.hpp"
 #include "modalkin/models/modal.hpp"
+#include "modalkin/sensing/shape_sensing.hpp"
 #include "modalkin/shape/actuator_layout.hpp"
 #include "modalkin/shape/conversions.hpp"
 #include "modalkin/shape/euler_zxz.hpp"

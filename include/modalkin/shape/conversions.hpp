@@ -8,7 +8,7 @@
 // and phi in (-pi, pi].
 //
 // And from a measured section transform (a tracker at each section's tip, say) to the constant-
-// curvature configuration nearest it: section_configuration().
+// curvature configuration nearest it: section_configuration(); constant_curvature_transform() the way there.
 
 #include <cmath>
 
@@ -58,12 +58,38 @@ CurvatureCoordinates<Scalar> curvature_coordinates(const Eigen::Matrix<Scalar, 2
   return {c.theta / ell, c.phi, ell};
 }
 
+// The constant-curvature transform of (b, s), base to tip (docs/mathematics.md): what the exact model
+// gives at xi = 1, written out here so that reading a tracker needs no model.
+template <class Scalar>
+Eigen::Transform<Scalar, 3, Eigen::Isometry> constant_curvature_transform(const Eigen::Matrix<Scalar, 2, 1>& b,
+                                                                          const Scalar& s) {
+  using std::atan2;
+  using std::cos;
+  using std::hypot;
+  using std::sin;
+  const Scalar theta = hypot(b[0], b[1]);
+  const Scalar phi = theta > Scalar(0) ? Scalar(atan2(b[1], b[0])) : Scalar(0);
+  const Scalar c = cos(phi), sn = sin(phi), C = cos(theta), S = sin(theta);
+  Eigen::Transform<Scalar, 3, Eigen::Isometry> T = Eigen::Transform<Scalar, 3, Eigen::Isometry>::Identity();
+  T.linear() << c * c * C + sn * sn, c * sn * (C - Scalar(1)), c * S, c * sn * (C - Scalar(1)), sn * sn * C + c * c,
+      sn * S, -c * S, -sn * S, C;
+  const Scalar sin_half = sin(theta / Scalar(2));
+  T.translation() = theta > Scalar(1e-8)
+      ? Eigen::Matrix<Scalar, 3, 1>((s / theta) * c * Scalar(2) * sin_half * sin_half,
+                                    (s / theta) * sn * Scalar(2) * sin_half * sin_half, (s / theta) * S)
+      : Eigen::Matrix<Scalar, 3, 1>(s * b[0] / Scalar(2), s * b[1] / Scalar(2), s);
+  return T;
+}
+
 // The configuration (b, s) of a constant-curvature section whose transform, base to tip, is T:
-// b from the tip's z axis (its tilt and direction), s from the chord |p| = 2 (s / theta) sin(theta / 2).
-// Defined for bends below 180 degrees (the z axis alone cannot tell theta from 2 pi - theta). A T
-// that no constant-curvature section has (a measurement with noise, a twisted section) still gets
-// its nearest reading; `position_residual` and `rotation_residual` say how far the constant-curvature
-// transform of (b, s) is from T (m, rad): 0 to rounding for a constant-curvature T.
+// b from the tip's rotation (its angle and axis), s from the chord |p| = 2 (s / theta) sin(theta / 2).
+// The rotation alone cannot tell a bend theta from 2 pi - theta bent the other way (the same tip
+// rotation); the tip position can (it lies below the base plane past 180 degrees), so both are read
+// and the one whose tip lies nearer p is returned: bends in [0, 360) degrees. A T that no
+// constant-curvature section has (a measurement with noise, a twisted section) still gets its nearest
+// reading; `position_residual` and `rotation_residual` say how far the constant-curvature transform of
+// (b, s) is from T (m, rad): 0 to rounding for a constant-curvature T. T is section-local: a world-frame
+// tracker pose first needs the base and the earlier sections taken off (sensing/shape_sensing.hpp does).
 template <class Scalar>
 struct SectionFit {
   Eigen::Matrix<Scalar, 2, 1> b;  // rad
@@ -72,35 +98,60 @@ struct SectionFit {
   Scalar rotation_residual;       // rad
 };
 
+namespace detail {
+// A reading (b, s) of T with its residuals.
 template <class Scalar>
-SectionFit<Scalar> section_configuration(const Eigen::Transform<Scalar, 3, Eigen::Isometry>& T) {
+SectionFit<Scalar> section_fit(const Eigen::Transform<Scalar, 3, Eigen::Isometry>& T,
+                               const Eigen::Matrix<Scalar, 2, 1>& b, const Scalar& s) {
   using std::atan2;
-  using std::cos;
+  const Eigen::Transform<Scalar, 3, Eigen::Isometry> cc = constant_curvature_transform(b, s);
+  const Eigen::Matrix<Scalar, 3, 3> E = cc.linear().transpose() * T.linear();
+  const Eigen::Matrix<Scalar, 3, 1> v(E(2, 1) - E(1, 2), E(0, 2) - E(2, 0), E(1, 0) - E(0, 1));
+  return {b, s, (cc.translation() - T.translation()).norm(),
+          atan2(v.norm() / Scalar(2), (E.trace() - Scalar(1)) / Scalar(2))};
+}
+
+// The two readings of T's rotation, theta in [0, pi] and 2 pi - theta, with s from the chord, or
+// `length` when it is held (> 0); the one whose tip is nearer T's.
+template <class Scalar>
+SectionFit<Scalar> read_section(const Eigen::Transform<Scalar, 3, Eigen::Isometry>& T, const Scalar& length) {
+  using std::atan2;
   using std::hypot;
   using std::sin;
-  const Eigen::Matrix<Scalar, 3, 1> z = T.linear().col(2), p = T.translation();
-  const Scalar tilt = hypot(z[0], z[1]);                                                            // sin theta
-  const Scalar theta = atan2(tilt, z[2]);                                                           // in [0, pi]
-  const Scalar ratio = tilt > Scalar(1e-8) ? theta / tilt : Scalar(1) + theta * theta / Scalar(6);  // theta / sin theta
-  const Eigen::Matrix<Scalar, 2, 1> b(ratio * z[0], ratio * z[1]);
-  const Scalar half = theta / Scalar(2);
-  const Scalar half_ratio = half > Scalar(1e-8) ? half / sin(half) : Scalar(1) + half * half / Scalar(6);
-  const Scalar s = p.norm() * half_ratio;
-  // The constant-curvature transform of (b, s) (docs/mathematics.md), to measure the residuals.
-  const Scalar phi = theta > Scalar(0) ? atan2(b[1], b[0]) : Scalar(0);
-  const Scalar c = cos(phi), sn = sin(phi), C = cos(theta), S = sin(theta);
-  Eigen::Matrix<Scalar, 3, 3> R;
-  R << c * c * C + sn * sn, c * sn * (C - Scalar(1)), c * S, c * sn * (C - Scalar(1)), sn * sn * C + c * c, sn * S,
-      -c * S, -sn * S, C;
-  const Scalar sin_half = sin(half);
-  const Scalar reach = theta > Scalar(1e-8) ? s / theta : Scalar(0);  // radius of curvature, or 0 when straight
-  const Eigen::Matrix<Scalar, 3, 1> p_cc = theta > Scalar(1e-8)
-      ? Eigen::Matrix<Scalar, 3, 1>(reach * c * Scalar(2) * sin_half * sin_half,
-                                    reach * sn * Scalar(2) * sin_half * sin_half, reach * S)
-      : Eigen::Matrix<Scalar, 3, 1>(s * b[0] / Scalar(2), s * b[1] / Scalar(2), s);
-  const Eigen::Matrix<Scalar, 3, 3> E = R.transpose() * T.linear();
-  const Eigen::Matrix<Scalar, 3, 1> v(E(2, 1) - E(1, 2), E(0, 2) - E(2, 0), E(1, 0) - E(0, 1));
-  return {b, s, (p_cc - p).norm(), atan2(v.norm() / Scalar(2), (E.trace() - Scalar(1)) / Scalar(2))};
+  // A constant-curvature tip is rotated by theta about (-sin phi, cos phi, 0): b = (omega_y, -omega_x)
+  // of its rotation vector omega, read from the quaternion (well conditioned at 180 degrees too,
+  // where the z axis alone has no direction left).
+  Eigen::Quaternion<Scalar> quaternion(T.linear());
+  if (quaternion.w() < Scalar(0)) quaternion.coeffs() = -quaternion.coeffs();
+  const Scalar half_sine = quaternion.vec().norm();
+  const Scalar angle = Scalar(2) * atan2(half_sine, quaternion.w());
+  const Scalar scale = half_sine > Scalar(0) ? Scalar(angle / half_sine) : Scalar(2);
+  const Eigen::Matrix<Scalar, 2, 1> b(scale * quaternion.y(), -scale * quaternion.x());
+  const Scalar theta = hypot(b[0], b[1]);
+  const Scalar chord = T.translation().norm();
+  const auto length_for = [&](const Scalar& bend) {  // s = chord * (bend / 2) / sin(bend / 2)
+    if (length > Scalar(0)) return length;
+    const Scalar half = bend / Scalar(2);
+    return chord * (half > Scalar(1e-8) ? Scalar(half / sin(half)) : Scalar(1) + half * half / Scalar(6));
+  };
+  const SectionFit<Scalar> near = section_fit(T, b, length_for(theta));
+  if (!(theta > Scalar(1e-8))) return near;  // straight: the far reading, a full loop, has no direction
+  const Scalar far_bend = Scalar(2 * 3.14159265358979323846) - theta;
+  const Eigen::Matrix<Scalar, 2, 1> b_far = b * (-far_bend / theta);
+  const SectionFit<Scalar> far = section_fit(T, b_far, length_for(far_bend));
+  return far.position_residual < near.position_residual ? far : near;
+}
+}  // namespace detail
+
+template <class Scalar>
+SectionFit<Scalar> section_configuration(const Eigen::Transform<Scalar, 3, Eigen::Isometry>& T) {
+  return detail::read_section(T, Scalar(0));
+}
+
+// The same with the arc length held at `length` (> 0; an inextensible section): only b is read.
+template <class Scalar>
+SectionFit<Scalar> section_configuration(const Eigen::Transform<Scalar, 3, Eigen::Isometry>& T, const Scalar& length) {
+  return detail::read_section(T, length);
 }
 
 }  // namespace modalkin
