@@ -6,6 +6,7 @@
 // hand, apart from the library's.
 
 #include <cmath>
+#include <cstdio>
 #include <random>
 #include <vector>
 
@@ -65,7 +66,11 @@ mk::TendonPairsParametersd wide_section<mk::TendonPairs>() {
 }
 template <>
 mk::SegmentedSectionParametersd wide_section<mk::SegmentedExtensors>() {
-  return mk::SegmentedSectionParametersd{}.with_rest_length(0.15).with_radius(0.008).with_limits(0.0, 0.06).with_segments(6);
+  return mk::SegmentedSectionParametersd{}
+      .with_rest_length(0.15)
+      .with_radius(0.008)
+      .with_limits(0.0, 0.06)
+      .with_segments(6);
 }
 
 template <class Kind>
@@ -192,16 +197,21 @@ void track_through_270_degrees(const A& arm, bool rings) {
     typename A::Joints q = q_chain;
     if constexpr (mk::kMapsJoints<A>) q = arm.motors(q_chain);
     const mk::Observationsd obs = rings ? tip_rings(arm, q, rng) : tip_frames(arm, q, &rng);
-    const mk::SensingStatus status = mk::try_estimate_shape(arm, ws, obs, step > 0 ? &previous : nullptr, estimate, options);
+    const mk::SensingStatus status =
+        mk::try_estimate_shape(arm, ws, obs, step > 0 ? &previous : nullptr, estimate, options);
     ASSERT_EQ(status, mk::SensingStatus::ok) << "step " << step << ", residual " << estimate.residual_rms;
     for (int k = 0; k < arm.num_sections(); ++k) {
-      for (int c = 0; c < 2; ++c) b_spread.add(estimate.sections[k].b[c] - truth.b[k][c], estimate.sections[k].b_sigma[c]);
+      for (int c = 0; c < 2; ++c)
+        b_spread.add(estimate.sections[k].b[c] - truth.b[k][c], estimate.sections[k].b_sigma[c]);
     }
     for (int j = 0; j < arm.num_joints(); ++j) q_spread.add(estimate.q[j] - q[j], estimate.joint_sigma[j]);
     previous = estimate.q;
   }
   // Errors in units of their reported sigma: a spread of 1 (the noise, as the covariance predicts it),
   // 99 % within 3 sigma, none a wrong branch (that would be hundreds of sigma).
+  std::printf("b: rms %.3f sigma, %d of %d beyond 3 sigma, worst %.3f; q: rms %.3f, %d of %d beyond 3, worst %.3f\n",
+              b_spread.rms(), b_spread.beyond_three, b_spread.count, b_spread.worst, q_spread.rms(),
+              q_spread.beyond_three, q_spread.count, q_spread.worst);
   for (const Spread* s : {&b_spread, &q_spread}) {
     EXPECT_GT(s->rms(), 0.8);
     EXPECT_LT(s->rms(), 1.2);
@@ -225,7 +235,8 @@ TYPED_TEST(SensingEveryKind, ReadsExactWorldFramesBackToRounding) {
     const auto q = mk::test::random_feasible(arm, rng);
     bool within_a_turn = true;  // beyond 360 degrees a single reading cannot tell the turns: continuity does
     for (int k = 0; k < arm.num_sections(); ++k) {
-      const auto c = TypeParam::configuration(arm.sections()[k], q.template segment<TypeParam::kDof>(TypeParam::kDof * k).eval());
+      const auto c =
+          TypeParam::configuration(arm.sections()[k], q.template segment<TypeParam::kDof>(TypeParam::kDof * k).eval());
       within_a_turn = within_a_turn && std::hypot(c.bx, c.by) < 6.0;
     }
     if (!within_a_turn) continue;
@@ -262,7 +273,8 @@ TEST(Sensing, ReportsAPoorFitForAShapeTheModelCannotTake) {
   const auto arm = wide_arm<mk::Extensors>(1);
   const Eigen::Vector3d q(0.01, 0.03, 0.0);
   mk::Observationsd obs = tip_frames(arm, q, nullptr);
-  obs.frames[0].measured.linear() = obs.frames[0].measured.linear() * Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  obs.frames[0].measured.linear() =
+      obs.frames[0].measured.linear() * Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   const auto estimate = mk::estimate_shape(arm, obs);
   EXPECT_EQ(estimate.status, mk::SensingStatus::poor_fit);
   EXPECT_GT(estimate.max_rotation_error, 0.03);  // the twist, shared out over the joints as best they can

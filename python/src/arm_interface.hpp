@@ -24,6 +24,7 @@
 #include "modalkin/kinds/tendon_pairs.hpp"
 #include "modalkin/batch/workers.hpp"
 #include "modalkin/analysis/model_accuracy.hpp"
+#include "modalkin/sensing/shape_sensing.hpp"
 #include "dynamics_factory.hpp"
 
 namespace modalkin::python {
@@ -83,6 +84,11 @@ class AnyArm {
                                        BatchArray<const double> rotations, std::size_t M, BatchArray<const double> q0,
                                        double* Q, BatchSolution* solutions,
                                        const PoseOptions& options) const noexcept = 0;
+
+  // Shape sensing (sensing/shape_sensing.hpp), holding the GIL: `previous` may be null.
+  virtual SensingStatus estimate_shape(const Observations<double>& observations, const Vector* previous,
+                                       const SensingOptions<double>& options,
+                                       ShapeEstimate<double, Eigen::Dynamic>& out) const noexcept = 0;
 
   // The arm's dynamics with these physical parameters: a routed arm's is its chain's (the sections'
   // own joints). Throws std::invalid_argument for a model without compiled dynamics or invalid

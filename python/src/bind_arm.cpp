@@ -437,6 +437,35 @@ void bind_arm(nb::module_& m) {
                    .c_str()),
            "Frames at `count` points evenly spaced in xi over [0, N], (count, 4, 4); at integer xi, after the\n"
            "joint offset. A batch q (M, n) gives (M, count, 4, 4).")
+      .def("estimate_shape", &arm_estimate_shape, "frames"_a.none() = nb::none(), nb::kw_only(),
+           "frame_xi"_a.none() = nb::none(), "frame_offsets"_a.none() = nb::none(), "points"_a.none() = nb::none(),
+           "point_xi"_a.none() = nb::none(), "point_offsets"_a.none() = nb::none(),
+           "world_from_tracker"_a.none() = nb::none(), "previous"_a.none() = nb::none(), "position_sigma"_a = 2e-4,
+           "rotation_sigma"_a = 0.2 * 3.14159265358979323846 / 180, "max_residual"_a = 3.0, "max_iterations"_a = 60,
+           "check"_a = "raise",
+           nb::sig(("def estimate_shape(self, frames: " + array_like + " | None = None, *, frame_xi: " + array_like +
+                    " | None = None, frame_offsets: " + array_like + " | None = None, points: " + array_like +
+                    " | None = None, point_xi: " + array_like + " | None = None, point_offsets: " + array_like +
+                    " | None = None, world_from_tracker: " + array_like + " | None = None, previous: " + array_like +
+                    " | ShapeEstimate | None = None, position_sigma: float = 0.0002, rotation_sigma: float = "
+                    "0.003490658503988659, max_residual: float = 3.0, max_iterations: int = 60, check: str = "
+                    "'raise') -> ShapeEstimate")
+                       .c_str()),
+           "Shape sensing (docs/sensing.md): the joints that explain a tracker's markers best, read through\n"
+           "this arm's own model with its base mount, joint offsets and every earlier section taken into\n"
+           "account, a kind of fixed length read with its length held.\n"
+           "frames: (K, 4, 4) tracked rigid bodies, in the tracker's frame; frame_xi (K,) where on the arm\n"
+           "each sits (at an integer k: section k's tip, before its joint offset; None: the section tips\n"
+           "1 ... N, for K = N); frame_offsets (K, 4, 4): each body's frame in the arm's frame there (None:\n"
+           "the same frame). points: (P, 3) single markers, m; point_xi (P,) where each sits; point_offsets\n"
+           "(P, 3) its place in the arm's frame there (three on a tip disc read the section as well as a\n"
+           "frame). world_from_tracker (4, 4): the tracker's frame in the world the arm's base is given in.\n"
+           "previous: the last estimate (or its q) in a time series: bends past 180 degrees follow by\n"
+           "continuity. position_sigma (m) and rotation_sigma (rad): the tracker's noise, one sigma.\n"
+           "Returns a ShapeEstimate. One that is not ok (poor_fit: residual_rms above max_residual noise\n"
+           "sigmas; ambiguous; unobservable; not_converged) raises ShapeFitError (check='raise', holding\n"
+           "the estimate), warns RuntimeWarning ('warn') or is returned as it is ('none'). ValueError for\n"
+           "input that cannot be used: a frame not rigid, an xi off the arm, a non-finite entry.")
       .def(
           "tip_pose",
           [](const PyArm& self, nb::handle q) {

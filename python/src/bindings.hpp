@@ -17,6 +17,13 @@ void bind_dynamics(nb::module_& m);  // Dynamics, SectionPhysics, simulate and t
 void bind_geometry(
     nb::module_& m);  // configuration-space conversions, ZXZ angles, actuator layouts (bind_geometry.cpp)
 void bind_arm_file(nb::module_& m);  // ArmFileError (bind_arm_file.cpp)
+void bind_sensing(nb::module_& m);   // ShapeEstimate, SensingStatus, ShapeFitError (bind_sensing.cpp)
+
+// Arm.estimate_shape (bind_sensing.cpp): the arguments as the method documents them.
+nb::object arm_estimate_shape(const PyArm& self, nb::handle frames, nb::handle frame_xi, nb::handle frame_offsets,
+                              nb::handle points, nb::handle point_xi, nb::handle point_offsets,
+                              nb::handle world_from_tracker, nb::handle previous, double position_sigma,
+                              double rotation_sigma, double max_residual, int max_iterations, const std::string& check);
 
 // Arm files (bind_arm_file.cpp), for the methods of Arm and Dynamics: load and from_dict give an Arm,
 // or a Dynamics with `dynamics`; save and to_dict take either.

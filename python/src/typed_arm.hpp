@@ -16,6 +16,7 @@
 #include "modalkin/arm/feasible_set.hpp"
 #include "modalkin/arm/routed_arm.hpp"
 #include "modalkin/kinematics/kinematics.hpp"
+#include "modalkin/sensing/shape_sensing.hpp"
 
 namespace modalkin::python {
 
@@ -34,6 +35,7 @@ class TypedArm final : public AnyArm {
   TypedArm(ArmType arm, const char* kind)
       : arm_(std::move(arm)),
         workspace_(arm_),
+        sensing_(arm_),
         jacobian_(6, arm_.num_joints()),
         joints_(arm_.num_joints()),
         kind_(kind) {}
@@ -175,6 +177,12 @@ class TypedArm final : public AnyArm {
     }
   }
 
+  SensingStatus estimate_shape(const Observations<double>& observations, const Vector* previous,
+                               const SensingOptions<double>& options,
+                               ShapeEstimate<double, Eigen::Dynamic>& out) const noexcept override {
+    return modalkin::try_estimate_shape(arm_, sensing_, observations, previous, out, options);
+  }
+
  private:
   template <class Matrix>
   static void write_rows(const Matrix& A, double* out) noexcept {
@@ -186,6 +194,7 @@ class TypedArm final : public AnyArm {
   // Scratch of the single-configuration calls, which hold the GIL (the batch calls, which release it,
   // use none of it): sized once, so pose and jacobian allocate nothing.
   mutable Workspace<ArmType> workspace_;
+  mutable SensingWorkspace<ArmType> sensing_;
   mutable typename ArmType::Jacobian jacobian_;
   mutable Vector joints_;
   const char* kind_;

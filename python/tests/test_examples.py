@@ -22,7 +22,7 @@ def test_quickstart():
 @pytest.mark.parametrize("script, extra", [("spiral_tracking.py", []), ("workspace_cloud.py", ["20000"]),
                                            ("payload_sag.py", []), ("holding_tensions.py", []),
                                            ("step_ringing.py", []), ("randomised_rollouts.py", ["200"]),
-                                           ("plot_gallery.py", [])])
+                                           ("plot_gallery.py", []), ("shape_sensing.py", [])])
 def test_figure_examples(tmp_path, script, extra):
     pytest.importorskip("matplotlib")
     png = tmp_path / (script[:-3] + ".png")
@@ -33,5 +33,7 @@ def test_figure_examples(tmp_path, script, extra):
         assert out.stdout.startswith("100/100 converged")
     if script in ("payload_sag.py", "step_ringing.py"):
         assert "converged" in out.stdout, out.stdout
+    if script == "shape_sensing.py":
+        assert out.stdout.startswith("150/150 frames read ok"), out.stdout
     if script == "holding_tensions.py":
         assert out.stdout.rstrip().endswith("(ok)"), out.stdout

@@ -19,17 +19,17 @@ namespace modalkin {
 template <class Scalar>
 struct FrameObservation {
   using Transform = Eigen::Transform<Scalar, 3, Eigen::Isometry>;
-  Scalar xi;                                      // where on the arm, in [0, N]
-  Transform measured;                             // the tracked body's frame, in the tracker's frame
-  Transform offset = Transform::Identity();       // the tracked body's frame in the arm's frame at xi
+  Scalar xi;                                 // where on the arm, in [0, N]
+  Transform measured;                        // the tracked body's frame, in the tracker's frame
+  Transform offset = Transform::Identity();  // the tracked body's frame in the arm's frame at xi
 };
 
 template <class Scalar>
 struct PointObservation {
   using Vector3 = Eigen::Matrix<Scalar, 3, 1>;
-  Scalar xi;                                      // where on the arm, in [0, N]
-  Vector3 measured;                               // m, in the tracker's frame
-  Vector3 offset = Vector3::Zero();               // m, the marker in the arm's frame at xi
+  Scalar xi;                         // where on the arm, in [0, N]
+  Vector3 measured;                  // m, in the tracker's frame
+  Vector3 offset = Vector3::Zero();  // m, the marker in the arm's frame at xi
 };
 
 template <class Scalar>

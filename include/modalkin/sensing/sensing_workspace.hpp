@@ -25,8 +25,8 @@ class SensingWorkspace {
   }
 
   Workspace<Chain> kinematics;
-  typename Chain::Jacobian J;                                 // one observation's Jacobian
-  Eigen::Matrix<Scalar, 3, Chain::kJoints> rows;              // three of its whitened residual rows
+  typename Chain::Jacobian J;                     // one observation's Jacobian
+  Eigen::Matrix<Scalar, 3, Chain::kJoints> rows;  // three of its whitened residual rows
   Joints q, trial, best, start, gradient, trial_gradient, step;
   Eigen::Matrix<bool, Chain::kJoints, 1> unobserved;  // chain joints with a part in a direction the markers miss
   Normal normal, trial_normal, damped;

@@ -36,7 +36,7 @@ template <class Scalar>
 struct SensingOptions {
   // The tracker's noise, one standard deviation: each residual is divided by it, so that the fit
   // weighs millimetres against degrees as the tracker does and the covariance is in its units.
-  Scalar position_sigma = Scalar(2e-4);                // m
+  Scalar position_sigma = Scalar(2e-4);                                // m
   Scalar rotation_sigma = Scalar(0.2 * 3.14159265358979323846 / 180);  // rad
   // The whitened RMS residual beyond which the fit is poor_fit: 1 is the noise itself.
   Scalar max_residual = Scalar(3);
@@ -56,9 +56,9 @@ template <class Scalar, int Joints>
 struct ShapeEstimate {
   using JointVector = Eigen::Matrix<Scalar, Joints, 1>;
   using Covariance = Eigen::Matrix<Scalar, Joints, Joints>;
-  JointVector q;                 // the arm's own joints (a routed arm's motors)
-  Covariance covariance;         // of q, from the stated noise; infinite where unobservable
-  JointVector joint_sigma;       // sqrt of its diagonal
+  JointVector q;            // the arm's own joints (a routed arm's motors)
+  Covariance covariance;    // of q, from the stated noise; infinite where unobservable
+  JointVector joint_sigma;  // sqrt of its diagonal
   std::vector<SectionReading<Scalar>, Eigen::aligned_allocator<SectionReading<Scalar>>> sections;
   Scalar residual_rms = std::numeric_limits<Scalar>::quiet_NaN();        // whitened: about 1 at the noise
   Scalar max_position_error = std::numeric_limits<Scalar>::quiet_NaN();  // m, the worst marker

@@ -41,7 +41,8 @@ struct FitOutcome {
 
 // Levenberg-Marquardt from ws.q (Marquardt's scaling: the joints' units drop out); ws.q ends at the best.
 template <class C, class Work>
-FitOutcome<typename C::Scalar> levenberg_marquardt(const C& chain, Work& ws, const Observations<typename C::Scalar>& obs,
+FitOutcome<typename C::Scalar> levenberg_marquardt(const C& chain, Work& ws,
+                                                   const Observations<typename C::Scalar>& obs,
                                                    const SensingOptions<typename C::Scalar>& options) noexcept {
   using Scalar = typename C::Scalar;
   FitOutcome<Scalar> out;
@@ -75,14 +76,24 @@ FitOutcome<typename C::Scalar> levenberg_marquardt(const C& chain, Work& ws, con
   return out;
 }
 
+// Finite, and every frame rigid to 1e-6 (a tracker's rotation, not a scaled or sheared one).
 template <class Scalar>
-bool finite_observations(const Observations<Scalar>& obs) noexcept {
-  if (!obs.world_from_tracker.matrix().allFinite()) return false;
+bool rigid_frame(const Eigen::Transform<Scalar, 3, Eigen::Isometry>& T) noexcept {
+  if (!T.matrix().allFinite()) return false;
+  const Eigen::Matrix<Scalar, 3, 3> R = T.linear();
+  return (R.transpose() * R - Eigen::Matrix<Scalar, 3, 3>::Identity()).cwiseAbs().maxCoeff() < Scalar(1e-6) &&
+      R.determinant() > Scalar(0);
+}
+
+template <class Scalar>
+bool valid_observations(const Observations<Scalar>& obs, int sections) noexcept {
+  const auto on_arm = [sections](const Scalar& xi) { return xi >= Scalar(0) && xi <= Scalar(sections); };
+  if (obs.size() == 0 || !rigid_frame(obs.world_from_tracker)) return false;
   for (const auto& o : obs.frames) {
-    if (!std::isfinite(o.xi) || !o.measured.matrix().allFinite() || !o.offset.matrix().allFinite()) return false;
+    if (!on_arm(o.xi) || !rigid_frame(o.measured) || !rigid_frame(o.offset)) return false;
   }
   for (const auto& o : obs.points) {
-    if (!std::isfinite(o.xi) || !o.measured.allFinite() || !o.offset.allFinite()) return false;
+    if (!on_arm(o.xi) || !o.measured.allFinite() || !o.offset.allFinite()) return false;
   }
   return true;
 }
@@ -98,11 +109,11 @@ SensingStatus try_estimate_shape(const A& arm, SensingWorkspace<A>& ws, const Ob
   using Scalar = typename A::Scalar;
   const auto& chain = chain_of(arm);
   const auto fail = [&out] { return out.status = SensingStatus::invalid_input; };
-  if (!ws.fits(arm) || !detail::finite_observations(obs) || obs.size() == 0) return fail();
-  if (!(options.position_sigma > Scalar(0)) || !(options.rotation_sigma > Scalar(0)) || options.max_iterations < 1) return fail();
+  if (!ws.fits(arm) || !detail::valid_observations(obs, arm.num_sections())) return fail();
+  if (!(options.position_sigma > Scalar(0)) || !(options.rotation_sigma > Scalar(0)) || options.max_iterations < 1) {
+    return fail();
+  }
   if (previous != nullptr && (previous->size() != arm.num_joints() || !previous->allFinite())) return fail();
-  for (const auto& o : obs.frames) if (!(o.xi >= Scalar(0) && o.xi <= Scalar(arm.num_sections()))) return fail();
-  for (const auto& o : obs.points) if (!(o.xi >= Scalar(0) && o.xi <= Scalar(arm.num_sections()))) return fail();
 
   // From the closed-form reading, then from the previous estimate; the better fit is kept in ws.best.
   detail::first_reading(chain, obs, ws.q);
@@ -122,7 +133,8 @@ SensingStatus try_estimate_shape(const A& arm, SensingWorkspace<A>& ws, const Ob
     ws.step = ws.q - ws.best;
     ws.trial.noalias() = ws.normal * ws.step;
     const Scalar separation = ws.step.dot(ws.trial);
-    if (std::isfinite(tracked.cost) && separation > Scalar(9) && std::abs(tracked.cost - best.cost) < Scalar(1)) ambiguous = true;
+    if (std::isfinite(tracked.cost) && separation > Scalar(9) && std::abs(tracked.cost - best.cost) < Scalar(1))
+      ambiguous = true;
     if (tracked.cost <= best.cost || ambiguous) {
       best = tracked;
       ws.best = ws.q;
@@ -141,8 +153,8 @@ ShapeEstimateOf<A> estimate_shape(const A& arm, const Observations<typename A::S
   ShapeEstimateOf<A> out;
   if (try_estimate_shape(arm, ws, obs, previous, out, options) == SensingStatus::invalid_input) {
     throw std::invalid_argument(
-        "modalkin: estimate_shape: invalid input (an observation not finite or off the arm, xi outside [0, " +
-        std::to_string(arm.num_sections()) + "], no observations, a sigma <= 0, or previous of the wrong size)");
+        "modalkin: estimate_shape: invalid input (no observations, one not finite, a frame not rigid, xi outside [0, " +
+        std::to_string(arm.num_sections()) + "], a sigma <= 0, or previous of the wrong size)");
   }
   return out;
 }

@@ -82,8 +82,8 @@ Eigen::Transform<Scalar, 3, Eigen::Isometry> constant_curvature_transform(const 
 }
 
 // The configuration (b, s) of a constant-curvature section whose transform, base to tip, is T:
-// b from the tip's rotation (its angle and axis), s from the chord |p| = 2 (s / theta) sin(theta / 2).
-// The rotation alone cannot tell a bend theta from 2 pi - theta bent the other way (the same tip
+// b from the tip's z axis (its tilt) and the chord's direction, s from the chord
+// |p| = 2 (s / theta) sin(theta / 2). The z axis alone cannot tell a bend theta from 2 pi - theta bent the other way (the same tip
 // rotation); the tip position can (it lies below the base plane past 180 degrees), so both are read
 // and the one whose tip lies nearer p is returned: bends in [0, 360) degrees. A T that no
 // constant-curvature section has (a measurement with noise, a twisted section) still gets its nearest
@@ -111,34 +111,35 @@ SectionFit<Scalar> section_fit(const Eigen::Transform<Scalar, 3, Eigen::Isometry
           atan2(v.norm() / Scalar(2), (E.trace() - Scalar(1)) / Scalar(2))};
 }
 
-// The two readings of T's rotation, theta in [0, pi] and 2 pi - theta, with s from the chord, or
-// `length` when it is held (> 0); the one whose tip is nearer T's.
+// The two readings of T: the bend theta in [0, pi] from the tip's z axis and 2 pi - theta bent the
+// other way, each with s from the chord, or `length` when it is held (> 0); the one whose tip is
+// nearer T's. The bending direction u is read from the z axis's tilt, sin(theta) u, and the chord's
+// own, sin(theta / 2) u: their sum is well conditioned at 180 degrees too, where the tilt vanishes
+// (past it, the tilt points along -u).
 template <class Scalar>
 SectionFit<Scalar> read_section(const Eigen::Transform<Scalar, 3, Eigen::Isometry>& T, const Scalar& length) {
   using std::atan2;
   using std::hypot;
   using std::sin;
-  // A constant-curvature tip is rotated by theta about (-sin phi, cos phi, 0): b = (omega_y, -omega_x)
-  // of its rotation vector omega, read from the quaternion (well conditioned at 180 degrees too,
-  // where the z axis alone has no direction left).
-  Eigen::Quaternion<Scalar> quaternion(T.linear());
-  if (quaternion.w() < Scalar(0)) quaternion.coeffs() = -quaternion.coeffs();
-  const Scalar half_sine = quaternion.vec().norm();
-  const Scalar angle = Scalar(2) * atan2(half_sine, quaternion.w());
-  const Scalar scale = half_sine > Scalar(0) ? Scalar(angle / half_sine) : Scalar(2);
-  const Eigen::Matrix<Scalar, 2, 1> b(scale * quaternion.y(), -scale * quaternion.x());
-  const Scalar theta = hypot(b[0], b[1]);
-  const Scalar chord = T.translation().norm();
-  const auto length_for = [&](const Scalar& bend) {  // s = chord * (bend / 2) / sin(bend / 2)
-    if (length > Scalar(0)) return length;
-    const Scalar half = bend / Scalar(2);
-    return chord * (half > Scalar(1e-8) ? Scalar(half / sin(half)) : Scalar(1) + half * half / Scalar(6));
+  const Eigen::Matrix<Scalar, 3, 1> z = T.linear().col(2), p = T.translation();
+  const Scalar theta = atan2(hypot(z[0], z[1]), z[2]);  // in [0, pi]
+  const Scalar chord = p.norm();
+  const Eigen::Matrix<Scalar, 2, 1> tilt(z[0], z[1]);
+  const Eigen::Matrix<Scalar, 2, 1> lean =
+      chord > Scalar(0) ? Eigen::Matrix<Scalar, 2, 1>(p[0] / chord, p[1] / chord) : Eigen::Matrix<Scalar, 2, 1>::Zero();
+  const auto reading = [&](const Scalar& bend, const Eigen::Matrix<Scalar, 2, 1>& direction) {
+    const Scalar norm = direction.norm();
+    const Eigen::Matrix<Scalar, 2, 1> b =
+        norm > Scalar(0) ? Eigen::Matrix<Scalar, 2, 1>(direction * (bend / norm)) : Eigen::Matrix<Scalar, 2, 1>::Zero();
+    const Scalar half = bend / Scalar(2);  // s = chord * (bend / 2) / sin(bend / 2), unless held
+    const Scalar s = length > Scalar(0)
+        ? length
+        : chord * (half > Scalar(1e-8) ? Scalar(half / sin(half)) : Scalar(1) + half * half / Scalar(6));
+    return section_fit(T, b, s);
   };
-  const SectionFit<Scalar> near = section_fit(T, b, length_for(theta));
+  const SectionFit<Scalar> near = reading(theta, tilt + lean);
   if (!(theta > Scalar(1e-8))) return near;  // straight: the far reading, a full loop, has no direction
-  const Scalar far_bend = Scalar(2 * 3.14159265358979323846) - theta;
-  const Eigen::Matrix<Scalar, 2, 1> b_far = b * (-far_bend / theta);
-  const SectionFit<Scalar> far = section_fit(T, b_far, length_for(far_bend));
+  const SectionFit<Scalar> far = reading(Scalar(2 * 3.14159265358979323846) - theta, lean - tilt);
   return far.position_residual < near.position_residual ? far : near;
 }
 }  // namespace detail

@@ -17,7 +17,8 @@ namespace modalkin::detail {
 
 // The world-frame tip frame of the section ending at xi = tip, when the observations hold it.
 template <class Scalar>
-bool observed_tip_frame(const Observations<Scalar>& obs, const Scalar& tip, Eigen::Transform<Scalar, 3, Eigen::Isometry>& T) {
+bool observed_tip_frame(const Observations<Scalar>& obs, const Scalar& tip,
+                        Eigen::Transform<Scalar, 3, Eigen::Isometry>& T) {
   using Matrix3 = Eigen::Matrix<Scalar, 3, 3>;
   using Vector3 = Eigen::Matrix<Scalar, 3, 1>;
   for (const auto& o : obs.frames) {

@@ -58,7 +58,8 @@ struct ResidualSummary {
   Status status = Status::ok;
 };
 
-// Cost, normal matrix and gradient at the chain's joints q. With `normal` null, the cost alone.
+// Cost, normal matrix and gradient at the chain's joints q, for observations already checked on the
+// arm. With `normal` null, the cost alone.
 template <class C, class Work>
 ResidualSummary<typename C::Scalar> accumulate_residuals(const C& chain, Work& ws, const typename C::Joints& q,
                                                          const Observations<typename C::Scalar>& obs,
@@ -87,7 +88,6 @@ ResidualSummary<typename C::Scalar> accumulate_residuals(const C& chain, Work& w
     gradient->noalias() += ws.rows.transpose() * (wp * error);
   };
   for (const auto& o : obs.frames) {
-    if (!(o.xi >= Scalar(0)) || !(o.xi <= Scalar(chain.num_sections()))) return {Scalar(0), Scalar(0), Scalar(0), Status::invalid_input};
     const Status s = try_jacobian(chain, ws.kinematics, q, o.xi, ws.J, &T, JointFrame::before_offset);
     if (s != Status::ok) return {Scalar(0), Scalar(0), Scalar(0), s};
     const auto measured = obs.world_from_tracker * o.measured;
@@ -104,7 +104,6 @@ ResidualSummary<typename C::Scalar> accumulate_residuals(const C& chain, Work& w
     gradient->noalias() += ws.rows.transpose() * (wr * e);
   }
   for (const auto& o : obs.points) {
-    if (!(o.xi >= Scalar(0)) || !(o.xi <= Scalar(chain.num_sections()))) return {Scalar(0), Scalar(0), Scalar(0), Status::invalid_input};
     const Status s = try_jacobian(chain, ws.kinematics, q, o.xi, ws.J, &T, JointFrame::before_offset);
     if (s != Status::ok) return {Scalar(0), Scalar(0), Scalar(0), s};
     const Vector3 lever = T.linear() * o.offset;
