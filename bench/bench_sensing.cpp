@@ -1,7 +1,7 @@
 // Shape sensing at a tracker's rate: the paper's prototype (msf11, 3 sections) read from its three tip
 // frames with 0.2 mm / 0.2 degree noise, warm (the previous frame's estimate given, as in a time
-// series) and cold (closed-form start alone). Names sensing/prototype/msf11/{warm,cold}; compare
-// with arm_jacobian/... of the same run: a fit costs a few dozen Jacobians.
+// series) and cold (closed-form start alone), beside one tip Jacobian of the same arm in the same
+// run (a fit costs a few dozen). Names sensing/prototype/msf11/{warm,cold,jacobian}.
 #include <cmath>
 #include <random>
 #include <vector>
@@ -35,7 +35,8 @@ const Recording& recording() {
       for (int k = 1; k <= 3; ++k) {
         Eigen::Isometry3d T = mk::pose(arm, q, double(k), mk::JointFrame::before_offset);
         T.translation() += 2e-4 * Eigen::Vector3d(noise(rng), noise(rng), noise(rng));
-        const Eigen::Vector3d w = (0.2 * 3.14159265358979323846 / 180) * Eigen::Vector3d(noise(rng), noise(rng), noise(rng));
+        const Eigen::Vector3d w =
+            (0.2 * 3.14159265358979323846 / 180) * Eigen::Vector3d(noise(rng), noise(rng), noise(rng));
         T.linear() = T.linear() * Eigen::AngleAxisd(w.norm(), w.normalized()).toRotationMatrix();
         o.frames.push_back({double(k), T, Eigen::Isometry3d::Identity()});
       }
@@ -63,7 +64,19 @@ void sensing(benchmark::State& state, bool warm) {
   state.counters["not_ok"] = benchmark::Counter(double(failed), benchmark::Counter::kAvgIterations);
 }
 
+void tip_jacobian(benchmark::State& state) {
+  const Arm arm = mk::paper::prototype_arm<double, mk::Modal<11>>();
+  mk::Workspace<Arm> ws(arm);
+  Arm::Jacobian J;
+  std::size_t i = 0;
+  for (auto _ : state) {
+    mk::try_jacobian(arm, ws, recording().truth[i++ & 63], 3.0, J);
+    benchmark::DoNotOptimize(J.data());
+  }
+}
+
 }  // namespace
 
-BENCHMARK_CAPTURE(sensing, prototype/msf11/warm, true)->Name("sensing/prototype/msf11/warm");
-BENCHMARK_CAPTURE(sensing, prototype/msf11/cold, false)->Name("sensing/prototype/msf11/cold");
+BENCHMARK(tip_jacobian)->Name("sensing/prototype/msf11/jacobian");
+BENCHMARK_CAPTURE(sensing, prototype / msf11 / warm, true)->Name("sensing/prototype/msf11/warm");
+BENCHMARK_CAPTURE(sensing, prototype / msf11 / cold, false)->Name("sensing/prototype/msf11/cold");

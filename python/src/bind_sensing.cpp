@@ -14,17 +14,18 @@ using PyShapeEstimate = ShapeEstimate<double, Eigen::Dynamic>;
 
 namespace {
 
-nb::object shape_fit_error;  // the exception type, made once in bind_sensing
+PyObject* shape_fit_error = nullptr;  // the exception type, made once in bind_sensing; the module's for its life
 
 std::string entry(const char* name, std::size_t i) { return std::string(name) + "[" + std::to_string(i) + "]"; }
 
 void require_rigid(const Eigen::Isometry3d& T, const std::string& name) {
   const Eigen::Matrix3d R = T.linear();
   const bool rigid = T.matrix().allFinite() &&
-      (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() < 1e-6 && R.determinant() > 0 &&
+      (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() < 1e-3 && R.determinant() > 0 &&
       T.matrix().row(3).isApprox(Eigen::RowVector4d(0, 0, 0, 1));
   if (!rigid) {
-    throw nb::value_error((name + ": not a finite rigid transform (a rotation to 1e-6 and a last row 0 0 0 1)").c_str());
+    throw nb::value_error(
+        (name + ": not a finite rigid transform (a rotation to 1e-3 and a last row 0 0 0 1)").c_str());
   }
 }
 
@@ -45,9 +46,9 @@ std::vector<double> xi_values(nb::handle xi, std::size_t count, const char* name
   for (std::size_t i = 0; i < count; ++i) {
     out[i] = a.data()[static_cast<std::ptrdiff_t>(i) * a.stride(0)];
     if (!(out[i] >= 0 && out[i] <= sections)) {
-      throw nb::value_error((entry(name, i) + " = " + std::to_string(out[i]) + ": outside [0, " +
-                             std::to_string(sections) + "], the arm")
-                                .c_str());
+      throw nb::value_error(
+          (entry(name, i) + " = " + std::to_string(out[i]) + ": outside [0, " + std::to_string(sections) + "], the arm")
+              .c_str());
     }
   }
   return out;
@@ -123,9 +124,9 @@ std::string explain(const PyShapeEstimate& e, int joints, double max_residual) {
   s << "estimate_shape: " << to_string(e.status) << ": ";
   switch (e.status) {
     case SensingStatus::poor_fit:
-      s << "the markers sit " << e.residual_rms << " noise sigmas from the model (residual_rms > max_residual = "
-        << max_residual << "; worst marker " << 1e3 * e.max_position_error << " mm, worst frame "
-        << e.max_rotation_error * 180 / 3.14159265358979323846
+      s << "the markers sit " << e.residual_rms
+        << " noise sigmas from the model (residual_rms > max_residual = " << max_residual << "; worst marker "
+        << 1e3 * e.max_position_error << " mm, worst frame " << e.max_rotation_error * 180 / 3.14159265358979323846
         << " deg): a marker misplaced, a noise level set too low, or a shape the model cannot take";
       break;
     case SensingStatus::ambiguous:
@@ -135,8 +136,7 @@ std::string explain(const PyShapeEstimate& e, int joints, double max_residual) {
       s << "the markers determine " << e.rank << " of the " << joints
         << " joint directions (joint_sigma is inf for the rest): track a frame, or three points, at each section's tip";
       break;
-    default:
-      s << "the iteration limit (max_iterations) came first; q is the best found";
+    default: s << "the iteration limit (max_iterations) came first; q is the best found";
   }
   return s.str() + ". The estimate is the exception's `estimate`.";
 }
@@ -149,7 +149,8 @@ nb::object estimate_shape(const PyArm& self, nb::handle frames, nb::handle frame
     throw nb::value_error("check: 'raise', 'warn' or 'none'");
   }
   if (!(position_sigma > 0) || !std::isfinite(position_sigma)) throw nb::value_error("position_sigma: must be > 0 (m)");
-  if (!(rotation_sigma > 0) || !std::isfinite(rotation_sigma)) throw nb::value_error("rotation_sigma: must be > 0 (rad)");
+  if (!(rotation_sigma > 0) || !std::isfinite(rotation_sigma))
+    throw nb::value_error("rotation_sigma: must be > 0 (rad)");
   if (!(max_residual > 0)) throw nb::value_error("max_residual: must be > 0 (in noise sigmas)");
   if (max_iterations < 1) throw nb::value_error("max_iterations: must be >= 1");
   const Observations<double> obs =
@@ -175,8 +176,7 @@ nb::object estimate_shape(const PyArm& self, nb::handle frames, nb::handle frame
   options.max_residual = max_residual;
   options.max_iterations = max_iterations;
   PyShapeEstimate estimate;
-  const SensingStatus status =
-      self.impl->estimate_shape(obs, previous.is_none() ? nullptr : &start, options, estimate);
+  const SensingStatus status = self.impl->estimate_shape(obs, previous.is_none() ? nullptr : &start, options, estimate);
   if (status == SensingStatus::invalid_input) {
     throw nb::value_error("estimate_shape: the arm's model could not be evaluated at the fit's joints");
   }
@@ -187,9 +187,9 @@ nb::object estimate_shape(const PyArm& self, nb::handle frames, nb::handle frame
     if (PyErr_WarnEx(PyExc_RuntimeWarning, message.c_str(), 1) != 0) throw nb::python_error();
     return result;
   }
-  nb::object error = shape_fit_error(message);
+  nb::object error = nb::handle(shape_fit_error)(message);
   error.attr("estimate") = result;
-  PyErr_SetObject(shape_fit_error.ptr(), error.ptr());
+  PyErr_SetObject(shape_fit_error, error.ptr());
   throw nb::python_error();
 }
 
@@ -225,7 +225,8 @@ void bind_sensing(nb::module_& m) {
   nb::enum_<SensingStatus>(m, "SensingStatus", "How a shape estimate ended (ShapeEstimate.status).")
       .value("ok", SensingStatus::ok, "the fit explains the markers to the stated noise")
       .value("poor_fit", SensingStatus::poor_fit, "residual_rms beyond max_residual: the model does not explain them")
-      .value("ambiguous", SensingStatus::ambiguous, "two readings fit equally well: the one nearest previous is returned")
+      .value("ambiguous", SensingStatus::ambiguous,
+             "two readings fit equally well: the one nearest previous is returned")
       .value("unobservable", SensingStatus::unobservable, "the markers do not determine every joint")
       .value("not_converged", SensingStatus::not_converged, "the iteration limit came first")
       .value("invalid_input", SensingStatus::invalid_input, "the input could not be used");
@@ -233,7 +234,8 @@ void bind_sensing(nb::module_& m) {
   nb::class_<PyShapeEstimate>(m, "ShapeEstimate",
                               "An arm's joints read from a tracker (Arm.estimate_shape), with how well they are known.")
       .def_prop_ro(
-          "q", [](const PyShapeEstimate& e) { return from_vector(e.q); }, nb::sig(("def q(self) -> " + ndarray).c_str()),
+          "q", [](const PyShapeEstimate& e) { return from_vector(e.q); },
+          nb::sig(("def q(self) -> " + ndarray).c_str()),
           "(n,): the arm's joints (a routed arm's motor pulls) that explain the markers best")
       .def_prop_ro(
           "covariance", [](const PyShapeEstimate& e) { return from_matrix(e.covariance); },
@@ -245,11 +247,16 @@ void bind_sensing(nb::module_& m) {
       .def_prop_ro(
           "b",
           [](const PyShapeEstimate& e) {
-            return section_rows(e, [](const SectionReading<double>& r, double* o) { o[0] = r.b[0], o[1] = r.b[1]; }, 2);
+            return section_rows(
+                e, [](const SectionReading<double>& r, double* o) { o[0] = r.b[0], o[1] = r.b[1]; }, 2);
           },
           nb::sig(("def b(self) -> " + ndarray).c_str()), "(N, 2), rad: each section's bending vector")
       .def_prop_ro(
-          "s", [](const PyShapeEstimate& e) { return section_rows(e, [](const auto& r, double* o) { *o = r.s; }, 1); },
+          "s",
+          [](const PyShapeEstimate& e) {
+            return section_rows(
+                e, [](const auto& r, double* o) { *o = r.s; }, 1);
+          },
           nb::sig(("def s(self) -> " + ndarray).c_str()), "(N,), m: each section's arc length")
       .def_prop_ro(
           "b_sigma",
@@ -260,12 +267,16 @@ void bind_sensing(nb::module_& m) {
           nb::sig(("def b_sigma(self) -> " + ndarray).c_str()), "(N, 2), rad: one standard deviation of b")
       .def_prop_ro(
           "s_sigma",
-          [](const PyShapeEstimate& e) { return section_rows(e, [](const auto& r, double* o) { *o = r.s_sigma; }, 1); },
+          [](const PyShapeEstimate& e) {
+            return section_rows(
+                e, [](const auto& r, double* o) { *o = r.s_sigma; }, 1);
+          },
           nb::sig(("def s_sigma(self) -> " + ndarray).c_str()),
           "(N,), m: one standard deviation of s (0 for a kind whose length is held)")
       .def_ro("residual_rms", &PyShapeEstimate::residual_rms,
               "the RMS residual in noise sigmas: about 1 when the model explains the markers to the stated noise")
-      .def_ro("max_position_error", &PyShapeEstimate::max_position_error, "m: the worst marker's distance from the model")
+      .def_ro("max_position_error", &PyShapeEstimate::max_position_error,
+              "m: the worst marker's distance from the model")
       .def_ro("max_rotation_error", &PyShapeEstimate::max_rotation_error, "rad: the worst frame's angle from the model")
       .def_ro("iterations", &PyShapeEstimate::iterations, "Levenberg-Marquardt iterations of the kept fit")
       .def_ro("rank", &PyShapeEstimate::rank, "how many joint directions the markers determine, of n")
@@ -274,11 +285,14 @@ void bind_sensing(nb::module_& m) {
           "ok", [](const PyShapeEstimate& e) { return e.status == SensingStatus::ok; }, "status == ok")
       .def("__repr__", &repr);
 
-  static nb::exception<std::runtime_error> placeholder(m, "ShapeFitError", PyExc_ValueError);
-  placeholder.doc() =
+  // A type of its own, raised from estimate_shape alone: no C++ exception is translated to it.
+  shape_fit_error = PyErr_NewExceptionWithDoc(
+      "modalkin._modalkin.ShapeFitError",
       "A shape estimate that is not to be trusted as it stands (poor_fit, ambiguous, unobservable,\n"
-      "not_converged): str(e) says which and why; e.estimate is the ShapeEstimate all the same. A ValueError.";
-  shape_fit_error = nb::borrow(placeholder);
+      "not_converged): str(e) says which and why; e.estimate is the ShapeEstimate all the same. A ValueError.",
+      PyExc_ValueError, nullptr);
+  if (shape_fit_error == nullptr) throw nb::python_error();
+  m.attr("ShapeFitError") = nb::handle(shape_fit_error);
 }
 
 }  // namespace modalkin::python

@@ -2,6 +2,9 @@
 // Scratch for shape sensing (sensing/shape_sensing.hpp): made once for an arm, so that reading a
 // tracker's frames at its rate allocates nothing for any section count.
 
+#include <type_traits>
+#include <utility>
+
 #include <Eigen/Cholesky>
 
 #include "modalkin/arm/arm_traits.hpp"
@@ -27,7 +30,7 @@ class SensingWorkspace {
   Workspace<Chain> kinematics;
   typename Chain::Jacobian J;                     // one observation's Jacobian
   Eigen::Matrix<Scalar, 3, Chain::kJoints> rows;  // three of its whitened residual rows
-  Joints q, trial, best, start, gradient, trial_gradient, step;
+  Joints q, trial, best, gradient, trial_gradient, step;
   Eigen::Matrix<bool, Chain::kJoints, 1> unobserved;  // chain joints with a part in a direction the markers miss
   Normal normal, trial_normal, damped;
   Eigen::LDLT<Normal> solver;
@@ -41,7 +44,7 @@ class SensingWorkspace {
     J.resize(6, n);
     rows.resize(3, n);
     unobserved.resize(n);
-    for (Joints* v : {&q, &trial, &best, &start, &gradient, &trial_gradient, &step, &eigenvalues}) v->resize(n);
+    for (Joints* v : {&q, &trial, &best, &gradient, &trial_gradient, &step, &eigenvalues}) v->resize(n);
     for (Normal* m : {&normal, &trial_normal, &damped, &eigenvectors}) m->resize(n, n);
     solver = Eigen::LDLT<Normal>(n);
   }
