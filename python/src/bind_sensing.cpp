@@ -21,11 +21,11 @@ std::string entry(const char* name, std::size_t i) { return std::string(name) + 
 void require_rigid(const Eigen::Isometry3d& T, const std::string& name) {
   const Eigen::Matrix3d R = T.linear();
   const bool rigid = T.matrix().allFinite() &&
-      (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() < 1e-3 && R.determinant() > 0 &&
+      (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() < 1e-2 && R.determinant() > 0 &&
       T.matrix().row(3).isApprox(Eigen::RowVector4d(0, 0, 0, 1));
   if (!rigid) {
     throw nb::value_error(
-        (name + ": not a finite rigid transform (a rotation to 1e-3 and a last row 0 0 0 1)").c_str());
+        (name + ": not a finite rigid transform (a rotation to 1e-2 and a last row 0 0 0 1)").c_str());
   }
 }
 

@@ -76,13 +76,13 @@ FitOutcome<typename C::Scalar> levenberg_marquardt(const C& chain, Work& ws,
   return out;
 }
 
-// Finite, and every frame rigid to 1e-3: a rotation, not a scaled or sheared matrix (a truncated MSF
-// pose, which a test may pass as a measurement, is rigid to a few 1e-4).
+// Finite, and every frame rigid to 1e-2: a rotation, not a scaled or sheared matrix (a truncated
+// MSF's own pose, which a test may pass as a measurement, is rigid to 1.4e-3 over the prototype's limits).
 template <class Scalar>
 bool rigid_frame(const Eigen::Transform<Scalar, 3, Eigen::Isometry>& T) noexcept {
   if (!T.matrix().allFinite()) return false;
   const Eigen::Matrix<Scalar, 3, 3> R = T.linear();
-  return (R.transpose() * R - Eigen::Matrix<Scalar, 3, 3>::Identity()).cwiseAbs().maxCoeff() < Scalar(1e-3) &&
+  return (R.transpose() * R - Eigen::Matrix<Scalar, 3, 3>::Identity()).cwiseAbs().maxCoeff() < Scalar(1e-2) &&
       R.determinant() > Scalar(0);
 }
 
