@@ -46,7 +46,8 @@ class SensingWorkspace {
     unobserved.resize(n);
     for (Joints* v : {&q, &trial, &best, &gradient, &trial_gradient, &step, &eigenvalues}) v->resize(n);
     for (Normal* m : {&normal, &trial_normal, &damped, &eigenvectors}) m->resize(n, n);
-    solver = Eigen::LDLT<Normal>(n);
+    damped.setIdentity();  // sizes the solver's storage once (and sets its state: Eigen's LDLT(n) leaves it unset)
+    solver.compute(damped);
   }
 };
 
