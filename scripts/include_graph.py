@@ -27,7 +27,7 @@ LAYERS = [
     ["arm"],
     ["kinematics"],
     ["ik", "dynamics", "sensing"],
-    ["batch", "analysis", "io"],
+    ["batch", "analysis", "io", "calibration"],
     ["paper"],
 ]
 ROLE = {
@@ -41,6 +41,7 @@ ROLE = {
     "ik": "position and pose IK (NLopt), options and results",
     "dynamics": "physical parameters, equations of motion, energies, integrators (ArmDynamics)",
     "sensing": "shape sensing: tracker observations read back as joints, with covariance and fit checks",
+    "calibration": "calibration: an arm's lengths, radii, mounts and actuator zeros fitted to recorded samples",
     "batch": "many configurations at once: SIMD lanes and threads",
     "analysis": "model accuracy, order selection, box maximum",
     "io": "the arm as a description, and arm files (arm_file.hpp: JSON, link modalkin::arm_file)",

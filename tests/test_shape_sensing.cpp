@@ -15,34 +15,18 @@
 #include "modalkin/arm/routed_arm.hpp"
 #include "modalkin/sensing/shape_sensing.hpp"
 #include "test_support.hpp"
+#include "tracker_noise.hpp"
 
 namespace mk = modalkin;
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kPositionSigma = 2e-4, kRotationSigma = 0.2 * kPi / 180;
-
-double gaussian(std::mt19937_64& rng) {  // Box-Muller on the test's own uniform numbers
-  const double u = 1.0 - mk::test::uniform(rng), v = mk::test::uniform(rng);
-  return std::sqrt(-2.0 * std::log(u)) * std::cos(2.0 * kPi * v);
-}
-
-Eigen::Isometry3d noisy(const Eigen::Isometry3d& T, std::mt19937_64& rng) {
-  const Eigen::Vector3d dp(gaussian(rng), gaussian(rng), gaussian(rng)), w(gaussian(rng), gaussian(rng), gaussian(rng));
-  Eigen::Isometry3d N = T;
-  N.translation() += kPositionSigma * dp;
-  const Eigen::Vector3d r = kRotationSigma * w;
-  N.linear() = T.linear() * Eigen::AngleAxisd(r.norm(), r.normalized()).toRotationMatrix();
-  return N;
-}
-
-Eigen::Isometry3d rigid(double angle, const Eigen::Vector3d& axis, const Eigen::Vector3d& p) {
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear() = Eigen::AngleAxisd(angle, axis.normalized()).toRotationMatrix();
-  T.translation() = p;
-  return T;
-}
+using mk::test::gaussian;
+using mk::test::kPi;
+using mk::test::kPositionSigma;
+using mk::test::kRotationSigma;
+using mk::test::noisy;
+using mk::test::rigid;
 
 // The arms under test: two sections of each kind, every bend to 5 rad allowed, a tilted base mount and
 // a joint offset turning about z (what a routed tendon passes), the exact model.

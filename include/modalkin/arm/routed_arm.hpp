@@ -106,9 +106,9 @@ class RoutedArm {
   // The angle of a joint offset that rotates about z (and may translate along it).
   static Scalar z_rotation(const Transform& T, int j) {
     const auto R = T.linear();
-    const Scalar tilt =
-        std::abs(double(R(2, 2)) - 1.0) + std::abs(double(T.translation()[0])) + std::abs(double(T.translation()[1]));
-    if (tilt > Scalar(1e-12)) {
+    // Squares, not abs: any scalar the arm takes (an autodiff one for calibration/) has * and <.
+    const Scalar cos_tilt_defect = R(2, 2) - Scalar(1), x = T.translation()[0], y = T.translation()[1];
+    if (cos_tilt_defect * cos_tilt_defect + x * x + y * y > Scalar(1e-24)) {
       std::ostringstream m;
       m << "modalkin: RoutedArm: the joint offset of section " << j + 1
         << " is not a rotation about z (with a translation along z): tendons routed through it are not modelled";

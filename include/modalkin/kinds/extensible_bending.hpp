@@ -8,6 +8,7 @@
 //
 // The MSFs are truncated in b alone (the length is exact): the whole length enters as s_rest.
 
+#include <array>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -58,6 +59,12 @@ struct ExtensibleBending {
   using Parameters = ExtensibleBendingParameters<Scalar>;
   template <class Scalar>
   using Joints = Eigen::Matrix<Scalar, kDof, 1>;
+  // Nothing for a calibration to fit (calibration/): the joints are the configuration, the rest limits.
+  static constexpr std::array<const char*, 0> kGeometry{};
+  template <class Scalar>
+  static Scalar& geometry(Parameters<Scalar>& p, int) noexcept {
+    return p.max_bend;  // never called: kGeometry is empty
+  }
 
   static constexpr const char* joint_name(int m) { return m == 0 ? "bx" : (m == 1 ? "by" : "s"); }
 

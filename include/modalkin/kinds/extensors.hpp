@@ -10,6 +10,8 @@
 //
 // Every section kind has this interface (kinds/*.hpp); the arm reads nothing else of it.
 
+#include <array>
+
 #include <Eigen/Core>
 
 #include "modalkin/core/configuration.hpp"
@@ -31,6 +33,12 @@ struct Extensors {
   using Parameters = SectionParameters<Scalar>;
   template <class Scalar>
   using Joints = Eigen::Matrix<Scalar, kDof, 1>;
+  // What a calibration may fit (calibration/): the rest length and the actuators' radius.
+  static constexpr std::array<const char*, 2> kGeometry{"rest_length", "radius"};
+  template <class Scalar>
+  static Scalar& geometry(Parameters<Scalar>& p, int i) noexcept {
+    return i == 0 ? p.rest_length : p.radius;
+  }
 
   // What joint variable m of a section is, for messages.
   static constexpr const char* joint_name(int m) {

@@ -5,6 +5,7 @@
 //
 //   mk::InextensibleBendingParametersd{}.with_length(0.12).with_max_bend(M_PI / 2)
 
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -50,6 +51,12 @@ struct InextensibleBending {
   using Parameters = InextensibleBendingParameters<Scalar>;
   template <class Scalar>
   using Joints = Eigen::Matrix<Scalar, kDof, 1>;
+  // What a calibration may fit (calibration/): the arc length (max_bend is a limit).
+  static constexpr std::array<const char*, 1> kGeometry{"length"};
+  template <class Scalar>
+  static Scalar& geometry(Parameters<Scalar>& p, int) noexcept {
+    return p.length;
+  }
 
   static constexpr const char* joint_name(int m) { return m == 0 ? "bx" : "by"; }
 

@@ -19,7 +19,9 @@
 //
 // Optional, for speed: ConfigurationMap<S> (P with per-section constants computed once; configuration
 // and configuration_jacobian then take it instead of P), and kLinearMap (the map is linear and takes
-// SIMD lanes for q: batch/ runs it on them). Everything else is derived once for every kind: the
+// SIMD lanes for q: batch/ runs it on them). For calibration (calibration/): kGeometry, the names of
+// the parameters a calibration may fit (lengths and radii, not limits), and geometry(P&, i), a
+// reference to the i-th of them. Everything else is derived once for every kind: the
 // arm's feasible set (arm/feasible_set.hpp), its kinematics (kinematics/) and its solvers (ik/).
 // `IsKind` checks the contract at compile time.
 

@@ -19,6 +19,7 @@
 // is exact (std::asin): as a polynomial in l it would converge only for |y| < 1, the segments
 // folding flat.
 
+#include <array>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -101,6 +102,12 @@ struct SegmentedExtensors {
   using Parameters = SegmentedSectionParameters<Scalar>;
   template <class Scalar>
   using Joints = Eigen::Matrix<Scalar, kDof, 1>;
+  // What a calibration may fit (calibration/): the total link length and the actuators' radius.
+  static constexpr std::array<const char*, 2> kGeometry{"rest_length", "radius"};
+  template <class Scalar>
+  static Scalar& geometry(Parameters<Scalar>& p, int i) noexcept {
+    return i == 0 ? p.rest_length : p.radius;
+  }
 
   static constexpr const char* joint_name(int m) { return Extensors::joint_name(m); }
 

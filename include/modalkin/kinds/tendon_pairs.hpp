@@ -10,6 +10,7 @@
 //
 //   mk::TendonPairsParametersd{}.with_length(0.12).with_radius(0.008).with_max_pull(0.012)
 
+#include <array>
 #include <limits>
 
 #include <Eigen/Core>
@@ -59,6 +60,12 @@ struct TendonPairs {
   using Parameters = TendonPairsParameters<Scalar>;
   template <class Scalar>
   using Joints = Eigen::Matrix<Scalar, kDof, 1>;
+  // What a calibration may fit (calibration/): the backbone length and the tendons' radius.
+  static constexpr std::array<const char*, 2> kGeometry{"length", "radius"};
+  template <class Scalar>
+  static Scalar& geometry(Parameters<Scalar>& p, int i) noexcept {
+    return i == 0 ? p.length : p.radius;
+  }
 
   static constexpr const char* joint_name(int m) { return m == 0 ? "d1 (tendon at 0 deg)" : "d2 (tendon at 90 deg)"; }
 

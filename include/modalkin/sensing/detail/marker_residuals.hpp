@@ -13,42 +13,13 @@
 
 #include <Eigen/Geometry>
 
+#include "modalkin/core/detail/so3.hpp"
 #include "modalkin/kinematics/jacobian.hpp"
 #include "modalkin/sensing/observations.hpp"
 #include "modalkin/sensing/shape_estimate.hpp"
 #include "modalkin/sensing/sensing_workspace.hpp"
 
 namespace modalkin::detail {
-
-template <class Scalar>
-Eigen::Matrix<Scalar, 3, 3> skew(const Eigen::Matrix<Scalar, 3, 1>& v) {
-  Eigen::Matrix<Scalar, 3, 3> S;
-  S << Scalar(0), -v[2], v[1], v[2], Scalar(0), -v[0], -v[1], v[0], Scalar(0);
-  return S;
-}
-
-// Log of a rotation as a rotation vector, through the quaternion (accurate near 0 and pi alike).
-template <class Scalar>
-Eigen::Matrix<Scalar, 3, 1> rotation_log(const Eigen::Matrix<Scalar, 3, 3>& R) {
-  using std::atan2;
-  Eigen::Quaternion<Scalar> quaternion(R);
-  if (quaternion.w() < Scalar(0)) quaternion.coeffs() = -quaternion.coeffs();
-  const Scalar half_sine = quaternion.vec().norm();
-  const Scalar angle = Scalar(2) * atan2(half_sine, quaternion.w());
-  return quaternion.vec() * (half_sine > Scalar(0) ? Scalar(angle / half_sine) : Scalar(2));
-}
-
-// Jl^-1(e) = I - [e]x / 2 + (1 / t^2 - (1 + cos t) / (2 t sin t)) [e]x^2, t = |e|.
-template <class Scalar>
-Eigen::Matrix<Scalar, 3, 3> inverse_left_jacobian(const Eigen::Matrix<Scalar, 3, 1>& e) {
-  using std::cos;
-  using std::sin;
-  const Scalar t = e.norm();
-  const Scalar c = t < Scalar(1e-4) ? Scalar(1) / Scalar(12) + t * t / Scalar(720)
-                                    : Scalar(1) / (t * t) - (Scalar(1) + cos(t)) / (Scalar(2) * t * sin(t));
-  const Eigen::Matrix<Scalar, 3, 3> E = skew(e);
-  return Eigen::Matrix<Scalar, 3, 3>::Identity() - E / Scalar(2) + c * E * E;
-}
 
 template <class Scalar>
 struct ResidualSummary {
