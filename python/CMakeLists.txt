@@ -16,7 +16,7 @@ find_package(nanobind CONFIG REQUIRED PATHS ${nanobind_ROOT} NO_DEFAULT_PATH)
 nanobind_add_module(_modalkin NOMINSIZE NB_SUPPRESS_WARNINGS
   src/module.cpp src/arrays.cpp src/thread_pool.cpp src/model_list.cpp
   src/bind_types.cpp src/bind_arm.cpp src/bind_solvers.cpp src/bind_geometry.cpp src/bind_dynamics.cpp src/bind_arm_file.cpp
-  src/bind_sensing.cpp
+  src/bind_sensing.cpp src/bind_calibration.cpp src/instantiate_calibration.cpp
   src/instantiate_extensors.cpp src/instantiate_extensible_bending.cpp src/instantiate_inextensible_bending.cpp
   src/instantiate_tendon_pairs.cpp src/instantiate_routed_tendon_pairs.cpp src/instantiate_segmented_extensors.cpp
   src/instantiate_dynamics_extensors.cpp src/instantiate_dynamics_extensible_bending.cpp

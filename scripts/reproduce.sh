@@ -27,6 +27,7 @@ done
 .venv/bin/python3 python/examples/workspace_cloud.py "$out/python_workspace.png"
 .venv/bin/python3 python/examples/plot_gallery.py "$out/python_plot.png"  # modalkin.plot, each panel checked not blank
 .venv/bin/python3 python/examples/shape_sensing.py "$out/python_sensing.png"  # a tracker recording read back through 270 degrees
+.venv/bin/python3 python/examples/calibrate_arm.py "$out/python_calibration.png"  # the real arm's parameters fitted to a recording
 for example in payload_sag holding_tensions step_ringing randomised_rollouts; do  # the dynamics' first questions
   .venv/bin/python3 python/examples/$example.py "$out/python_$example.png"
 done

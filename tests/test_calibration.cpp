@@ -16,6 +16,7 @@
 
 #include "modalkin/arm/routed_arm.hpp"
 #include "modalkin/calibration/calibrate.hpp"
+#include "modalkin/paper/prototype.hpp"
 #include "test_support.hpp"
 #include "tracker_noise.hpp"
 
@@ -36,13 +37,20 @@ const Eigen::Isometry3d kCeiling = rigid(kPi, Eigen::Vector3d::UnitX(), Eigen::V
 // 3 mm and 2 degrees off, the joint offset 2 mm and 1.5 degrees about z.
 TendonArm tendon_arm(bool truth) {
   const double f = truth ? 1.0 : 0.0;
-  TendonChain::SectionList s{
-      mk::TendonPairsParametersd{}.with_length(0.18 * (1 + 0.03 * f)).with_radius(0.010 * (1 - 0.04 * f)).with_max_pull(0.012),
-      mk::TendonPairsParametersd{}.with_length(0.16 * (1 - 0.02 * f)).with_radius(0.008 * (1 + 0.03 * f)).with_max_pull(0.008)};
-  TendonChain::OffsetList offsets{rigid(kPi / 6 + f * 1.5 * kPi / 180, Eigen::Vector3d::UnitZ(), {0, 0, 0.01 + 0.002 * f}),
-                                  Eigen::Isometry3d::Identity()};
-  const Eigen::Isometry3d base =
-      kCeiling * (truth ? rigid(2 * kPi / 180, Eigen::Vector3d(1, -1, 0.5), {0.003, -0.002, 0.001}) : Eigen::Isometry3d::Identity());
+  TendonChain::SectionList s{mk::TendonPairsParametersd{}
+                                 .with_length(0.18 * (1 + 0.03 * f))
+                                 .with_radius(0.010 * (1 - 0.04 * f))
+                                 .with_max_pull(0.012),
+                             mk::TendonPairsParametersd{}
+                                 .with_length(0.16 * (1 - 0.02 * f))
+                                 .with_radius(0.008 * (1 + 0.03 * f))
+                                 .with_max_pull(0.008)};
+  TendonChain::OffsetList offsets{
+      rigid(kPi / 6 + f * 1.5 * kPi / 180, Eigen::Vector3d::UnitZ(), {0, 0, 0.01 + 0.002 * f}),
+      Eigen::Isometry3d::Identity()};
+  const Eigen::Isometry3d base = kCeiling *
+      (truth ? rigid(2 * kPi / 180, Eigen::Vector3d(1, -1, 0.5), {0.003, -0.002, 0.001})
+             : Eigen::Isometry3d::Identity());
   return TendonArm(TendonChain(s, offsets, base));
 }
 const Eigen::Vector4d kTendonZeros(0.0015, -0.001, 0.0008, 0.0012);  // m of motor pull
@@ -50,17 +58,24 @@ const Eigen::Vector4d kTendonZeros(0.0015, -0.001, 0.0008, 0.0012);  // m of mot
 // The paper's kind: two extensor sections, the same deviations, zeros of 1-3 mm.
 ExtensorArm extensor_arm(bool truth) {
   const double f = truth ? 1.0 : 0.0;
-  ExtensorArm::SectionList s{
-      mk::SectionParametersd{}.with_rest_length(0.20 * (1 + 0.03 * f)).with_radius(0.015 * (1 - 0.04 * f)).with_limits(0, 0.06),
-      mk::SectionParametersd{}.with_rest_length(0.18 * (1 - 0.02 * f)).with_radius(0.013 * (1 + 0.03 * f)).with_limits(0, 0.05)};
+  ExtensorArm::SectionList s{mk::SectionParametersd{}
+                                 .with_rest_length(0.20 * (1 + 0.03 * f))
+                                 .with_radius(0.015 * (1 - 0.04 * f))
+                                 .with_limits(0, 0.06),
+                             mk::SectionParametersd{}
+                                 .with_rest_length(0.18 * (1 - 0.02 * f))
+                                 .with_radius(0.013 * (1 + 0.03 * f))
+                                 .with_limits(0, 0.05)};
   ExtensorArm::OffsetList offsets{
       rigid(0.3 + f * 1.5 * kPi / 180, Eigen::Vector3d(0.2, 0.1, 1), {0.002 * f, -0.001 * f, 0.01 + 0.002 * f}),
       Eigen::Isometry3d::Identity()};
-  const Eigen::Isometry3d base =
-      kCeiling * (truth ? rigid(2 * kPi / 180, Eigen::Vector3d(1, -1, 0.5), {0.003, -0.002, 0.001}) : Eigen::Isometry3d::Identity());
+  const Eigen::Isometry3d base = kCeiling *
+      (truth ? rigid(2 * kPi / 180, Eigen::Vector3d(1, -1, 0.5), {0.003, -0.002, 0.001})
+             : Eigen::Isometry3d::Identity());
   return ExtensorArm(s, offsets, base);
 }
-const Eigen::Matrix<double, 6, 1> kExtensorZeros = (Eigen::Matrix<double, 6, 1>() << 0.002, -0.001, 0.003, 0.001, 0.002, -0.002).finished();
+const Eigen::Matrix<double, 6, 1> kExtensorZeros =
+    (Eigen::Matrix<double, 6, 1>() << 0.002, -0.001, 0.003, 0.001, 0.002, -0.002).finished();
 
 // The true value of each parameter as the calibration names it, from the deviations above.
 double truth_of(const std::string& name, const std::vector<std::pair<std::string, double>>& table) {
@@ -71,7 +86,7 @@ double truth_of(const std::string& name, const std::vector<std::pair<std::string
 }
 std::vector<std::pair<std::string, double>> common_truth() {
   const Eigen::Vector3d base_r = 2 * kPi / 180 * Eigen::Vector3d(1, -1, 0.5).normalized();
-  return {{"base.x", 0.003}, {"base.y", -0.002}, {"base.z", 0.001},
+  return {{"base.x", 0.003},      {"base.y", -0.002},     {"base.z", 0.001},
           {"base.rx", base_r[0]}, {"base.ry", base_r[1]}, {"base.rz", base_r[2]}};
 }
 
@@ -90,7 +105,8 @@ mk::CalibrationSamples<double> record(const A& truth, const Eigen::VectorXd& zer
       const Eigen::Isometry3d T = mk::pose(truth, q, double(k), mk::JointFrame::before_offset);
       Eigen::Isometry3d seen = noise ? mk::test::noisy(T, rng) : T;
       if (outlier_every > 0 && i % outlier_every == 0 && k == 2) {
-        const Eigen::Vector3d dir = Eigen::Vector3d(mk::test::gaussian(rng), mk::test::gaussian(rng), mk::test::gaussian(rng));
+        const Eigen::Vector3d dir =
+            Eigen::Vector3d(mk::test::gaussian(rng), mk::test::gaussian(rng), mk::test::gaussian(rng));
         seen.translation() += mk::test::uniform(rng, 0.005, 0.03) * dir.normalized();
         seen.linear() = seen.linear() * rigid(mk::test::uniform(rng, 3, 20) * kPi / 180, dir, {0, 0, 0}).linear();
       }
@@ -119,9 +135,10 @@ double tip_error(const A& model, const Eigen::VectorXd& model_zeros, const A& tr
 
 template <class A>
 void print_report(const char* what, const mk::Calibration<A>& c) {
-  std::printf("[%s] status %s, %d iterations, rank %d of %zu; whitened RMS %.3f -> %.3f, position RMS %.3f -> %.3f mm\n",
-              what, mk::to_string(c.status), c.iterations, c.rank, c.parameters.size(), c.residual_rms_before,
-              c.residual_rms, 1e3 * c.position_rms_before, 1e3 * c.position_rms);
+  std::printf(
+      "[%s] status %s, %d iterations, rank %d of %zu; whitened RMS %.3f -> %.3f, position RMS %.3f -> %.3f mm\n", what,
+      mk::to_string(c.status), c.iterations, c.rank, c.parameters.size(), c.residual_rms_before, c.residual_rms,
+      1e3 * c.position_rms_before, 1e3 * c.position_rms);
   for (const auto& d : c.unidentifiable) std::printf("[%s]   unidentifiable: %s\n", what, d.description.c_str());
 }
 
@@ -197,8 +214,9 @@ TEST(Calibration, TheCovarianceIsTheSpreadOfTheEstimates) {
     chi2 += e.dot(c.covariance.ldlt().solve(e));
     dof += static_cast<int>(e.size());
   }
-  std::printf("[tendon, 30 seeds] sum of e^T C^-1 e %.1f for %d degrees of freedom (sd %.1f); RMS error %.3f standard errors\n",
-              chi2, dof, std::sqrt(2.0 * dof), std::sqrt(z2 / dof));
+  std::printf(
+      "[tendon, 30 seeds] sum of e^T C^-1 e %.1f for %d degrees of freedom (sd %.1f); RMS error %.3f standard errors\n",
+      chi2, dof, std::sqrt(2.0 * dof), std::sqrt(z2 / dof));
   EXPECT_NEAR(chi2, dof, 3 * std::sqrt(2.0 * dof));
 }
 
@@ -227,7 +245,8 @@ TEST(Calibration, NamesWhatTheDataCannotSeeAndFitsTheRest) {
     EXPECT_NE(first.find("rest_length"), std::string::npos) << d.description;
   }
   auto truth_table = common_truth();
-  for (int k = 0; k < 2; ++k) truth_table.emplace_back("section" + std::to_string(k + 1) + ".radius", truth.sections()[k].radius);
+  for (int k = 0; k < 2; ++k)
+    truth_table.emplace_back("section" + std::to_string(k + 1) + ".radius", truth.sections()[k].radius);
   const Eigen::Vector3d offset_r = 1.5 * kPi / 180 * Eigen::Vector3d(0.2, 0.1, 1).normalized();
   const Eigen::Isometry3d off = nominal.joint_offset(0).inverse() * truth.joint_offset(0);  // the correction
   const Eigen::Vector3d off_r = mk::detail::rotation_log<double>(off.linear());
@@ -241,7 +260,8 @@ TEST(Calibration, NamesWhatTheDataCannotSeeAndFitsTheRest) {
   EXPECT_NEAR(c.residual_rms, 1.0, 0.05);
   // The unseen combinations stay as they were: the fitted model still predicts the true arm.
   const double after = tip_error(c.arm, c.zeros, truth, kExtensorZeros);
-  std::printf("[extensors] worst error %.2f standard errors; tip error on fresh commands %.4f mm\n", worst, 1e3 * after);
+  std::printf("[extensors] worst error %.2f standard errors; tip error on fresh commands %.4f mm\n", worst,
+              1e3 * after);
   EXPECT_LT(after, 0.5 * mk::test::kPositionSigma);
 
   // With the rest lengths held, the zeros absorb their error, s = L0 + mean(l): each section's zeros
@@ -258,6 +278,27 @@ TEST(Calibration, NamesWhatTheDataCannotSeeAndFitsTheRest) {
                              kExtensorZeros[j] + truth.sections()[k].rest_length - nominal.sections()[k].rest_length);
   }
   expect_within_three_sigma(h.parameters, truth_table);
+}
+
+TEST(Calibration, SeesEveryDirectionAtAnIdentityBaseAndZRotationOffsets) {
+  // The paper's prototype (fixed size): no base mount and offsets about z alone, which the arm of
+  // doubles multiplies by in short forms. The autodiff arm must not: at the nominal parameters its
+  // base is the identity and its offsets z-rotations in value, not in derivative.
+  const auto nominal = mk::paper::prototype_arm<double, mk::Exact>();
+  const auto c = mk::calibrate(nominal, record(nominal, Eigen::VectorXd::Zero(9), 40, 8, false));
+  print_report("prototype, noise-free", c);
+  EXPECT_EQ(c.status, mk::CalibrationStatus::ok);
+  EXPECT_EQ(c.parameters.size(), 6u + 6u + 12u + 9u);
+  EXPECT_EQ(c.rank, 30);  // all but each section's rest length against its zeros' mean
+  ASSERT_EQ(c.unidentifiable.size(), 3u);
+  for (int k = 1; k <= 3; ++k) {
+    EXPECT_EQ(c.unidentifiable[static_cast<std::size_t>(k - 1)].description,
+              "section" + std::to_string(k) + ".rest_length - zero.q" + std::to_string(3 * k - 2) + " - zero.q" +
+                  std::to_string(3 * k - 1) + " - zero.q" + std::to_string(3 * k));
+  }
+  EXPECT_TRUE(c.find("base.x")->identifiable);
+  EXPECT_TRUE(c.find("offset1.rx")->identifiable);
+  EXPECT_LT(c.residual_rms, 1e-6);
 }
 
 TEST(Calibration, TenPercentOutliersAreHandledByTheRobustLoss) {
@@ -282,12 +323,29 @@ TEST(Calibration, TenPercentOutliersAreHandledByTheRobustLoss) {
   const auto h = mk::calibrate(nominal, samples, huber_alone), p = mk::calibrate(nominal, samples, plain);
   const double huber_after = tip_error(h.arm, h.zeros, truth, kTendonZeros);
   const double plain_after = tip_error(p.arm, p.zeros, truth, kTendonZeros);
-  std::printf("[tendon, 10 %% outliers] worst error %.2f standard errors; tip error %.4f mm (Huber alone %.4f mm, "
-              "plain least squares %.3f mm)\n", worst, 1e3 * after, 1e3 * huber_after, 1e3 * plain_after);
+  std::printf(
+      "[tendon, 10 %% outliers] worst error %.2f standard errors; tip error %.4f mm (Huber alone %.4f mm, "
+      "plain least squares %.3f mm)\n",
+      worst, 1e3 * after, 1e3 * huber_after, 1e3 * plain_after);
   EXPECT_LT(after, 0.5 * mk::test::kPositionSigma);
   EXPECT_LT(huber_after, 0.5 * mk::test::kPositionSigma);
   EXPECT_GT(plain_after, 4 * after);
   EXPECT_NE(p.status, mk::CalibrationStatus::ok);  // and says so: its residual is far beyond the noise
+}
+
+TEST(Calibration, AModelThatDoesNotFitIsPoorFitNotOutliers) {
+  // The zeros alone fitted while the lengths and the base are as drawn: every frame misses by
+  // millimetres. That is no 10 % of gross errors to set aside but a misfit, and it says so.
+  const TendonArm nominal = tendon_arm(false), truth = tendon_arm(true);
+  mk::CalibrationOptions zeros_only;
+  zeros_only.geometry = zeros_only.base_mount = zeros_only.joint_offsets = false;
+  const auto c = mk::calibrate(nominal, record(truth, kTendonZeros, 50, 7), zeros_only);
+  print_report("tendon, zeros alone", c);
+  EXPECT_EQ(c.status, mk::CalibrationStatus::poor_fit);
+  EXPECT_EQ(c.parameters.size(), 4u);
+  EXPECT_GT(c.residual_rms, 10.0);    // over every observation: none set aside
+  EXPECT_GT(c.outliers.size(), 25u);  // beyond the threshold, reported, yet kept in the fit
+  EXPECT_GT(c.position_rms, 10 * mk::test::kPositionSigma);
 }
 
 // ---- every kind: noise-free data read back to rounding --------------------------------------------
@@ -311,7 +369,11 @@ mk::TendonPairsParametersd section_of<mk::TendonPairs>(double f) {
 }
 template <>
 mk::SegmentedSectionParametersd section_of<mk::SegmentedExtensors>(double f) {
-  return mk::SegmentedSectionParametersd{}.with_rest_length(0.15 * f).with_radius(0.008 / f).with_limits(0.0, 0.04).with_segments(5);
+  return mk::SegmentedSectionParametersd{}
+      .with_rest_length(0.15 * f)
+      .with_radius(0.008 / f)
+      .with_limits(0.0, 0.04)
+      .with_segments(5);
 }
 
 template <class Kind>
@@ -335,11 +397,13 @@ TYPED_TEST(CalibrationEveryKind, ReadsNoiseFreeDataBackToRounding) {
     options.fixed = {"section1.rest_length", "section2.rest_length"};  // seen only with the zeros' mean
     for (int j = 0; j < zeros.size(); ++j) zeros[j] = 0.001 * ((j % 3) - 1);
   } else {
-    for (int j = 0; j < zeros.size(); ++j) zeros[j] = (std::is_same_v<Kind, mk::TendonPairs> ? 0.0005 : 0.01) * ((j % 3) - 1);
+    for (int j = 0; j < zeros.size(); ++j)
+      zeros[j] = (std::is_same_v<Kind, mk::TendonPairs> ? 0.0005 : 0.01) * ((j % 3) - 1);
   }
   const auto c = mk::calibrate(nominal, record(truth, zeros, 30, 4, false), options);
   EXPECT_EQ(c.status, mk::CalibrationStatus::ok) << Kind::name();
-  EXPECT_TRUE(c.unidentifiable.empty()) << Kind::name() << ": " << (c.unidentifiable.empty() ? "" : c.unidentifiable[0].description);
+  EXPECT_TRUE(c.unidentifiable.empty()) << Kind::name() << ": "
+                                        << (c.unidentifiable.empty() ? "" : c.unidentifiable[0].description);
   EXPECT_LT(c.residual_rms, 1e-6) << Kind::name();
   EXPECT_LT(tip_error(c.arm, c.zeros, truth, zeros), 1e-9) << Kind::name();
 }

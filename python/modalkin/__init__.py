@@ -24,6 +24,12 @@ Arm files (docs/arm_file.md): an arm, and its physics, in a versioned JSON file 
     arm = modalkin.Arm.load("my_arm.json")            # dyn = modalkin.Dynamics.load("my_arm.json")
     arm.save("copy.json")                            # the same arm to the last bit when loaded
     modalkin.PAPER_PROTOTYPE_FILE                    # the paper's prototype, as a file
+
+From the bench (docs/sensing.md, docs/calibration.md): a tracker's frames read back as joints, and
+the arm's real parameters fitted to recorded (command, frames) samples::
+
+    est = arm.estimate_shape(frames=T_tips)          # joints, with their sigmas and a fit check
+    cal = arm.calibrate(commands, frames)            # cal.arm, cal.zeros, cal.estimate, cal.standard_error
 """
 
 from pathlib import Path as _Path
@@ -35,6 +41,9 @@ from ._modalkin import (
     Arm,
     ArmFileError,
     BatchSolveResult,
+    Calibration,
+    CalibrationError,
+    CalibrationStatus,
     ComputedTorque,
     Dynamics,
     Energies,
@@ -92,6 +101,9 @@ __all__ = [
     "Arm",
     "ArmFileError",
     "BatchSolveResult",
+    "Calibration",
+    "CalibrationError",
+    "CalibrationStatus",
     "ComputedTorque",
     "Dynamics",
     "Energies",

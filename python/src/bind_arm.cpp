@@ -466,6 +466,37 @@ void bind_arm(nb::module_& m) {
            "sigmas; ambiguous; unobservable; not_converged) raises ShapeFitError (check='raise', holding\n"
            "the estimate), warns RuntimeWarning ('warn') or is returned as it is ('none'). ValueError for\n"
            "input that cannot be used: a frame not rigid, an xi off the arm, a non-finite entry.")
+      .def("calibrate", &arm_calibrate, "commands"_a, "frames"_a.none() = nb::none(), nb::kw_only(),
+           "frame_xi"_a.none() = nb::none(), "frame_offsets"_a.none() = nb::none(), "points"_a.none() = nb::none(),
+           "point_xi"_a.none() = nb::none(), "point_offsets"_a.none() = nb::none(),
+           "world_from_tracker"_a.none() = nb::none(), "fit"_a.none() = nb::none(), "fixed"_a.none() = nb::none(),
+           "position_sigma"_a = 2e-4, "rotation_sigma"_a = 0.2 * 3.14159265358979323846 / 180, "huber"_a = 2.0,
+           "outlier"_a = 4.0, "reject_outliers"_a = true, "max_residual"_a = 1.5, "max_iterations"_a = 100,
+           "check"_a = "raise",
+           nb::sig(("def calibrate(self, commands: " + array_like + ", frames: " + array_like +
+                    " | None = None, *, frame_xi: " + array_like + " | None = None, frame_offsets: " + array_like +
+                    " | None = None, points: " + array_like + " | None = None, point_xi: " + array_like +
+                    " | None = None, point_offsets: " + array_like +
+                    " | None = None, world_from_tracker: " + array_like +
+                    " | None = None, fit: collections.abc.Sequence[str] | None = None, fixed: "
+                    "collections.abc.Sequence[str] | None = None, position_sigma: float = 0.0002, rotation_sigma: "
+                    "float = 0.003490658503988659, huber: float = 2.0, outlier: float = 4.0, reject_outliers: bool = "
+                    "True, max_residual: float = 1.5, max_iterations: int = 100, check: str = 'raise') -> Calibration")
+                       .c_str()),
+           "Calibration (docs/calibration.md): this arm's parameters (its sections' lengths and radii, base\n"
+           "mount, joint offsets, actuator zeros) fitted to recorded samples by Levenberg-Marquardt on the\n"
+           "residuals whitened by the tracker's noise, Huber's loss and outlier rejection, with parameter\n"
+           "Jacobians by AutoDiff; the fit runs on the exact model, the arm returned is in this arm's.\n"
+           "commands (S, n): the joints sent at each sample (a routed arm's motors). frames (S, K, 4, 4):\n"
+           "what the tracker saw at each, in its frame, at frame_xi (K,) (None: the section tips, for K = N)\n"
+           "with frame_offsets (K, 4, 4); points (S, P, 3) at point_xi (P,) with point_offsets (P, 3); a NaN\n"
+           "entry marks one not seen in that sample. world_from_tracker (4, 4). fit: the groups to fit, of\n"
+           "'geometry', 'base_mount', 'joint_offsets', 'tool_offset', 'actuator_zeros' (None: all but the\n"
+           "tool offset); fixed: parameter names held nominal. huber: Huber's threshold per observation, in\n"
+           "noise sigmas (0: least squares); outlier: the threshold past which an observation is set aside.\n"
+           "Returns a Calibration. One that is not ok (poor_fit: residual_rms above max_residual;\n"
+           "not_converged) raises CalibrationError (check='raise', holding it), warns RuntimeWarning ('warn')\n"
+           "or is returned as it is ('none'). ValueError for input that cannot be used.")
       .def(
           "tip_pose",
           [](const PyArm& self, nb::handle q) {

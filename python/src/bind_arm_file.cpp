@@ -18,16 +18,6 @@ std::string path_text(nb::handle path) {
   return nb::cast<std::string>(text);
 }
 
-io::ArmDescription description_of_arm(const PyArm& arm) {
-  io::ArmDescription d;
-  d.sections = arm.sections;
-  d.model = arm.impl->model();
-  d.routed = arm.routed;
-  for (int k = 0; k < arm.impl->num_sections(); ++k) d.joint_offsets.push_back(arm.impl->joint_offset(k));
-  d.base = arm.impl->base();
-  return d;
-}
-
 io::ArmDescription description_of(nb::handle self) {
   PyDynamics* dynamics = nullptr;
   if (nb::try_cast(self, dynamics) && dynamics != nullptr) {
@@ -38,13 +28,6 @@ io::ArmDescription description_of(nb::handle self) {
     return d;
   }
   return description_of_arm(nb::cast<const PyArm&>(self));
-}
-
-nb::object arm_object(const io::ArmDescription& d) {
-  ArmSpec spec;
-  spec.joint_offsets = d.joint_offsets;
-  spec.base = d.base;
-  return nb::cast(make_arm_object(d.sections, spec, d.model, d.routed));
 }
 
 nb::object built(const io::ArmDescription& d, const std::string& source, bool dynamics) {
@@ -64,6 +47,23 @@ nb::object built(const io::ArmDescription& d, const std::string& source, bool dy
 }
 
 }  // namespace
+
+io::ArmDescription description_of_arm(const PyArm& arm) {
+  io::ArmDescription d;
+  d.sections = arm.sections;
+  d.model = arm.impl->model();
+  d.routed = arm.routed;
+  for (int k = 0; k < arm.impl->num_sections(); ++k) d.joint_offsets.push_back(arm.impl->joint_offset(k));
+  d.base = arm.impl->base();
+  return d;
+}
+
+nb::object arm_object(const io::ArmDescription& d) {
+  ArmSpec spec;
+  spec.joint_offsets = d.joint_offsets;
+  spec.base = d.base;
+  return nb::cast(make_arm_object(d.sections, spec, d.model, d.routed));
+}
 
 nb::object load_arm_file(nb::handle path, bool dynamics) {
   const std::string file = path_text(path);

@@ -31,5 +31,16 @@ nb::object load_arm_file(nb::handle path, bool dynamics);
 nb::object arm_from_dict(nb::handle description, bool dynamics);
 void save_arm_file(nb::handle self, nb::handle path);
 nb::object arm_to_dict(nb::handle self);
+// An Arm's description (its geometry), and the Arm a description builds (bind_arm_file.cpp).
+io::ArmDescription description_of_arm(const PyArm& arm);
+nb::object arm_object(const io::ArmDescription& d);
+
+void bind_calibration(nb::module_& m);  // Calibration, CalibrationStatus, CalibrationError (bind_calibration.cpp)
+// Arm.calibrate (bind_calibration.cpp): the arguments as the method documents them.
+nb::object arm_calibrate(const PyArm& self, nb::handle commands, nb::handle frames, nb::handle frame_xi,
+                         nb::handle frame_offsets, nb::handle points, nb::handle point_xi, nb::handle point_offsets,
+                         nb::handle world_from_tracker, nb::handle fit, nb::handle fixed, double position_sigma,
+                         double rotation_sigma, double huber, double outlier, bool reject_outliers, double max_residual,
+                         int max_iterations, const std::string& check);
 
 }  // namespace modalkin::python

@@ -8,6 +8,7 @@ NB_MODULE(_modalkin, m) {
   modalkin::python::bind_arm_file(m);
   modalkin::python::bind_types(m);
   modalkin::python::bind_sensing(m);
+  modalkin::python::bind_calibration(m);
   modalkin::python::bind_arm(m);
   modalkin::python::bind_solvers(m);
   modalkin::python::bind_geometry(m);

@@ -22,7 +22,8 @@ def test_quickstart():
 @pytest.mark.parametrize("script, extra", [("spiral_tracking.py", []), ("workspace_cloud.py", ["20000"]),
                                            ("payload_sag.py", []), ("holding_tensions.py", []),
                                            ("step_ringing.py", []), ("randomised_rollouts.py", ["200"]),
-                                           ("plot_gallery.py", []), ("shape_sensing.py", [])])
+                                           ("plot_gallery.py", []), ("shape_sensing.py", []),
+                                           ("calibrate_arm.py", [])])
 def test_figure_examples(tmp_path, script, extra):
     pytest.importorskip("matplotlib")
     png = tmp_path / (script[:-3] + ".png")
@@ -35,5 +36,7 @@ def test_figure_examples(tmp_path, script, extra):
         assert "converged" in out.stdout, out.stdout
     if script == "shape_sensing.py":
         assert out.stdout.startswith("150/150 frames read ok"), out.stdout
+    if script == "calibrate_arm.py":
+        assert out.stdout.startswith("calibration ok: 16 parameters"), out.stdout
     if script == "holding_tensions.py":
         assert out.stdout.rstrip().endswith("(ok)"), out.stdout

@@ -86,7 +86,8 @@ class Arm {
     require_rigid(base_, "base mount");
     if constexpr (Sections == Eigen::Dynamic) prepared_.resize(offsets_.size());
     for (int i = 0; i < num_sections(); ++i) prepared_[i] = detail::JointOffset<Scalar>(offsets_[i]);
-    has_base_ = !(base_.matrix() == Transform::Identity().matrix());
+    // An autodiff base (calibration/) equal to the identity in value still carries derivatives.
+    has_base_ = !std::is_arithmetic_v<Scalar> || !(base_.matrix() == Transform::Identity().matrix());
   }
 
   // All offsets the identity.

@@ -32,10 +32,14 @@ void validate_calibration_input(const A& arm, const CalibrationSamples<double>& 
                                 const CalibrationOptions& options) {
   const auto fail = [](const std::string& why) { throw std::invalid_argument("modalkin: calibrate: " + why); };
   if (samples.empty()) fail("no samples");
-  if (!(options.position_sigma > 0) || !(options.rotation_sigma > 0)) fail("position_sigma and rotation_sigma must be > 0");
+  if (!(options.position_sigma > 0) || !(options.rotation_sigma > 0))
+    fail("position_sigma and rotation_sigma must be > 0");
   if (!(options.huber >= 0) || !(options.outlier > 0) || !(options.max_residual > 0) ||
-      !(options.rank_tolerance > 0 && options.rank_tolerance < 1) || options.max_iterations < 1) {
-    fail("huber must be >= 0, outlier and max_residual > 0, rank_tolerance in (0, 1), max_iterations >= 1");
+      !(options.rank_tolerance > 0 && options.rank_tolerance < 1) || options.max_iterations < 1 ||
+      !(options.max_outlier_fraction >= 0 && options.max_outlier_fraction < 1)) {
+    fail(
+        "huber must be >= 0, outlier and max_residual > 0, rank_tolerance and max_outlier_fraction in (0, 1), "
+        "max_iterations >= 1");
   }
   for (std::size_t s = 0; s < samples.size(); ++s) {
     const auto& sample = samples[s];
@@ -108,7 +112,7 @@ inline std::vector<bool> beyond_outlier(const Accumulated& at, const Calibration
 
 // Residual statistics over the inliers.
 inline void residual_statistics(const Accumulated& at, const std::vector<bool>& inlier, int rank, double& residual_rms,
-                         double& position_rms, double& rotation_rms) {
+                                double& position_rms, double& rotation_rms) {
   double whitened = 0, position = 0, rotation = 0;
   int rows = 0, blocks = 0, frames = 0;
   for (std::size_t b = 0; b < at.blocks.size(); ++b) {
@@ -143,9 +147,13 @@ Calibration<A> calibrate(const A& nominal, const CalibrationSamples<double>& sam
   auto fit = detail::levenberg_marquardt(nominal, set, theta, samples, options, nullptr);
   int iterations = fit.iterations;
   bool converged = fit.converged;
+  const auto too_many = [&](const std::vector<bool>& beyond) {  // a misfit, not outliers: keep them all
+    return double(std::count(beyond.begin(), beyond.end(), true)) >
+        options.max_outlier_fraction * double(beyond.size());
+  };
   for (int round = 0; options.reject_outliers && round < 5; ++round) {
     const std::vector<bool> beyond = detail::beyond_outlier(fit.at, options);
-    if (beyond == excluded || std::count(beyond.begin(), beyond.end(), true) == 0) break;
+    if (beyond == excluded || std::count(beyond.begin(), beyond.end(), true) == 0 || too_many(beyond)) break;
     excluded = beyond;
     fit = detail::levenberg_marquardt(nominal, set, theta, samples, options, &excluded);
     iterations += fit.iterations;
@@ -153,16 +161,19 @@ Calibration<A> calibrate(const A& nominal, const CalibrationSamples<double>& sam
   }
   const auto& at = fit.at;
 
-  Calibration<A> out(set.template arm<double>(nominal, theta), Eigen::VectorXd::Zero(nominal.num_joints()));
+  CalibrationReport out;
+  out.zeros = Eigen::VectorXd::Zero(nominal.num_joints());
   const detail::ParameterSpace space(at.normal, options.rank_tolerance);
   out.rank = space.rank();
   out.iterations = iterations;
   std::vector<bool> inlier = detail::beyond_outlier(at, options);
+  const bool misfit = too_many(inlier);
   inlier.flip();
+  if (misfit) inlier.assign(inlier.size(), true);  // the statistics over all: they show the misfit
   detail::residual_statistics(at, inlier, out.rank, out.residual_rms, out.position_rms, out.rotation_rms);
   const auto before = detail::accumulate(nominal, set, set.nominal, samples, options, false);
   detail::residual_statistics(before, inlier, 0, out.residual_rms_before, out.position_rms_before,
-                                 out.rotation_rms_before);
+                              out.rotation_rms_before);
   std::vector<bool> identifiable;
   out.covariance = space.covariance(out.residual_rms * out.residual_rms, identifiable);
   out.unidentifiable = space.unseen(set.names);
@@ -176,12 +187,14 @@ Calibration<A> calibrate(const A& nominal, const CalibrationSamples<double>& sam
   for (std::size_t s = 0; s < samples.size(); ++s) {
     const int count = static_cast<int>(samples[s].observations.size());
     for (int o = 0; o < count; ++o, ++b) {
-      if (!inlier[b]) out.outliers.push_back({static_cast<int>(s), o, at.blocks[b].norm});
+      const double norm = at.blocks[b].norm;
+      if (norm > options.outlier * std::sqrt(double(at.blocks[b].rows))) out.outliers.push_back({int(s), o, norm});
     }
   }
-  out.status = !converged ? CalibrationStatus::not_converged
-                          : (out.residual_rms > options.max_residual ? CalibrationStatus::poor_fit : CalibrationStatus::ok);
-  return out;
+  out.status = !converged
+      ? CalibrationStatus::not_converged
+      : (misfit || out.residual_rms > options.max_residual ? CalibrationStatus::poor_fit : CalibrationStatus::ok);
+  return Calibration<A>(set.template arm<double>(nominal, theta), std::move(out));
 }
 
 }  // namespace modalkin

@@ -45,7 +45,8 @@ constexpr const char* to_string(ParameterGroup g) {
 
 enum class CalibrationStatus : std::uint8_t {
   ok,             // converged, and the inliers' residual is at the stated noise
-  poor_fit,       // converged, but the inliers' whitened RMS residual is beyond options.max_residual
+  poor_fit,       // converged, but the inliers' whitened RMS residual is beyond options.max_residual, or
+                  // more than options.max_outlier_fraction of the observations are outliers
   not_converged,  // the iteration limit came first: the estimate is the best found
 };
 
@@ -72,6 +73,9 @@ struct CalibrationOptions {
   // the residual statistics and, with reject_outliers, of the fit too (refitted without it).
   double outlier = 4.0;
   bool reject_outliers = true;
+  // More outliers than this fraction of the observations are a model that does not fit, not outliers:
+  // none is set aside, and the fit is poor_fit.
+  double max_outlier_fraction = 0.25;
   // The inliers' whitened RMS residual beyond which the fit is poor_fit: 1 is the noise itself.
   double max_residual = 1.5;
   // A direction of the column-scaled parameter Jacobian with a singular value below rank_tolerance

@@ -40,13 +40,10 @@ struct CalibrationOutlier {
   double residual;
 };
 
-template <class A>
-struct Calibration {
-  Calibration(A calibrated, Eigen::VectorXd zero_offsets) : arm(std::move(calibrated)), zeros(std::move(zero_offsets)) {}
-
-  A arm;  // the calibrated arm: its sections' geometry, base mount and joint offsets
+// Everything a calibration returns but the arm itself.
+struct CalibrationReport {
   // Command the arm with q = command + zeros (a routed arm's motors); zero where not fitted.
-  Eigen::Matrix<double, Eigen::Dynamic, 1> zeros;
+  Eigen::VectorXd zeros;
   std::vector<CalibrationParameter> parameters;  // every parameter fitted, in ParameterGroup order
   std::vector<UnidentifiableDirection> unidentifiable;
   Eigen::MatrixXd covariance;  // of the parameters' estimates; infinite for those not identifiable
@@ -70,6 +67,14 @@ struct Calibration {
       if (p.name == name) return &p;
     return nullptr;
   }
+};
+
+template <class A>
+struct Calibration : CalibrationReport {
+  Calibration(A calibrated, CalibrationReport report)
+      : CalibrationReport(std::move(report)), arm(std::move(calibrated)) {}
+
+  A arm;  // the calibrated arm: its sections' geometry, base mount and joint offsets
 };
 
 }  // namespace modalkin

@@ -21,6 +21,13 @@ class JointOffset {
   JointOffset() = default;
   explicit JointOffset(const Eigen::Transform<Scalar, 3, Eigen::Isometry>& T)
       : rotation_(T.linear()), translation_(T.translation()) {
+    // A scalar with derivatives (AutoDiff, for calibration/) is not an identity or a z-rotation by its
+    // value alone: its derivatives must go through the general product.
+    if constexpr (!std::is_arithmetic_v<Scalar>) {
+      has_translation_ = true;
+      kind_ = Kind::general;
+      return;
+    }
     has_translation_ = !translation_.isZero(Scalar(0));
     const bool about_z = rotation_(2, 2) == Scalar(1) && rotation_(0, 2) == Scalar(0) && rotation_(1, 2) == Scalar(0) &&
         rotation_(2, 0) == Scalar(0) && rotation_(2, 1) == Scalar(0);

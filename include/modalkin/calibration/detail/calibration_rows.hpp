@@ -76,9 +76,9 @@ int observation_rows(const ArmS& arm, const typename ArmS::Joints& q, double xi,
 
 // One observation at the solution or on the way there.
 struct BlockResidual {
-  double norm = 0;         // d = |r|, whitened
-  double position2 = 0;    // |p - p_measured|^2, m^2
-  double rotation2 = 0;    // |e|^2, rad^2
+  double norm = 0;       // d = |r|, whitened
+  double position2 = 0;  // |p - p_measured|^2, m^2
+  double rotation2 = 0;  // |e|^2, rad^2
   int rows = 0;
 };
 
@@ -87,9 +87,9 @@ inline double huber_loss(double d, double k) noexcept { return k <= 0 || d <= k 
 inline double huber_weight(double d, double k) noexcept { return k <= 0 || d <= k ? 1.0 : k / d; }
 
 struct Accumulated {
-  double cost = 0;     // sum of Huber losses
-  Eigen::MatrixXd normal;  // sum of w J^T J
-  Eigen::VectorXd gradient;  // sum of w J^T r
+  double cost = 0;                    // sum of Huber losses
+  Eigen::MatrixXd normal;             // sum of w J^T J
+  Eigen::VectorXd gradient;           // sum of w J^T r
   std::vector<BlockResidual> blocks;  // sample by sample, frames then points
 };
 
@@ -140,34 +140,35 @@ Accumulated accumulate(const A& nominal, const ParameterSet<A>& set, const std::
   Eigen::MatrixXd J(6, n);
   Eigen::Matrix<double, 6, 1> r;
   std::size_t joints_of = samples.size();
-  for_each_observation(samples, [&](std::size_t s, bool frame, double xi, const Eigen::Isometry3d& offset,
-                                    const Eigen::Isometry3d& measured) {
-    if (joints_of != s) {
-      set.joints(samples[s].command, theta, q);
-      joints_of = s;
-    }
-    const int rows = observation_rows(arm, q, xi, offset, frame, measured, options, r);
-    BlockResidual b;
-    b.rows = rows;
-    b.norm = r.head(rows).norm();
-    b.position2 = r.head<3>().squaredNorm() * options.position_sigma * options.position_sigma;
-    b.rotation2 = frame ? r.tail<3>().squaredNorm() * options.rotation_sigma * options.rotation_sigma : 0.0;
-    const double k = options.huber * std::sqrt(double(rows));
-    const bool counted = excluded == nullptr || !(*excluded)[out.blocks.size()];
-    out.blocks.push_back(b);
-    if (!counted) return;
-    out.cost += huber_loss(b.norm, k);
-    if (!jacobian) return;
-    for (int c = 0; c < chunks; ++c) {
-      set.joints(samples[s].command, seeded[static_cast<std::size_t>(c)], q_ad);
-      Eigen::Matrix<double, 6, 1> unused;
-      observation_rows(chunk_arms[static_cast<std::size_t>(c)], q_ad, xi, offset, frame, measured, options, unused, &J,
-                       c * kChunk, std::min(kChunk, n - c * kChunk));
-    }
-    const double w = huber_weight(b.norm, k);
-    out.normal.noalias() += w * J.topRows(rows).transpose() * J.topRows(rows);
-    out.gradient.noalias() += w * J.topRows(rows).transpose() * r.head(rows);
-  });
+  for_each_observation(
+      samples,
+      [&](std::size_t s, bool frame, double xi, const Eigen::Isometry3d& offset, const Eigen::Isometry3d& measured) {
+        if (joints_of != s) {
+          set.joints(samples[s].command, theta, q);
+          joints_of = s;
+        }
+        const int rows = observation_rows(arm, q, xi, offset, frame, measured, options, r);
+        BlockResidual b;
+        b.rows = rows;
+        b.norm = r.head(rows).norm();
+        b.position2 = r.head<3>().squaredNorm() * options.position_sigma * options.position_sigma;
+        b.rotation2 = frame ? r.tail<3>().squaredNorm() * options.rotation_sigma * options.rotation_sigma : 0.0;
+        const double k = options.huber * std::sqrt(double(rows));
+        const bool counted = excluded == nullptr || !(*excluded)[out.blocks.size()];
+        out.blocks.push_back(b);
+        if (!counted) return;
+        out.cost += huber_loss(b.norm, k);
+        if (!jacobian) return;
+        for (int c = 0; c < chunks; ++c) {
+          set.joints(samples[s].command, seeded[static_cast<std::size_t>(c)], q_ad);
+          Eigen::Matrix<double, 6, 1> unused;
+          observation_rows(chunk_arms[static_cast<std::size_t>(c)], q_ad, xi, offset, frame, measured, options, unused,
+                           &J, c * kChunk, std::min(kChunk, n - c * kChunk));
+        }
+        const double w = huber_weight(b.norm, k);
+        out.normal.noalias() += w * J.topRows(rows).transpose() * J.topRows(rows);
+        out.gradient.noalias() += w * J.topRows(rows).transpose() * r.head(rows);
+      });
   return out;
 }
 

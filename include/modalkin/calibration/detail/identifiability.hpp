@@ -7,6 +7,7 @@
 // error are taken on the rest (the pseudo-inverse): a parameter with a part in an unseen direction is
 // not identifiable on its own and its standard error is infinite.
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -20,10 +21,10 @@
 namespace modalkin::detail {
 
 struct ParameterSpace {
-  Eigen::VectorXd scale;       // D
-  Eigen::MatrixXd vectors;     // eigenvectors of the scaled N, ascending eigenvalues
-  Eigen::VectorXd values;      // their eigenvalues
-  int first_seen = 0;          // eigenvalues [first_seen, n) are the seen directions
+  Eigen::VectorXd scale;    // D
+  Eigen::MatrixXd vectors;  // eigenvectors of the scaled N, ascending eigenvalues
+  Eigen::VectorXd values;   // their eigenvalues
+  int first_seen = 0;       // eigenvalues [first_seen, n) are the seen directions
   int rank() const noexcept { return static_cast<int>(values.size()) - first_seen; }
 
   ParameterSpace(const Eigen::MatrixXd& normal, double rank_tolerance) {
@@ -71,7 +72,8 @@ struct ParameterSpace {
   // The unseen directions in the parameters' own units, named. The eigenvectors of a repeated
   // eigenvalue (two sections' own unseen combinations) are any basis of their space; reduced to row
   // echelon form, each direction has a pivot parameter the others lack, so that separate combinations
-  // come out separately. Each is scaled to its pivot's coefficient 1; the other terms follow in order.
+  // come out separately. Each is scaled to its pivot's coefficient 1, the other terms in parameter order,
+  // and the directions are in their pivots' order.
   std::vector<UnidentifiableDirection> unseen(const std::vector<std::string>& names) const {
     Eigen::MatrixXd M = (scale.cwiseInverse().asDiagonal() * vectors.leftCols(first_seen)).transpose();
     std::vector<Eigen::Index> pivots;
@@ -90,7 +92,8 @@ struct ParameterSpace {
       UnidentifiableDirection d;
       d.terms.emplace_back(static_cast<int>(pivots[static_cast<std::size_t>(r)]), 1.0);
       for (Eigen::Index j = 0; j < M.cols(); ++j)
-        if (j != pivots[static_cast<std::size_t>(r)] && std::abs(M(r, j)) > 1e-6) d.terms.emplace_back(static_cast<int>(j), M(r, j));
+        if (j != pivots[static_cast<std::size_t>(r)] && std::abs(M(r, j)) > 1e-6)
+          d.terms.emplace_back(static_cast<int>(j), M(r, j));
 
       std::ostringstream text;
       text.precision(3);
@@ -103,6 +106,7 @@ struct ParameterSpace {
       d.description = text.str();
       out.push_back(std::move(d));
     }
+    std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.terms[0].first < b.terms[0].first; });
     return out;
   }
 };

@@ -69,7 +69,8 @@ struct ParameterSet {
     std::vector<ParameterSlot> all;
     if (options.geometry)
       for (int k = 0; k < n; ++k)
-        for (int i = 0; i < static_cast<int>(Kind::kGeometry.size()); ++i) all.push_back({ParameterGroup::geometry, k, i});
+        for (int i = 0; i < static_cast<int>(Kind::kGeometry.size()); ++i)
+          all.push_back({ParameterGroup::geometry, k, i});
     if (options.base_mount)
       for (int c = 0; c < 6; ++c) all.push_back({ParameterGroup::base_mount, 0, c});
     if (options.joint_offsets)
