@@ -13,6 +13,7 @@
 #include "arrays.hpp"
 #include "bindings.hpp"
 #include "calibration_factory.hpp"
+#include "observation_arrays.hpp"
 
 namespace modalkin::python {
 
@@ -39,31 +40,10 @@ double at(const InArray& a, std::size_t s, std::size_t k, std::size_t i, std::si
   return a.data()[offset];
 }
 
-bool rigid(const Eigen::Isometry3d& T) {
-  const Eigen::Matrix3d R = T.linear();
-  return T.matrix().allFinite() && (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() < 1e-2 &&
-      R.determinant() > 0 && T.matrix().row(3).isApprox(Eigen::RowVector4d(0, 0, 0, 1));
-}
-
 Eigen::Isometry3d checked_transform(const InArray& a, std::size_t row, const std::string& name) {
   const Eigen::Isometry3d T = to_transform(a, row);
-  if (!rigid(T)) throw nb::value_error((name + ": not a finite rigid transform").c_str());
+  require_rigid(T, name);
   return T;
-}
-
-std::vector<double> xi_values(nb::handle xi, std::size_t count, const char* name, int sections) {
-  const InArray a = as_float64(xi, name);
-  require_shape(a, name, {static_cast<long>(count)});
-  std::vector<double> out(count);
-  for (std::size_t i = 0; i < count; ++i) {
-    out[i] = a.data()[static_cast<std::ptrdiff_t>(i) * a.stride(0)];
-    if (!(out[i] >= 0 && out[i] <= sections)) {
-      throw nb::value_error((std::string(name) + "[" + std::to_string(i) + "] = " + std::to_string(out[i]) +
-                             ": outside [0, " + std::to_string(sections) + "], the arm")
-                                .c_str());
-    }
-  }
-  return out;
 }
 
 // The samples: commands (S, n); frames (S, K, 4, 4) and points (S, P, 3), a NaN entry marking one not
@@ -93,22 +73,13 @@ CalibrationSamples<double> samples_of(const PyArm& arm, nb::handle commands, nb:
     const InArray F = as_float64(frames, "frames");
     require_shape(F, "frames", {static_cast<long>(S), -1, 4, 4});
     const std::size_t K = F.shape(1);
-    std::vector<double> xi(K);
-    if (frame_xi.is_none()) {
-      if (K != static_cast<std::size_t>(sections)) {
-        throw nb::value_error(("frame_xi: needed for " + std::to_string(K) + " frames per sample on an arm of " +
-                               std::to_string(sections) + " sections (without it, one frame per section tip)")
-                                  .c_str());
-      }
-      for (std::size_t k = 0; k < K; ++k) xi[k] = double(k + 1);
-    } else {
-      xi = xi_values(frame_xi, K, "frame_xi", sections);
-    }
+    const std::vector<double> xi = frame_xi_values(frame_xi, K, sections);
     std::vector<Eigen::Isometry3d> offsets(K, Eigen::Isometry3d::Identity());
     if (!frame_offsets.is_none()) {
       const InArray O = as_float64(frame_offsets, "frame_offsets");
       require_shape(O, "frame_offsets", {static_cast<long>(K), 4, 4});
-      for (std::size_t k = 0; k < K; ++k) offsets[k] = checked_transform(O, k, "frame_offsets[" + std::to_string(k) + "]");
+      for (std::size_t k = 0; k < K; ++k)
+        offsets[k] = checked_transform(O, k, "frame_offsets[" + std::to_string(k) + "]");
     }
     for (std::size_t s = 0; s < S; ++s) {
       for (std::size_t k = 0; k < K; ++k) {
@@ -118,7 +89,7 @@ CalibrationSamples<double> samples_of(const PyArm& arm, nb::handle commands, nb:
         if (M.hasNaN()) continue;  // not seen in this sample
         Eigen::Isometry3d T;
         T.matrix() = M;
-        if (!rigid(T)) throw nb::value_error((entry("frames", s, k) + ": not a finite rigid transform").c_str());
+        require_rigid(T, entry("frames", s, k));
         samples[s].observations.frames.push_back({xi[k], T, offsets[k]});
       }
     }
@@ -146,7 +117,8 @@ CalibrationSamples<double> samples_of(const PyArm& arm, nb::handle commands, nb:
       }
     }
   }
-  if (frames.is_none() && points.is_none()) throw nb::value_error("calibrate: no observations (give frames, points or both)");
+  if (frames.is_none() && points.is_none())
+    throw nb::value_error("calibrate: no observations (give frames, points or both)");
   for (std::size_t s = 0; s < S; ++s) {
     if (samples[s].observations.size() == 0) {
       throw nb::value_error(("calibrate: sample " + std::to_string(s) + " has no observation seen (all NaN)").c_str());
@@ -161,11 +133,16 @@ CalibrationOptions options_of(nb::handle fit, nb::handle fixed) {
     o.geometry = o.base_mount = o.joint_offsets = o.tool_offset = o.actuator_zeros = false;
     for (nb::handle group : fit) {
       const std::string g = nb::cast<std::string>(nb::str(group));
-      if (g == "geometry") o.geometry = true;
-      else if (g == "base_mount") o.base_mount = true;
-      else if (g == "joint_offsets") o.joint_offsets = true;
-      else if (g == "tool_offset") o.tool_offset = true;
-      else if (g == "actuator_zeros") o.actuator_zeros = true;
+      if (g == "geometry")
+        o.geometry = true;
+      else if (g == "base_mount")
+        o.base_mount = true;
+      else if (g == "joint_offsets")
+        o.joint_offsets = true;
+      else if (g == "tool_offset")
+        o.tool_offset = true;
+      else if (g == "actuator_zeros")
+        o.actuator_zeros = true;
       else {
         throw nb::value_error(("fit: '" + g +
                                "' is no parameter group ('geometry', 'base_mount', 'joint_offsets', 'tool_offset', "
@@ -186,8 +163,9 @@ std::string explain(const CalibrationReport& r, double max_residual) {
   s.precision(3);
   s << "calibrate: " << to_string(r.status) << ": ";
   if (r.status == CalibrationStatus::poor_fit) {
-    s << "the inliers sit " << r.residual_rms << " noise sigmas from the calibrated model (max_residual = " << max_residual
-      << "; position RMS " << 1e3 * r.position_rms
+    s << "the inliers sit " << r.residual_rms
+      << " noise sigmas from the calibrated model (max_residual = " << max_residual << "; position RMS "
+      << 1e3 * r.position_rms
       << " mm): a parameter not fitted that matters, a model that cannot take the arm's shapes, or a noise level set "
          "too low";
   } else {
@@ -297,7 +275,8 @@ void bind_calibration(nb::module_& m) {
           nb::sig(("def nominal(self) -> " + ndarray).c_str()),
           "each parameter's nominal value (a geometry field's; 0 for a correction or a zero)")
       .def_prop_ro(
-          "estimate", [](const PyCalibration& c) { return parameter_column(c.report, &CalibrationParameter::estimate); },
+          "estimate",
+          [](const PyCalibration& c) { return parameter_column(c.report, &CalibrationParameter::estimate); },
           nb::sig(("def estimate(self) -> " + ndarray).c_str()), "each parameter's estimate (m, rad)")
       .def_prop_ro(
           "standard_error",
@@ -341,12 +320,14 @@ void bind_calibration(nb::module_& m) {
           "residual_rms_before", [](const PyCalibration& c) { return c.report.residual_rms_before; },
           "the same at the nominal arm")
       .def_prop_ro(
-          "position_rms", [](const PyCalibration& c) { return c.report.position_rms; }, "m, the inliers' RMS position error")
+          "position_rms", [](const PyCalibration& c) { return c.report.position_rms; },
+          "m, the inliers' RMS position error")
       .def_prop_ro(
           "position_rms_before", [](const PyCalibration& c) { return c.report.position_rms_before; },
           "m, the same at the nominal arm")
       .def_prop_ro(
-          "rotation_rms", [](const PyCalibration& c) { return c.report.rotation_rms; }, "rad, the inlier frames' RMS angle")
+          "rotation_rms", [](const PyCalibration& c) { return c.report.rotation_rms; },
+          "rad, the inlier frames' RMS angle")
       .def_prop_ro(
           "rotation_rms_before", [](const PyCalibration& c) { return c.report.rotation_rms_before; },
           "rad, the same at the nominal arm")

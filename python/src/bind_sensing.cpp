@@ -6,6 +6,7 @@
 
 #include "arrays.hpp"
 #include "bindings.hpp"
+#include "observation_arrays.hpp"
 
 namespace modalkin::python {
 
@@ -18,17 +19,6 @@ PyObject* shape_fit_error = nullptr;  // the exception type, made once in bind_s
 
 std::string entry(const char* name, std::size_t i) { return std::string(name) + "[" + std::to_string(i) + "]"; }
 
-void require_rigid(const Eigen::Isometry3d& T, const std::string& name) {
-  const Eigen::Matrix3d R = T.linear();
-  const bool rigid = T.matrix().allFinite() &&
-      (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() < 1e-2 && R.determinant() > 0 &&
-      T.matrix().row(3).isApprox(Eigen::RowVector4d(0, 0, 0, 1));
-  if (!rigid) {
-    throw nb::value_error(
-        (name + ": not a finite rigid transform (a rotation to 1e-2 and a last row 0 0 0 1)").c_str());
-  }
-}
-
 // (K, 4, 4), or one (4, 4) as K = 1.
 std::size_t transform_count(const InArray& a, const char* name) {
   if (a.ndim() == 2) {
@@ -39,21 +29,6 @@ std::size_t transform_count(const InArray& a, const char* name) {
   return a.shape(0);
 }
 
-std::vector<double> xi_values(nb::handle xi, std::size_t count, const char* name, int sections) {
-  const InArray a = as_float64(xi, name);
-  require_shape(a, name, {static_cast<long>(count)});
-  std::vector<double> out(count);
-  for (std::size_t i = 0; i < count; ++i) {
-    out[i] = a.data()[static_cast<std::ptrdiff_t>(i) * a.stride(0)];
-    if (!(out[i] >= 0 && out[i] <= sections)) {
-      throw nb::value_error(
-          (entry(name, i) + " = " + std::to_string(out[i]) + ": outside [0, " + std::to_string(sections) + "], the arm")
-              .c_str());
-    }
-  }
-  return out;
-}
-
 Observations<double> observations(const PyArm& arm, nb::handle frames, nb::handle frame_xi, nb::handle frame_offsets,
                                   nb::handle points, nb::handle point_xi, nb::handle point_offsets,
                                   nb::handle world_from_tracker) {
@@ -62,17 +37,7 @@ Observations<double> observations(const PyArm& arm, nb::handle frames, nb::handl
   if (!frames.is_none()) {
     const InArray F = as_float64(frames, "frames");
     const std::size_t K = transform_count(F, "frames");
-    std::vector<double> xi(K);
-    if (frame_xi.is_none()) {
-      if (K != static_cast<std::size_t>(sections)) {
-        throw nb::value_error(("frame_xi: needed for " + std::to_string(K) + " frames on an arm of " +
-                               std::to_string(sections) + " sections (without it, one frame per section tip)")
-                                  .c_str());
-      }
-      for (std::size_t k = 0; k < K; ++k) xi[k] = double(k + 1);
-    } else {
-      xi = xi_values(frame_xi, K, "frame_xi", sections);
-    }
+    const std::vector<double> xi = frame_xi_values(frame_xi, K, sections);
     InArray offsets;
     if (!frame_offsets.is_none()) {
       offsets = as_float64(frame_offsets, "frame_offsets");
