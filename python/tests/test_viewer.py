@@ -172,7 +172,8 @@ def test_dynamics_mode_in_a_browser(tmp_path):
     """The dynamics mode: the bent prototype hung under gravity swings down between two screenshots with
     the force sliders at rest, keeps real time, draws its energy, answers a slider within 100 ms, comes to
     rest at the statics answer, sags further with a payload, follows a dragged target by computed torque,
-    and gives tendon tensions for a tendon arm. Forces typed into the page reach the simulation."""
+    and gives tendon tensions for a tendon arm. Forces typed into the page reach the simulation within
+    100 ms."""
     import time
 
     import matplotlib.image
@@ -213,30 +214,36 @@ def test_dynamics_mode_in_a_browser(tmp_path):
             delays.append(time.perf_counter() - moved)
         assert max(delays) < 0.1, f"slider moves reflected after {delays} s"
 
-        # The same typed into the page (its slider's number box), while it draws the live arm.
+        # The same typed into the page (its slider's number box), while it draws the live arm, once the
+        # page has settled: its first draws compile shaders, seconds of main-thread work in software WebGL.
         from modalkin.view.live import force_label
 
         with browser.Page(viewer.url) as page:
 
-            def typed(j, value, wait):
+            def typed(j, value):
                 """Types value into force j's box; the seconds until the simulation applies it."""
-                box = FORCE_BOX % force_label(viewer.arm.joint_names[j])
-                deadline = time.perf_counter() + 60
-                while page.evaluate(box) is None and time.perf_counter() < deadline:  # the panel is built
-                    time.sleep(0.1)
+                assert page.evaluate(FORCE_BOX % force_label(viewer.arm.joint_names[j])) is not None
                 moved = time.perf_counter()
                 page.type_text(f"{value:g}", enter=True)
                 while abs(live.applied_tau[j] - value) > viewer._force_sliders[j].step:
-                    if time.perf_counter() - moved > wait:
-                        raise AssertionError(f"force {j} typed as {value:g} in the page: not applied after {wait} s")
-                    time.sleep(0.001)
+                    if time.perf_counter() - moved > 15.0:
+                        raise AssertionError(f"force {j} typed as {value:g} in the page: not applied after 15 s")
+                    time.sleep(0.0005)
                 return time.perf_counter() - moved
 
-            typed(2, float(round(live.rest_forces[2]) + 1), 30.0)  # the page's first frames are slow to draw
-            # Each must arrive; how fast is reported, not asserted: a loaded machine's page (software
-            # WebGL, tests in parallel) takes from 50 ms to seconds, the simulation's part above.
-            page_delays = [typed(j, float(round(live.rest_forces[j]) + 2), 15.0) for j in (0, 4, 8, 1, 5)]
-            print("typed in the page, applied after (s):", [round(d, 3) for d in page_delays])
+            deadline = time.perf_counter() + 60
+            while page.evaluate(FORCE_BOX % force_label(viewer.arm.joint_names[0])) is None:  # the panel is built
+                assert time.perf_counter() < deadline, "the page built no force sliders within 60 s"
+                time.sleep(0.1)
+            settled, waited, busy = page.wait_until_settled()
+            assert settled, f"the page was still busy after {waited:.1f} s ({busy:.1f} s of long tasks)"
+            print(f"the page settled {waited:.2f} s after its panel appeared ({busy:.2f} s of long tasks)")
+            page_delays = []
+            for k, j in enumerate((0, 4, 8, 1, 5, 2, 6, 3, 7, 0)):
+                page_delays.append(typed(j, float(round(live.rest_forces[j]) + 1 + 0.5 * k)))
+                time.sleep(0.05)
+            print("typed in the page, applied after (ms):", [round(1000 * d, 1) for d in page_delays])
+            assert max(page_delays) < 0.1, f"typed in the page, applied after {page_delays} s"
         viewer._on_run("Reset")  # the panel's Reset: the start pose at rest, the sliders at rest
         assert live.time == 0.0 and all(s.value == f for s, f in zip(viewer._force_sliders, live.rest_forces))
 

@@ -14,6 +14,40 @@ FLAGS = ["--headless=new", "--no-sandbox", "--disable-gpu-sandbox", "--use-angle
          "--disable-sync", "--disable-quic", "--no-first-run", "--hide-scrollbars", "--mute-audio"]
 
 
+# On the longest main-thread task a page may run and still count as settled: the Long Tasks API's 50 ms.
+LONG_TASK = 0.05  # s
+
+# Resolves once no long task has run for `quiet` ms (or at `limit` ms): {settled, waited (ms), busy (ms)}.
+SETTLED = """new Promise(resolve => {
+  const start = performance.now();
+  let last = start, busy = 0;
+  const observer = new PerformanceObserver(list => {
+    for (const e of list.getEntries()) { last = Math.max(last, e.startTime + e.duration); busy += e.duration; }
+  });
+  observer.observe({type: 'longtask'});
+  const check = () => {
+    const now = performance.now();
+    if (now - last >= %(quiet)f || now - start >= %(limit)f) {
+      observer.disconnect();
+      resolve({settled: now - last >= %(quiet)f, waited: now - start, busy: busy});
+    } else setTimeout(check, 50);
+  };
+  check();
+})"""
+
+
+def pinned_resolution(url: str) -> str:
+    """url with viser's canvas resolution pinned (its dev setting fixedDpr=1). viser lowers and raises
+    the resolution when frames are slow; in software WebGL each change reallocates the drawing buffer,
+    a main-thread stall of 0.2-0.4 s every few seconds on a page drawing at 30 Hz."""
+    from urllib.parse import urlencode, urlsplit, urlunsplit, parse_qsl
+
+    parts = urlsplit(url)
+    query = dict(parse_qsl(parts.query))
+    query.setdefault("fixedDpr", "1")
+    return urlunsplit(parts._replace(query=urlencode(query)))
+
+
 def chromium() -> str | None:
     """The Chromium executable, or None."""
     for name in ("chromium", "chromium-browser", "google-chrome"):
@@ -41,7 +75,8 @@ def screenshot(url: str, path, *, size=(1280, 800), wait_ms: int = 20000, timeou
 class Page:
     """A page open in headless Chromium and driven through its DevTools protocol (over `websockets`,
     which viser brings): JavaScript evaluated in the page, text typed as a user types it. What the
-    dynamics mode's browser test measures the page's responsiveness with."""
+    dynamics mode's browser test measures the page's responsiveness with. A viser page opens with its
+    resolution pinned (pinned_resolution)."""
 
     def __init__(self, url: str, *, size=(1280, 1000), timeout: float = 60.0):
         import json
@@ -57,7 +92,7 @@ class Page:
         # they are killed as a group, and what they leave behind does not fail the cleanup.
         self._profile = tempfile.TemporaryDirectory(ignore_cleanup_errors=True)
         command = [browser, *FLAGS, f"--user-data-dir={self._profile.name}", f"--window-size={size[0]},{size[1]}",
-                   "--remote-debugging-port=0", url]
+                   "--remote-debugging-port=0", pinned_resolution(url)]
         self._process = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
                                          start_new_session=True)
         port_file = Path(self._profile.name) / "DevToolsActivePort"
@@ -100,6 +135,13 @@ class Page:
         if "exceptionDetails" in result:
             raise RuntimeError(f"{expression[:80]}: {result['exceptionDetails'].get('text')}")
         return result["result"].get("value")
+
+    def wait_until_settled(self, *, quiet: float = 1.0, limit: float = 45.0) -> tuple[bool, float, float]:
+        """Waits until the page's main thread has run no task longer than LONG_TASK for `quiet` seconds,
+        or `limit` seconds have passed: (settled, seconds waited, seconds of long tasks meanwhile). A
+        page in software WebGL compiles its shaders at its first draws: seconds of long tasks."""
+        r = self.evaluate(SETTLED % {"quiet": 1000 * quiet, "limit": 1000 * limit})
+        return bool(r["settled"]), r["waited"] / 1000, r["busy"] / 1000
 
     def type_text(self, text: str, *, enter: bool = False) -> None:
         """Types text into the focused element, as a keyboard does (then Enter, if asked)."""

@@ -103,6 +103,7 @@ class LiveSimulation:
         self._path = None  # (start time, q from, q to) of the computed-torque controller
         self._lock = threading.RLock()
         self._running = threading.Event()
+        self._changed = threading.Event()  # a control moved: step now rather than at the next frame
         self._alive = True
         self._clock = None  # (wall, simulated) when play started, for the real-time factor
         self._thread = threading.Thread(target=self._loop, daemon=True)
@@ -137,6 +138,7 @@ class LiveSimulation:
             raise ValueError(f"forces: expected {self.arm.num_joints} finite values, got shape {tau.shape}")
         with self._lock:
             self.tau, self._path = tau.copy(), None
+        self._changed.set()
 
     def set_payload(self, mass: float):
         """A point mass (kg) at the tip; the state carries on."""
@@ -145,6 +147,7 @@ class LiveSimulation:
         with self._lock:
             self.payload = float(mass)
             self.dynamics = self._dynamics()
+        self._changed.set()
 
     def set_time_scale(self, scale: float):
         if not (math.isfinite(scale) and scale > 0):
@@ -159,7 +162,8 @@ class LiveSimulation:
         with self._lock:
             r = mk.solve_position(self.arm, np.asarray(position, dtype=float), self.q, restarts=2)
             self._path = (self.time, self.q.copy(), r.q.copy())
-            return r
+        self._changed.set()
+        return r
 
     def statics(self):
         """The equilibrium under the current forces with gravity and payload, from the current state:
@@ -185,6 +189,7 @@ class LiveSimulation:
     def close(self):
         self._alive = False
         self._running.set()  # wakes the loop to end
+        self._changed.set()
         self._thread.join()
 
     # ---- the loop ----------------------------------------------------------------------------------
@@ -208,12 +213,16 @@ class LiveSimulation:
                     self.lagging += 1
                     owed = MAX_LAG * self.time_scale
                 steps = int(owed / DT)
+                if self._changed.is_set():
+                    self._changed.clear()
+                    if steps == 0 and owed > -DT:  # the new forces in a step now: at most 2 steps ahead
+                        steps = 1
                 owed -= steps * DT
                 if steps > 0:
                     self._advance(steps)
                 state = (self.q.copy(), self.status)
             self.viewer._draw_live(*state)
-            time.sleep(max(0.0, FRAME - (time.perf_counter() - now)))
+            self._changed.wait(max(0.0, FRAME - (time.perf_counter() - now)))
 
     def _advance(self, steps):
         dyn = self.dynamics

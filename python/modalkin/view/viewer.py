@@ -433,10 +433,10 @@ class Viewer:
             self.live.play()
         elif choice == "Pause":
             self.live.pause()
-        elif choice == "Reset":
-            self.live.reset()
+        elif choice == "Reset":  # the sliders first: each move steps the simulation at once
             for slider, tau in zip(self._force_sliders, self.live.rest_forces):
                 slider.value = float(tau)
+            self.live.reset()
         elif choice == "Statics":
             self.show_statics()
         else:
