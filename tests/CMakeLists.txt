@@ -112,10 +112,16 @@ if(MODALKIN_WITH_NLOPT)
   add_executable(python_reference python_reference.cpp)
   target_link_libraries(python_reference PRIVATE modalkin::nlopt modalkin_warnings)
   add_test(NAME python_package COMMAND ${MODALKIN_WITH_VENV} --needs modalkin,pytest,numpy --
-                                       -m pytest -q -rs -p no:cacheprovider ${PROJECT_SOURCE_DIR}/python/tests)
+                                       -m pytest -q -rs -p no:cacheprovider ${PROJECT_SOURCE_DIR}/python/tests
+                                       --ignore=${PROJECT_SOURCE_DIR}/python/tests/test_viewer.py)
   set_tests_properties(python_package PROPERTIES SKIP_RETURN_CODE 77
                        ENVIRONMENT "MODALKIN_CPP_REFERENCE=$<TARGET_FILE:python_reference>")
 endif()
+# The viewer in headless Chromium, alone on the machine: its page is held to answering a typed force
+# within 100 ms, which a software-rendered page sharing two cores with other tests cannot promise.
+add_test(NAME python_viewer COMMAND ${MODALKIN_WITH_VENV} --needs modalkin,pytest,numpy,viser --
+                                    -m pytest -q -rs -p no:cacheprovider ${PROJECT_SOURCE_DIR}/python/tests/test_viewer.py)
+set_tests_properties(python_viewer PROPERTIES SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
 
 # A consumer project builds against the installed package with find_package(modalkin CONFIG REQUIRED).
 # With and without the nlopt component (check_install.cmake says which cases).

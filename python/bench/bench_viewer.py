@@ -2,7 +2,11 @@
 the workspace and beyond it, in each mode, as the viewer runs them (warm-started, its drag options),
 without a browser. Prints the median and slowest solve against a 60 Hz frame.
 
-    .venv/bin/python3 python/bench/bench_viewer.py [--out out]
+Then the dynamics mode's page in headless Chromium (software WebGL), where Chromium is installed: how
+long the page takes to settle after its panel appears, and how long a force typed into a slider's box
+takes to reach the simulation's applied forces while the live arm is drawn (docs/viewer.md).
+
+    .venv/bin/python3 python/bench/bench_viewer.py [--out out] [--typed 50]
 """
 
 import argparse
@@ -11,7 +15,8 @@ from pathlib import Path
 
 import numpy as np
 
-from modalkin.view import Viewer
+from modalkin.view import Viewer, browser
+from modalkin.view.live import force_label
 from modalkin.view.viewer import FRAME
 
 
@@ -31,9 +36,44 @@ def viewer_wxyz(R):
     return transforms.SO3.from_matrix(R).wxyz
 
 
+def page_latency(count):
+    """The dynamics mode's page: (seconds to settle, seconds of long tasks meanwhile, typed-to-applied
+    delays in seconds)."""
+    import time
+
+    with Viewer(port=0) as viewer:
+        viewer.set_joint(1, 0.05)
+        live = viewer.start_dynamics()
+        labels = [force_label(name) for name in viewer.arm.joint_names]
+        with browser.Page(viewer.url) as page:
+            deadline = time.perf_counter() + 60
+            while page.focus_box(labels[0]) is None:
+                if time.perf_counter() > deadline:
+                    raise RuntimeError("the page built no force sliders within 60 s")
+                time.sleep(0.1)
+            settled, waited, busy = page.wait_until_settled()
+            if not settled:
+                raise RuntimeError(f"the page was still busy after {waited:.1f} s")
+            delays = []
+            for k in range(count):
+                j = k % len(labels)
+                value = float(round(live.rest_forces[j]) + 1 + 0.5 * (k // len(labels) % 4))
+                page.focus_box(labels[j])
+                moved = time.perf_counter()
+                page.type_text(f"{value:g}", enter=True)
+                while abs(live.applied_tau[j] - value) > viewer._force_sliders[j].step:
+                    if time.perf_counter() - moved > 15.0:
+                        raise RuntimeError(f"force {j} typed as {value:g}: not applied after 15 s")
+                    time.sleep(0.0005)
+                delays.append(time.perf_counter() - moved)
+                time.sleep(0.05)
+    return waited, busy, np.array(delays)
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--out", default=None, help="also write viewer_solves.md there")
+    parser.add_argument("--typed", type=int, default=50, help="forces typed into the page (0: no page)")
     args = parser.parse_args()
     rows = ["| mode | moves | reached | median solve | slowest | slowest / 60 Hz frame |", "|---|---|---|---|---|---|"]
     with Viewer(port=0) as viewer:
@@ -50,6 +90,14 @@ def main():
             rows.append(f"| {mode} | {len(times)} | {reached} | {np.median(times) * 1e6:.0f} us | "
                         f"{times.max() * 1e3:.2f} ms | {times.max() / FRAME:.0%} |")
     text = "\n".join(rows)
+    if args.typed > 0 and browser.chromium() is not None:
+        waited, busy, delays = page_latency(args.typed)
+        ms = delays * 1e3
+        text += ("\n\nThe dynamics mode's page (headless Chromium, software WebGL): settled "
+                 f"{waited:.2f} s after its panel appeared ({busy:.2f} s of long tasks: its first draws). "
+                 f"{len(ms)} forces typed into its slider boxes reached the simulation in {np.median(ms):.1f} ms "
+                 f"(median), {np.percentile(ms, 90):.1f} ms (90 %), {ms.max():.1f} ms (slowest); "
+                 f"{int((ms >= 100).sum())} took 100 ms or more.")
     print(text)
     if args.out:
         Path(args.out).mkdir(parents=True, exist_ok=True)

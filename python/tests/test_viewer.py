@@ -154,20 +154,6 @@ def colour_pixels(png, colours, threshold=0.995):
     return found
 
 
-# The number box of the slider labelled %r: focused with its text selected, its value returned (None
-# before the panel has it).
-FORCE_BOX = """(() => {
-  const label = [...document.querySelectorAll('*')].find(e => e.childElementCount == 0 && e.textContent.trim() == %r);
-  let row = label;
-  while (row && !row.querySelector('input:not([type=range]):not([type=hidden])')) row = row.parentElement;
-  if (!row) return null;
-  const box = row.querySelector('input:not([type=range]):not([type=hidden])');
-  box.focus();
-  box.select();
-  return box.value;
-})()"""
-
-
 def test_dynamics_mode_in_a_browser(tmp_path):
     """The dynamics mode: the bent prototype hung under gravity swings down between two screenshots with
     the force sliders at rest, keeps real time, draws its energy, answers a slider within 100 ms, comes to
@@ -222,7 +208,7 @@ def test_dynamics_mode_in_a_browser(tmp_path):
 
             def typed(j, value):
                 """Types value into force j's box; the seconds until the simulation applies it."""
-                assert page.evaluate(FORCE_BOX % force_label(viewer.arm.joint_names[j])) is not None
+                assert page.focus_box(force_label(viewer.arm.joint_names[j])) is not None
                 moved = time.perf_counter()
                 page.type_text(f"{value:g}", enter=True)
                 while abs(live.applied_tau[j] - value) > viewer._force_sliders[j].step:
@@ -232,7 +218,7 @@ def test_dynamics_mode_in_a_browser(tmp_path):
                 return time.perf_counter() - moved
 
             deadline = time.perf_counter() + 60
-            while page.evaluate(FORCE_BOX % force_label(viewer.arm.joint_names[0])) is None:  # the panel is built
+            while page.focus_box(force_label(viewer.arm.joint_names[0])) is None:  # the panel is built
                 assert time.perf_counter() < deadline, "the page built no force sliders within 60 s"
                 time.sleep(0.1)
             settled, waited, busy = page.wait_until_settled()
@@ -244,11 +230,12 @@ def test_dynamics_mode_in_a_browser(tmp_path):
                 time.sleep(0.05)
             print("typed in the page, applied after (ms):", [round(1000 * d, 1) for d in page_delays])
             assert max(page_delays) < 0.1, f"typed in the page, applied after {page_delays} s"
+        time.sleep(0.5)  # the page's last update in flight lands first (viser resends a control's value 50 ms on)
         viewer._on_run("Reset")  # the panel's Reset: the start pose at rest, the sliders at rest
         assert live.time == 0.0 and all(s.value == f for s, f in zip(viewer._force_sliders, live.rest_forces))
 
         # At rest, where the statics says (the time scale only speeds the wait).
-        viewer.set_time_scale(4.0)  # 40 s of wall time on a quiet machine; a loaded one simulates slower
+        viewer.set_time_scale(4.0)  # at rest after about 20 s simulated, 5 s of wall time
         deadline = time.perf_counter() + 150.0
         while time.perf_counter() < deadline and live.time < 160.0:
             q_statics, status = live.statics()
@@ -257,7 +244,8 @@ def test_dynamics_mode_in_a_browser(tmp_path):
             time.sleep(0.25)
         q_statics, status = viewer.show_statics()
         assert status == mk.StaticsStatus.converged
-        assert np.abs(live.q - q_statics).max() < 1e-4 and np.abs(live.v).max() < 1e-3, (live.q - q_statics, live.v)
+        assert np.abs(live.q - q_statics).max() < 1e-4 and np.abs(live.v).max() < 1e-3, \
+            (live.time, live.q - q_statics, live.v, live.tau - live.rest_forces)
         assert abs(live.real_time_factor() - 1.0) <= 0.05 and len(viewer._ghosts) == 2
         tip = viewer.arm.pose(q_statics)[:3, 3]
         viewer.set_payload(50.0)  # g

@@ -32,7 +32,8 @@ def main(argv=None):
         viewer.open_arm_file(args.arm)
     elif args.arm != DEFAULT_ARM:
         viewer.select_arm(args.arm)
-    print(f"modalkin viewer on {viewer.url} (Ctrl-C stops it)", flush=True)
+    print(f"modalkin viewer on {viewer.url} (Ctrl-C stops it; on a machine without a GPU, "
+          f"{viewer.url}/?fixedDpr=1 spares the software renderer viser's resolution changes)", flush=True)
     try:
         while True:
             time.sleep(3600)

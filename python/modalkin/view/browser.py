@@ -36,6 +36,20 @@ SETTLED = """new Promise(resolve => {
 })"""
 
 
+# The text box of the control labelled %s (a JSON string): focused with its text selected, its value
+# returned; null before the page has that control.
+FOCUS_BOX = """(() => {
+  const label = [...document.querySelectorAll('*')].find(e => e.childElementCount == 0 && e.textContent.trim() == %s);
+  let row = label;
+  while (row && !row.querySelector('input:not([type=range]):not([type=hidden])')) row = row.parentElement;
+  if (!row) return null;
+  const box = row.querySelector('input:not([type=range]):not([type=hidden])');
+  box.focus();
+  box.select();
+  return box.value;
+})()"""
+
+
 def pinned_resolution(url: str) -> str:
     """url with viser's canvas resolution pinned (its dev setting fixedDpr=1). viser lowers and raises
     the resolution when frames are slow; in software WebGL each change reallocates the drawing buffer,
@@ -142,6 +156,13 @@ class Page:
         page in software WebGL compiles its shaders at its first draws: seconds of long tasks."""
         r = self.evaluate(SETTLED % {"quiet": 1000 * quiet, "limit": 1000 * limit})
         return bool(r["settled"]), r["waited"] / 1000, r["busy"] / 1000
+
+    def focus_box(self, label: str) -> str | None:
+        """Focuses the text box of the control labelled `label` (a viser slider's number box), its text
+        selected for type_text to replace: its value, or None before the page has that control."""
+        import json
+
+        return self.evaluate(FOCUS_BOX % json.dumps(label))
 
     def type_text(self, text: str, *, enter: bool = False) -> None:
         """Types text into the focused element, as a keyboard does (then Enter, if asked)."""

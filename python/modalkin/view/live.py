@@ -130,6 +130,7 @@ class LiveSimulation:
             for key in self.energy:
                 self.energy[key].clear()
             self._clock = (time.perf_counter(), self.time)
+            self._changed.clear()  # the start is where it was set: a wake-up owed to the moves before is dropped
 
     def set_forces(self, tau):
         """The joints' forces (N, N m); releases the computed-torque controller."""
