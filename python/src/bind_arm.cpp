@@ -312,7 +312,7 @@ void check_model_accuracy(PyArm& arm) {
 namespace {
 
 void construct(PyArm* self, nb::sequence sections, nb::handle joint_offsets, nb::handle base, const std::string& model,
-               bool routed) {
+               bool routed, const std::string& name) {
   const std::size_t count = nb::len(sections);
   if (count == 0) throw nb::value_error("sections: an arm needs at least one section");
   const ArmSpec spec = spec_of(count, joint_offsets, base);
@@ -338,6 +338,7 @@ void construct(PyArm* self, nb::sequence sections, nb::handle joint_offsets, nb:
                              .c_str());
   }
   new (self) PyArm(make_arm_object(std::move(list), spec, model, routed));
+  self->name = name;
 }
 
 std::string repr(const PyArm& self) {
@@ -388,12 +389,12 @@ void bind_arm(nb::module_& m) {
                     "radians, poses as 4 x 4 homogeneous transforms in the base frame (the world, with a base mount).\n"
                     "xi in [0, num_sections] is the point along the arm (the paper's Table 2): None is the tip.")
       .def("__init__", &construct, "sections"_a, "joint_offsets"_a.none() = nb::none(), "base"_a.none() = nb::none(),
-           "model"_a = "exact", "routed"_a = false,
+           "model"_a = "exact", "routed"_a = false, "name"_a = "",
            nb::sig(("def __init__(self, sections: Sequence[SectionParameters | ExtensibleBendingParameters | "
                     "InextensibleBendingParameters | TendonPairsParameters | SegmentedSectionParameters], "
                     "joint_offsets: " +
                     array_like + " | None = None, base: " + array_like +
-                    " | None = None, model: str = 'exact', routed: bool = False) -> None")
+                    " | None = None, model: str = 'exact', routed: bool = False, name: str = '') -> None")
                        .c_str()),
            "sections: one parameter object per section, all of one kind (the kind of the arm).\n"
            "joint_offsets: (N, 4, 4) rigid transforms, offset k after section k (None: identities).\n"
@@ -404,6 +405,7 @@ void bind_arm(nb::module_& m) {
            "model_accuracy() and select_order() say by how much and which order would do.\n"
            "routed: TendonPairs sections only: tendons routed through the proximal sections, the joint\n"
            "variables being motor pulls (m).\n"
+           "name: what the arm is called, free text (an arm file's \"name\"); save, to_dict and pickling keep it.\n"
            "Raises ValueError naming the section and field of an invalid parameter, or an offset that is\n"
            "not a rigid transform; TypeError for sections of mixed kinds.")
       .def("pose", &pose, "q"_a, "xi"_a.none() = nb::none(), "frame"_a = JointFrame::after_offset, nb::kw_only(),
@@ -541,6 +543,7 @@ void bind_arm(nb::module_& m) {
           "The arm's joints q = M d of its sections' own joints d, (n,) or (M, n): section_joints' inverse.")
       .def_prop_ro(
           "model", [](const PyArm& self) { return self.impl->model(); }, "The section model's name.")
+      .def_rw("name", &PyArm::name, "What the arm is called, free text (an arm file's \"name\"; \"\" for none).")
       .def_prop_ro(
           "num_sections", [](const PyArm& self) { return self.impl->num_sections(); }, "N.")
       .def_prop_ro(
@@ -603,7 +606,7 @@ void bind_arm(nb::module_& m) {
              const nb::object arm = nb::cast(self, nb::rv_policy::reference);
              return nb::make_tuple(nb::type<PyArm>(),
                                    nb::make_tuple(sections_list(self), arm.attr("joint_offsets"), arm.attr("base"),
-                                                  self.impl->model(), self.routed));
+                                                  self.impl->model(), self.routed, self.name));
            })
       .def(
           "model_accuracy", [](const PyArm& self, int grid) { return self.impl->model_accuracy(check_grid(grid)); },

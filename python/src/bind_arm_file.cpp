@@ -50,6 +50,7 @@ nb::object built(const io::ArmDescription& d, const std::string& source, bool dy
 
 io::ArmDescription description_of_arm(const PyArm& arm) {
   io::ArmDescription d;
+  d.name = arm.name;
   d.sections = arm.sections;
   d.model = arm.impl->model();
   d.routed = arm.routed;
@@ -62,7 +63,9 @@ nb::object arm_object(const io::ArmDescription& d) {
   ArmSpec spec;
   spec.joint_offsets = d.joint_offsets;
   spec.base = d.base;
-  return nb::cast(make_arm_object(d.sections, spec, d.model, d.routed));
+  PyArm made = make_arm_object(d.sections, spec, d.model, d.routed);
+  made.name = d.name;
+  return nb::cast(std::move(made));
 }
 
 nb::object load_arm_file(nb::handle path, bool dynamics) {

@@ -172,6 +172,24 @@ def test_units_and_a_hand_written_file(tmp_path):
     np.testing.assert_allclose(arm.tip_pose(arm.zero_joints())[:3, 3], [0, 0, 0.6 - 0.33], atol=1e-15)
 
 
+def test_the_name_is_kept(tmp_path):
+    """An arm file's name survives load, save, to_dict, from_dict, pickling and calibration's arm; an arm
+    built in Python has none until given one."""
+    import pickle
+
+    arm = mk.Arm.load(mk.PAPER_PROTOTYPE_FILE)
+    assert arm.name.startswith("The paper's prototype")
+    arm.save(tmp_path / "again.json")
+    assert mk.Arm.load(tmp_path / "again.json").name == arm.name
+    assert mk.Arm.from_dict(arm.to_dict()).name == arm.name == arm.to_dict()["name"]
+    assert pickle.loads(pickle.dumps(arm)).name == arm.name
+    assert mk.Dynamics.load(mk.PAPER_PROTOTYPE_FILE).to_dict()["name"] == arm.name
+    plain = mk.prototype_arm()
+    assert plain.name == "" and "name" not in plain.to_dict()
+    named = mk.Arm(plain.sections, plain.joint_offsets, model="msf11", name="bench arm 2")
+    assert named.name == "bench arm 2" and pickle.loads(pickle.dumps(named)).to_dict()["name"] == "bench arm 2"
+
+
 def test_save_refuses_what_it_cannot_write(tmp_path):
     arm = mk.prototype_arm()
     with pytest.raises(mk.ArmFileError, match="cannot be written"):
