@@ -15,8 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
-from modalkin.view import Viewer, browser
-from modalkin.view.live import force_label
+from modalkin.view import Viewer, browser, responsiveness
 from modalkin.view.viewer import FRAME
 
 
@@ -44,28 +43,13 @@ def page_latency(count):
     with Viewer(port=0) as viewer:
         viewer.set_joint(1, 0.05)
         live = viewer.start_dynamics()
-        labels = [force_label(name) for name in viewer.arm.joint_names]
         with browser.Page(viewer.url) as page:
-            deadline = time.perf_counter() + 60
-            while page.focus_box(labels[0]) is None:
-                if time.perf_counter() > deadline:
-                    raise RuntimeError("the page built no force sliders within 60 s")
-                time.sleep(0.1)
-            settled, waited, busy = page.wait_until_settled()
-            if not settled:
-                raise RuntimeError(f"the page was still busy after {waited:.1f} s")
+            waited, busy = responsiveness.wait_until_ready(page, viewer)
             delays = []
             for k in range(count):
-                j = k % len(labels)
-                value = float(round(live.rest_forces[j]) + 1 + 0.5 * (k // len(labels) % 4))
-                page.focus_box(labels[j])
-                moved = time.perf_counter()
-                page.type_text(f"{value:g}", enter=True)
-                while abs(live.applied_tau[j] - value) > viewer._force_sliders[j].step:
-                    if time.perf_counter() - moved > 15.0:
-                        raise RuntimeError(f"force {j} typed as {value:g}: not applied after 15 s")
-                    time.sleep(0.0005)
-                delays.append(time.perf_counter() - moved)
+                j = k % live.arm.num_joints
+                value = float(round(live.rest_forces[j]) + 1 + 0.5 * (k // live.arm.num_joints % 4))
+                delays.append(responsiveness.type_force(page, viewer, j, value))
                 time.sleep(0.05)
     return waited, busy, np.array(delays)
 

@@ -202,31 +202,15 @@ def test_dynamics_mode_in_a_browser(tmp_path):
 
         # The same typed into the page (its slider's number box), while it draws the live arm, once the
         # page has settled: its first draws compile shaders, seconds of main-thread work in software WebGL.
-        from modalkin.view.live import force_label
+        from modalkin.view import responsiveness
 
         with browser.Page(viewer.url) as page:
-
-            def typed(j, value):
-                """Types value into force j's box; the seconds until the simulation applies it."""
-                assert page.focus_box(force_label(viewer.arm.joint_names[j])) is not None
-                moved = time.perf_counter()
-                page.type_text(f"{value:g}", enter=True)
-                while abs(live.applied_tau[j] - value) > viewer._force_sliders[j].step:
-                    if time.perf_counter() - moved > 15.0:
-                        raise AssertionError(f"force {j} typed as {value:g} in the page: not applied after 15 s")
-                    time.sleep(0.0005)
-                return time.perf_counter() - moved
-
-            deadline = time.perf_counter() + 60
-            while page.focus_box(force_label(viewer.arm.joint_names[0])) is None:  # the panel is built
-                assert time.perf_counter() < deadline, "the page built no force sliders within 60 s"
-                time.sleep(0.1)
-            settled, waited, busy = page.wait_until_settled()
-            assert settled, f"the page was still busy after {waited:.1f} s ({busy:.1f} s of long tasks)"
+            waited, busy = responsiveness.wait_until_ready(page, viewer)
             print(f"the page settled {waited:.2f} s after its panel appeared ({busy:.2f} s of long tasks)")
             page_delays = []
             for k, j in enumerate((0, 4, 8, 1, 5, 2, 6, 3, 7, 0)):
-                page_delays.append(typed(j, float(round(live.rest_forces[j]) + 1 + 0.5 * k)))
+                value = float(round(live.rest_forces[j]) + 1 + 0.5 * k)
+                page_delays.append(responsiveness.type_force(page, viewer, j, value))
                 time.sleep(0.05)
             print("typed in the page, applied after (ms):", [round(1000 * d, 1) for d in page_delays])
             assert max(page_delays) < 0.1, f"typed in the page, applied after {page_delays} s"
