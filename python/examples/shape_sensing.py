@@ -19,22 +19,7 @@ import numpy as np
 
 import modalkin as mk
 from modalkin import plot
-
-
-def rotation(axis_angle):
-    angle = np.linalg.norm(axis_angle)
-    if angle == 0:
-        return np.eye(3)
-    k = axis_angle / angle
-    K = np.array([[0, -k[2], k[1]], [k[2], 0, -k[0]], [-k[1], k[0], 0]])
-    return np.eye(3) + math.sin(angle) * K + (1 - math.cos(angle)) * K @ K
-
-
-def rigid(axis_angle, p):
-    T = np.eye(4)
-    T[:3, :3] = rotation(np.asarray(axis_angle, dtype=float))
-    T[:3, 3] = p
-    return T
+from modalkin.transforms import rigid, rotation
 
 
 def main(path):

@@ -10,18 +10,10 @@ import numpy as np
 import pytest
 
 import modalkin as mk
+from modalkin.transforms import rotation
 from conftest import base_mount, kind_arms, random_joints
 
 SIGMA_P, SIGMA_R = 2e-4, math.radians(0.2)
-
-
-def rotation(axis_angle):
-    angle = np.linalg.norm(axis_angle)
-    if angle == 0:
-        return np.eye(3)
-    k = axis_angle / angle
-    K = np.array([[0, -k[2], k[1]], [k[2], 0, -k[0]], [-k[1], k[0], 0]])
-    return np.eye(3) + math.sin(angle) * K + (1 - math.cos(angle)) * K @ K
 
 
 def tip_frames(arm, q, rng=None):
