@@ -14,10 +14,7 @@ FLAGS = ["--headless=new", "--no-sandbox", "--disable-gpu-sandbox", "--use-angle
          "--disable-sync", "--disable-quic", "--no-first-run", "--hide-scrollbars", "--mute-audio"]
 
 
-# On the longest main-thread task a page may run and still count as settled: the Long Tasks API's 50 ms.
-LONG_TASK = 0.05  # s
-
-# Resolves once no long task has run for `quiet` ms (or at `limit` ms): {settled, waited (ms), busy (ms)}.
+# Resolves once no long task (the Long Tasks API's: a main-thread task over 50 ms) has run for `quiet` ms (or at `limit` ms): {settled, waited (ms), busy (ms)}.
 SETTLED = """new Promise(resolve => {
   const start = performance.now();
   let last = start, busy = 0;
@@ -151,7 +148,7 @@ class Page:
         return result["result"].get("value")
 
     def wait_until_settled(self, *, quiet: float = 1.0, limit: float = 45.0) -> tuple[bool, float, float]:
-        """Waits until the page's main thread has run no task longer than LONG_TASK for `quiet` seconds,
+        """Waits until the page's main thread has run no task over 50 ms for `quiet` seconds,
         or `limit` seconds have passed: (settled, seconds waited, seconds of long tasks meanwhile). A
         page in software WebGL compiles its shaders at its first draws: seconds of long tasks."""
         r = self.evaluate(SETTLED % {"quiet": 1000 * quiet, "limit": 1000 * limit})
