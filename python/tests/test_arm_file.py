@@ -173,8 +173,8 @@ def test_units_and_a_hand_written_file(tmp_path):
 
 
 def test_the_name_is_kept(tmp_path):
-    """An arm file's name survives load, save, to_dict, from_dict, pickling and calibration's arm; an arm
-    built in Python has none until given one."""
+    """An arm file's name survives load, save, to_dict, from_dict and pickling; an arm built in Python
+    has none until given one."""
     import pickle
 
     arm = mk.Arm.load(mk.PAPER_PROTOTYPE_FILE)
