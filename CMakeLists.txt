@@ -17,6 +17,20 @@ option(MODALKIN_WITH_NLOPT "Provide modalkin::nlopt, the NLopt pose solver" ON)
 option(MODALKIN_NATIVE "Compile the benchmarks and examples for this machine's CPU (-march=native)" OFF)
 option(MODALKIN_WITH_ARM_FILE "Provide modalkin::arm_file, arm description files (needs nlohmann-json)" ON)
 option(MODALKIN_BUILD_PYTHON "Build the Python extension (pip install . sets it; needs nanobind)" OFF)
+# The tests, the examples and the Python module link the shared heavy instantiations compiled once
+# (instances/, docs/build_times.md) instead of compiling them in every unit; the release preset,
+# whose examples are timed, keeps them header-only, as a user's build is.
+option(MODALKIN_PRECOMPILED_INSTANCES "Compile the shared heavy instantiations once (instances/)" ON)
+
+# ccache as the compiler launcher where it is installed (scripts/setup.sh installs it; its cache is
+# outside the clone), unless the caller chose a launcher.
+option(MODALKIN_CCACHE "Compile through ccache when it is installed" ON)
+if(PROJECT_IS_TOP_LEVEL AND MODALKIN_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  find_program(MODALKIN_CCACHE_PROGRAM ccache)
+  if(MODALKIN_CCACHE_PROGRAM)
+    set(CMAKE_CXX_COMPILER_LAUNCHER ${MODALKIN_CCACHE_PROGRAM})
+  endif()
+endif()
 
 if(PROJECT_IS_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -93,6 +107,9 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/modalkinConfigVersi
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/modalkinConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/modalkinConfigVersion.cmake
   cmake/FindNLoptC.cmake DESTINATION ${config_dir})
 
+if(MODALKIN_PRECOMPILED_INSTANCES AND (MODALKIN_BUILD_TESTS OR MODALKIN_BUILD_EXAMPLES OR MODALKIN_BUILD_PYTHON))
+  add_subdirectory(instances)
+endif()
 if(MODALKIN_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

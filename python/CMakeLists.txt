@@ -12,16 +12,27 @@ endif()
 unset(nanobind_DIR CACHE)
 find_package(nanobind CONFIG REQUIRED PATHS ${nanobind_ROOT} NO_DEFAULT_PATH)
 
-# One file per section kind instantiates its arm for every model; they compile in parallel.
+# python/src is laid out by layer as include/modalkin is. Each section kind's arms (arm/kinds/, every
+# model) and dynamics (dynamics/kinds/) are a unit of their own, so that they compile in parallel; the
+# runtime-sized arms on the exact model and msf11 come compiled from modalkin_instances_runtime
+# (instances/), which the tests share.
 nanobind_add_module(_modalkin NOMINSIZE NB_SUPPRESS_WARNINGS
-  src/module.cpp src/arrays.cpp src/thread_pool.cpp src/model_list.cpp
-  src/bind_types.cpp src/bind_arm.cpp src/bind_solvers.cpp src/bind_geometry.cpp src/bind_dynamics.cpp src/bind_arm_file.cpp
-  src/bind_sensing.cpp src/bind_calibration.cpp src/instantiate_calibration.cpp
-  src/instantiate_extensors.cpp src/instantiate_extensible_bending.cpp src/instantiate_inextensible_bending.cpp
-  src/instantiate_tendon_pairs.cpp src/instantiate_routed_tendon_pairs.cpp src/instantiate_segmented_extensors.cpp
-  src/instantiate_dynamics_extensors.cpp src/instantiate_dynamics_extensible_bending.cpp
-  src/instantiate_dynamics_inextensible_bending.cpp src/instantiate_dynamics_tendon_pairs.cpp
-  src/instantiate_dynamics_segmented_extensors.cpp)
+  src/module.cpp
+  src/core/arrays.cpp src/core/thread_pool.cpp src/core/model_list.cpp src/core/bind_types.cpp
+  src/arm/bind_arm.cpp src/arm/bind_geometry.cpp
+  src/arm/kinds/extensors.cpp src/arm/kinds/extensible_bending.cpp src/arm/kinds/inextensible_bending.cpp
+  src/arm/kinds/tendon_pairs.cpp src/arm/kinds/routed_tendon_pairs.cpp src/arm/kinds/segmented_extensors.cpp
+  src/ik/bind_solvers.cpp
+  src/dynamics/bind_dynamics.cpp
+  src/dynamics/kinds/extensors.cpp src/dynamics/kinds/extensible_bending.cpp src/dynamics/kinds/inextensible_bending.cpp
+  src/dynamics/kinds/tendon_pairs.cpp src/dynamics/kinds/segmented_extensors.cpp
+  src/sensing/bind_sensing.cpp
+  src/calibration/bind_calibration.cpp src/calibration/calibrate_kinds.cpp
+  src/io/bind_arm_file.cpp)
+target_include_directories(_modalkin PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+if(TARGET modalkin_instances_runtime)
+  target_link_libraries(_modalkin PRIVATE modalkin_instances_runtime)
+endif()
 # numpy's C headers for arrays.cpp alone (numpy arrays in and out without the buffer protocol): the numpy
 # of this configure's Python, as for nanobind (pyproject.toml's build requirements have it).
 execute_process(COMMAND "${Python_EXECUTABLE}" -c "import numpy; print(numpy.get_include())"
@@ -30,7 +41,7 @@ if(numpy_missing)
   message(FATAL_ERROR "modalkin: MODALKIN_BUILD_PYTHON needs numpy in ${Python_EXECUTABLE} "
                       "(pip install . brings it; scripts/requirements-figures.txt pins it)")
 endif()
-set_source_files_properties(src/arrays.cpp PROPERTIES INCLUDE_DIRECTORIES "${numpy_include}")
+set_source_files_properties(src/core/arrays.cpp PROPERTIES INCLUDE_DIRECTORIES "${numpy_include}")
 target_link_libraries(_modalkin PRIVATE modalkin::nlopt modalkin::arm_file modalkin_warnings modalkin_native)  # native: MODALKIN_NATIVE
 target_compile_features(_modalkin PRIVATE cxx_std_17)
 
@@ -44,7 +55,7 @@ nanobind_add_stub(_modalkin_stub MODULE modalkin._modalkin OUTPUT _modalkin.pyi 
 
 # The sources' fingerprint (modalkin._build.SOURCE_HASH): the tests refuse a module built from others.
 file(GLOB_RECURSE fingerprint_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/include/*.hpp
-     ${CMAKE_CURRENT_SOURCE_DIR}/src/* ${CMAKE_CURRENT_SOURCE_DIR}/modalkin/*.py)
+     ${PROJECT_SOURCE_DIR}/instances/* ${CMAKE_CURRENT_SOURCE_DIR}/src/* ${CMAKE_CURRENT_SOURCE_DIR}/modalkin/*.py)
 add_custom_command(OUTPUT ${package_dir}/modalkin/_build.py
   COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -DOUTPUT=${package_dir}/modalkin/_build.py
           -P ${CMAKE_CURRENT_SOURCE_DIR}/fingerprint.cmake

@@ -2,7 +2,7 @@
 # so that the tests can tell a module built from older sources (tests/with_venv.py computes the same).
 # The fingerprint: SHA-256 of "<path relative to ROOT> <SHA-256 of the file>\n" over the files, sorted.
 #   cmake -DROOT=<source dir> -DOUTPUT=<file> -P fingerprint.cmake
-file(GLOB_RECURSE files RELATIVE ${ROOT} ${ROOT}/include/*.hpp ${ROOT}/python/src/* ${ROOT}/python/modalkin/*.py)
+file(GLOB_RECURSE files RELATIVE ${ROOT} ${ROOT}/include/*.hpp ${ROOT}/instances/* ${ROOT}/python/src/* ${ROOT}/python/modalkin/*.py)
 list(APPEND files python/CMakeLists.txt)
 list(SORT files)
 set(lines "")

@@ -1,34 +1,53 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# One binary per concept, each test listed by name in ctest.
-function(modalkin_test name)
-  add_executable(${name} ${name}.cpp)
-  target_link_libraries(${name} PRIVATE modalkin::modalkin modalkin_warnings GTest::gtest_main ${ARGN})
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+# The shared heavy instantiations, compiled once (instances/), where the build has them.
+function(modalkin_link_instances target)
+  if(TARGET modalkin_instances)
+    target_link_libraries(${target} PRIVATE modalkin_instances)
+  endif()
 endfunction()
 
-modalkin_test(test_section_models)
-modalkin_test(test_arm)
-modalkin_test(test_msf)
-modalkin_test(test_euler_zxz)
-modalkin_test(test_jacobian)
-modalkin_test(test_ik_position)
-modalkin_test(test_continuity)
-modalkin_test(test_no_allocation)
-modalkin_test(test_batch)
-modalkin_test(test_dynamics_physics)
-modalkin_test(test_tendon_drive)
-modalkin_test(test_shape_sensing)
-modalkin_test(test_calibration)
+# One binary per concept, each test listed by name in ctest and labelled with its layer (LABEL; `ctest
+# -L dynamics` runs one layer's: docs/build_times.md lists them). HEADER_ONLY: compiled as a user's
+# unit, without the shared instantiations (the allocation tests configure Eigen before anything
+# includes it, so they compile every function they count themselves).
+function(modalkin_test name)
+  cmake_parse_arguments(PARSE_ARGV 1 arg "HEADER_ONLY" "LABEL" "")
+  if(NOT arg_LABEL)
+    message(FATAL_ERROR "modalkin_test(${name}): no LABEL")
+  endif()
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE modalkin::modalkin modalkin_warnings GTest::gtest_main ${arg_UNPARSED_ARGUMENTS})
+  if(NOT arg_HEADER_ONLY)
+    modalkin_link_instances(${name})
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${arg_LABEL})
+endfunction()
+
+modalkin_test(test_section_models LABEL models)
+modalkin_test(test_arm LABEL arm)
+modalkin_test(test_msf LABEL models)
+modalkin_test(test_euler_zxz LABEL shape)
+modalkin_test(test_jacobian LABEL kinematics)
+modalkin_test(test_ik_position LABEL ik)
+modalkin_test(test_continuity LABEL kinematics)
+modalkin_test(test_no_allocation HEADER_ONLY LABEL contract)
+modalkin_test(test_no_allocation_kinds HEADER_ONLY LABEL contract)
+modalkin_test(test_no_allocation_dynamics HEADER_ONLY LABEL contract)
+modalkin_test(test_batch LABEL batch)
+modalkin_test(test_dynamics_physics LABEL dynamics)
+modalkin_test(test_tendon_drive LABEL dynamics)
+modalkin_test(test_shape_sensing LABEL sensing)
+modalkin_test(test_calibration LABEL calibration)
 if(MODALKIN_WITH_ARM_FILE)
-  modalkin_test(test_arm_file modalkin::arm_file)
+  modalkin_test(test_arm_file modalkin::arm_file LABEL io)
   target_compile_definitions(test_arm_file PRIVATE MODALKIN_ARMS_DIR="${PROJECT_SOURCE_DIR}/arms")
 endif()
 if(MODALKIN_REFERENCE_TESTS)  # CMakeLists.txt says why the sanitizers' build leaves these out
-  modalkin_test(test_section_kinds)
-  modalkin_test(test_dynamics)
-  modalkin_test(test_dynamics_derivatives)
+  modalkin_test(test_section_kinds LABEL kinds)
+  modalkin_test(test_dynamics LABEL dynamics)
+  modalkin_test(test_dynamics_derivatives LABEL dynamics)
 endif()
 # The batch kernels again, compiled for this CPU (its widest registers: AVX2, AVX-512), whatever the
 # preset targets; the portable test_batch runs every lane width on baseline registers.
@@ -42,7 +61,7 @@ if(MODALKIN_CXX_HAS_MARCH_NATIVE AND NOT MODALKIN_NATIVE AND MODALKIN_SANITIZER_
   # GCC 12 warns inside its own avx512fintrin.h (__Y uninitialised, reached through Eigen): a false
   # positive that -Werror would make fatal.
   target_compile_options(test_batch_native PRIVATE -march=native -Wno-uninitialized -Wno-maybe-uninitialized)
-  gtest_discover_tests(test_batch_native TEST_PREFIX native. DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(test_batch_native TEST_PREFIX native. DISCOVERY_TIMEOUT 60 PROPERTIES LABELS batch)
 endif()
 
 # The README's usage example, extracted at configure time, built and run.
@@ -58,6 +77,7 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_
 add_executable(readme_example ${CMAKE_CURRENT_BINARY_DIR}/readme_example.cpp)
 target_link_libraries(readme_example PRIVATE modalkin::modalkin modalkin_warnings)
 add_test(NAME readme_example COMMAND readme_example)
+set_tests_properties(readme_example PROPERTIES LABELS docs)
 if(MODALKIN_WITH_NLOPT)
   # docs/your_arm.md's example, likewise (it uses the pose solver).
   string(REGEX MATCH "<!-- readme-custom-arm:begin -->\n```cpp\n(.*)```\n<!-- readme-custom-arm:end -->" _ "${your_arm}")
@@ -68,14 +88,15 @@ if(MODALKIN_WITH_NLOPT)
   add_executable(readme_custom_arm ${CMAKE_CURRENT_BINARY_DIR}/readme_custom_arm.cpp)
   target_link_libraries(readme_custom_arm PRIVATE modalkin::nlopt modalkin_warnings)
   add_test(NAME readme_custom_arm COMMAND readme_custom_arm)
-  modalkin_test(test_ik_pose modalkin::nlopt)
-  modalkin_test(test_contract modalkin::nlopt)
-  modalkin_test(test_custom_arm modalkin::nlopt)
-  modalkin_test(test_paper_results modalkin::nlopt)
+  set_tests_properties(readme_custom_arm PROPERTIES LABELS docs)
+  modalkin_test(test_ik_pose modalkin::nlopt LABEL ik)
+  modalkin_test(test_contract modalkin::nlopt LABEL contract)
+  modalkin_test(test_custom_arm modalkin::nlopt LABEL arm)
+  modalkin_test(test_paper_results modalkin::nlopt LABEL paper)
   target_include_directories(test_paper_results PRIVATE ${PROJECT_SOURCE_DIR}/examples/paper)  # the Figure 19 study
-  modalkin_test(test_property modalkin::nlopt)
-  modalkin_test(test_kind_ik modalkin::nlopt)
-  modalkin_test(test_ik_certainty modalkin::nlopt)
+  modalkin_test(test_property modalkin::nlopt LABEL kinematics)
+  modalkin_test(test_kind_ik modalkin::nlopt LABEL ik)
+  modalkin_test(test_ik_certainty modalkin::nlopt LABEL ik)
   # Cold-start IK on the seeded suites of every kind (bench/ik_suites.cpp, the report's table): every
   # target reached, none called unreachable; the pose solver's wall-time budget lifted so that the
   # counts do not depend on the machine's load.
@@ -83,11 +104,14 @@ if(MODALKIN_WITH_NLOPT)
     add_executable(ik_suites_check ${PROJECT_SOURCE_DIR}/bench/ik_suites.cpp)
     target_include_directories(ik_suites_check PRIVATE ${PROJECT_SOURCE_DIR}/bench)
     target_link_libraries(ik_suites_check PRIVATE modalkin::nlopt modalkin_warnings)
+    modalkin_link_instances(ik_suites_check)
     add_test(NAME ik_suites COMMAND ik_suites_check --targets 1000 --untimed --no-budget)
+    set_tests_properties(ik_suites PROPERTIES LABELS ik)
   endif()
   find_package(Threads REQUIRED)
-  modalkin_test(test_threads modalkin::nlopt Threads::Threads)
-  modalkin_test(test_python_arm_allocation modalkin::nlopt Threads::Threads)  # the Python arm's C++ side
+  modalkin_test(test_threads modalkin::nlopt Threads::Threads LABEL batch)
+  modalkin_test(test_python_arm_allocation HEADER_ONLY modalkin::nlopt Threads::Threads LABEL contract)  # the Python arm's C++ side
+  target_include_directories(test_python_arm_allocation PRIVATE ${PROJECT_SOURCE_DIR}/python/src)
 endif()
 
 # The Python-based tests run through with_venv.py: the set-up's .venv when it has what they import,
@@ -98,30 +122,33 @@ set(MODALKIN_WITH_VENV ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/with_ve
 # The generated headers are what the generator writes today (the pinned SymPy).
 add_test(NAME codegen_in_sync COMMAND ${MODALKIN_WITH_VENV} --needs sympy,mpmath --
                                       ${PROJECT_SOURCE_DIR}/codegen/generate.py --check)
-set_tests_properties(codegen_in_sync PROPERTIES SKIP_RETURN_CODE 77)
+set_tests_properties(codegen_in_sync PROPERTIES SKIP_RETURN_CODE 77 LABELS models)
 
 # The layers of include/modalkin: no include arrow from a lower layer to a higher one, no header over
 # 250 lines outside generated/, docs/architecture.md current (scripts/include_graph.py).
 add_test(NAME include_layers COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/include_graph.py --check)
+set_tests_properties(include_layers PROPERTIES LABELS style)
 # The sources follow .clang-format.
 add_test(NAME clang_format COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check_format.sh)
+set_tests_properties(clang_format PROPERTIES LABELS style)
 
 # The Python package (pip install ., which the set-up runs) against its own tests and against the C++
 # results of python_reference.
 if(MODALKIN_WITH_NLOPT)
   add_executable(python_reference python_reference.cpp)
   target_link_libraries(python_reference PRIVATE modalkin::nlopt modalkin_warnings)
+  modalkin_link_instances(python_reference)
   add_test(NAME python_package COMMAND ${MODALKIN_WITH_VENV} --needs modalkin,pytest,numpy --
                                        -m pytest -q -rs -p no:cacheprovider ${PROJECT_SOURCE_DIR}/python/tests
                                        --ignore=${PROJECT_SOURCE_DIR}/python/tests/test_viewer.py)
-  set_tests_properties(python_package PROPERTIES SKIP_RETURN_CODE 77
+  set_tests_properties(python_package PROPERTIES SKIP_RETURN_CODE 77 LABELS python
                        ENVIRONMENT "MODALKIN_CPP_REFERENCE=$<TARGET_FILE:python_reference>")
 endif()
 # The viewer in headless Chromium, alone on the machine: its page is held to answering a typed force
 # within 100 ms, which a software-rendered page sharing two cores with other tests cannot promise.
 add_test(NAME python_viewer COMMAND ${MODALKIN_WITH_VENV} --needs modalkin,pytest,numpy,viser --
                                     -m pytest -q -rs -p no:cacheprovider ${PROJECT_SOURCE_DIR}/python/tests/test_viewer.py)
-set_tests_properties(python_viewer PROPERTIES SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+set_tests_properties(python_viewer PROPERTIES SKIP_RETURN_CODE 77 RUN_SERIAL TRUE LABELS "python;viewer")
 
 # A consumer project builds against the installed package with find_package(modalkin CONFIG REQUIRED).
 # With and without the nlopt component (check_install.cmake says which cases).
@@ -131,4 +158,5 @@ if(MODALKIN_WITH_NLOPT)
     COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer_check
             -DGENERATOR=${CMAKE_GENERATOR} "-DNLOPT_DIRS=${MODALKIN_NLOPT_INCLUDE_DIR},${nlopt_library_dir}"
             -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/check_install.cmake)
+  set_tests_properties(install_and_find_package PROPERTIES LABELS install)
 endif()

@@ -1,12 +1,12 @@
 // The Python package's single-configuration pose and jacobian allocate nothing on the C++ side: its
-// arm type (python/src/typed_arm.hpp, the class behind every Python Arm, runtime-sized) keeps a
+// arm type (python/src/arm/typed_arm.hpp, the class behind every Python Arm, runtime-sized) keeps a
 // workspace, the Jacobian and the joints, sized when the arm is built. (The numpy output, unless
 // `out=` is given, is Python's allocation, made before these calls.)
 #include <gtest/gtest.h>
 
 #include "allocation_counter.hpp"  // first: it configures Eigen
-#include "../python/src/typed_arm.hpp"
-#include "../python/src/typed_dynamics.hpp"  // the module's instantiate_dynamics_*.cpp: here, implicitly
+#include "arm/typed_arm.hpp"
+#include "dynamics/typed_dynamics.hpp"  // the module's dynamics/kinds/*.cpp: here, implicitly
 #include "test_support.hpp"
 
 namespace mk = modalkin;

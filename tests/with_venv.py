@@ -37,7 +37,7 @@ def missing(python, modules):
 
 def source_hash():
     """The checkout's fingerprint, as python/fingerprint.cmake computes it for the built package."""
-    files = [p for pattern in ("include/**/*.hpp", "python/src/**/*", "python/modalkin/**/*.py")
+    files = [p for pattern in ("include/**/*.hpp", "instances/**/*", "python/src/**/*", "python/modalkin/**/*.py")
              for p in ROOT.glob(pattern) if p.is_file()]
     names = sorted({p.relative_to(ROOT).as_posix() for p in files} | {"python/CMakeLists.txt"})
     lines = "".join(f"{n} {hashlib.sha256((ROOT / n).read_bytes()).hexdigest()}\n" for n in names)

@@ -16,5 +16,5 @@ if(MODALKIN_BUILD_TESTS)
   add_test(NAME example_figures
     COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/with_venv.py --needs matplotlib,numpy --
             ${CMAKE_CURRENT_SOURCE_DIR}/plot_figures.py ${CMAKE_BINARY_DIR}/example_output --check)
-  set_tests_properties(example_figures PROPERTIES FIXTURES_REQUIRED example_output SKIP_RETURN_CODE 77)
+  set_tests_properties(example_figures PROPERTIES FIXTURES_REQUIRED example_output SKIP_RETURN_CODE 77 LABELS examples)
 endif()

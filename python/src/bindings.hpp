@@ -4,7 +4,7 @@
 #include <nanobind/nanobind.h>
 #include <nanobind/stl/string.h>  // every file that casts std::string sees the one caster (ODR)
 
-#include "arm_object.hpp"
+#include "arm/arm_object.hpp"
 
 namespace modalkin::python {
 

@@ -1,5 +1,5 @@
 // modalkin._modalkin: the compiled part of the Python package (python/modalkin/__init__.py re-exports it).
-#include "arrays.hpp"
+#include "core/arrays.hpp"
 #include "bindings.hpp"
 
 NB_MODULE(_modalkin, m) {

@@ -14,8 +14,8 @@
 namespace modalkin {
 
 template <class A>
-inline Status try_backbone(const A& arm, Workspace<A>& ws, const typename A::Joints& q, typename A::Transform* frames,
-                           int count) noexcept {
+MODALKIN_KERNEL_INLINE Status try_backbone(const A& arm, Workspace<A>& ws, const typename A::Joints& q,
+                                           typename A::Transform* frames, int count) noexcept {
   if constexpr (kMapsJoints<A>) {
     if (q.size() != arm.num_joints() || !ws.fits(arm)) return Status::invalid_input;
     arm.chain_joints(q, ws.q);
@@ -27,8 +27,8 @@ inline Status try_backbone(const A& arm, Workspace<A>& ws, const typename A::Joi
 }
 
 template <class A>
-inline Status try_backbone(const A& arm, const typename A::Joints& q, typename A::Transform* frames,
-                           int count) noexcept {
+MODALKIN_KERNEL_INLINE Status try_backbone(const A& arm, const typename A::Joints& q, typename A::Transform* frames,
+                                           int count) noexcept {
   if constexpr (kMapsJoints<A>) {
     if (q.size() != arm.num_joints()) return Status::invalid_input;
     typename A::Chain::Joints chain_q(arm.num_joints());

@@ -19,9 +19,10 @@ namespace modalkin {
 namespace detail {
 // The chain's Jacobian into J, flattened (core/detail/hot_path.hpp), with dT the per-joint scratch.
 template <class A>
-inline Status chain_jacobian(const A& arm, typename A::template PerJoint<Frame<typename A::Scalar>>& dT,
-                             const typename A::Joints& q, const typename A::Scalar& xi, typename A::Jacobian& J,
-                             typename A::Transform* pose, JointFrame frame) noexcept {
+MODALKIN_KERNEL_INLINE Status chain_jacobian(const A& arm, typename A::template PerJoint<Frame<typename A::Scalar>>& dT,
+                                             const typename A::Joints& q, const typename A::Scalar& xi,
+                                             typename A::Jacobian& J, typename A::Transform* pose,
+                                             JointFrame frame) noexcept {
   using Scalar = typename A::Scalar;
   return run_hot<Scalar>([&] {
     return chain_derivatives<0>(arm, dT, q, xi, frame, J, pose, [&J](int j, const auto& D, const auto& Theta) {
@@ -68,10 +69,10 @@ typename A::Jacobian jacobian(const A& arm, const typename A::Joints& q, const t
 }
 
 template <class A>
-inline Status try_position_jacobian(const A& arm, Workspace<A>& ws, const typename A::Joints& q,
-                                    const typename A::Scalar& xi, typename A::PositionJacobian& Jp,
-                                    typename A::Transform* pose = nullptr,
-                                    JointFrame frame = JointFrame::after_offset) noexcept {
+MODALKIN_KERNEL_INLINE Status try_position_jacobian(const A& arm, Workspace<A>& ws, const typename A::Joints& q,
+                                                    const typename A::Scalar& xi, typename A::PositionJacobian& Jp,
+                                                    typename A::Transform* pose = nullptr,
+                                                    JointFrame frame = JointFrame::after_offset) noexcept {
   if constexpr (kMapsJoints<A>) {
     return detail::through_joint_map(arm, ws, q, ws.Jp, Jp, [&](const auto& qc) {
       return try_position_jacobian(arm.chain(), ws.chain, qc, xi, ws.Jp, pose, frame);
@@ -84,9 +85,10 @@ inline Status try_position_jacobian(const A& arm, Workspace<A>& ws, const typena
 }
 
 template <class A>
-inline Status try_position_jacobian(const A& arm, const typename A::Joints& q, const typename A::Scalar& xi,
-                                    typename A::PositionJacobian& Jp, typename A::Transform* pose = nullptr,
-                                    JointFrame frame = JointFrame::after_offset) noexcept {
+MODALKIN_KERNEL_INLINE Status try_position_jacobian(const A& arm, const typename A::Joints& q,
+                                                    const typename A::Scalar& xi, typename A::PositionJacobian& Jp,
+                                                    typename A::Transform* pose = nullptr,
+                                                    JointFrame frame = JointFrame::after_offset) noexcept {
   if constexpr (kMapsJoints<A>) {
     Workspace<A> ws(arm);
     return try_position_jacobian(arm, ws, q, xi, Jp, pose, frame);

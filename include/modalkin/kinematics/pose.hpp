@@ -18,8 +18,9 @@
 namespace modalkin {
 
 template <class A>
-inline Status try_pose(const A& arm, Workspace<A>& ws, const typename A::Joints& q, const typename A::Scalar& xi,
-                       typename A::Transform& out, JointFrame frame = JointFrame::after_offset) noexcept {
+MODALKIN_KERNEL_INLINE Status try_pose(const A& arm, Workspace<A>& ws, const typename A::Joints& q,
+                                       const typename A::Scalar& xi, typename A::Transform& out,
+                                       JointFrame frame = JointFrame::after_offset) noexcept {
   if constexpr (kMapsJoints<A>) {
     if (q.size() != arm.num_joints() || !ws.fits(arm)) return Status::invalid_input;
     arm.chain_joints(q, ws.q);
@@ -31,8 +32,9 @@ inline Status try_pose(const A& arm, Workspace<A>& ws, const typename A::Joints&
 }
 
 template <class A>
-inline Status try_pose(const A& arm, const typename A::Joints& q, const typename A::Scalar& xi,
-                       typename A::Transform& out, JointFrame frame = JointFrame::after_offset) noexcept {
+MODALKIN_KERNEL_INLINE Status try_pose(const A& arm, const typename A::Joints& q, const typename A::Scalar& xi,
+                                       typename A::Transform& out,
+                                       JointFrame frame = JointFrame::after_offset) noexcept {
   if constexpr (kMapsJoints<A>) {
     if (q.size() != arm.num_joints()) return Status::invalid_input;
     typename A::Chain::Joints chain_q(arm.num_joints());

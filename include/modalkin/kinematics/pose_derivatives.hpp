@@ -16,10 +16,11 @@ namespace modalkin {
 namespace detail {
 // The chain's pose derivatives into D, flattened (core/detail/hot_path.hpp), with dT the per-joint scratch.
 template <class A>
-inline Status chain_pose_derivatives(const A& arm, typename A::template PerJoint<Frame<typename A::Scalar>>& dT,
-                                     const typename A::Joints& q, const typename A::Scalar& xi,
-                                     typename A::PoseDerivatives& D, typename A::Transform* pose,
-                                     JointFrame frame) noexcept {
+MODALKIN_KERNEL_INLINE Status chain_pose_derivatives(const A& arm,
+                                                     typename A::template PerJoint<Frame<typename A::Scalar>>& dT,
+                                                     const typename A::Joints& q, const typename A::Scalar& xi,
+                                                     typename A::PoseDerivatives& D, typename A::Transform* pose,
+                                                     JointFrame frame) noexcept {
   return run_hot<typename A::Scalar>([&] {
     return chain_derivatives<9>(arm, dT, q, xi, frame, D, pose, [&D](int j, const auto& dTj, const auto&) {
       for (int c = 0; c < 3; ++c) D.template block<3, 1>(3 * c, j) = dTj.template block<3, 1>(0, c);

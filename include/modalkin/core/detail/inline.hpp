@@ -8,3 +8,13 @@
 #else
 #define MODALKIN_FLATTEN
 #endif
+
+// MODALKIN_KERNEL_INLINE: `inline` on the kinematics functions that hold a flattened body, so that a
+// caller's constant xi folds into it; nothing where those bodies are compiled once instead
+// (MODALKIN_PRECOMPILED, set by linking the modalkin_instances library: docs/build_times.md), since
+// an inline function is instantiated in every unit that calls it, extern template or not.
+#ifdef MODALKIN_PRECOMPILED
+#define MODALKIN_KERNEL_INLINE
+#else
+#define MODALKIN_KERNEL_INLINE inline
+#endif
