@@ -4,8 +4,10 @@
 # the tests use. Linking either sets MODALKIN_PRECOMPILED and force-includes the extern declarations
 # into every unit of the target that links it, so no source changes. Not installed: the installed
 # package is the header-only library (docs/build_times.md has what this saves).
+# Built only where a target links them (EXCLUDE_FROM_ALL): the Python module's build does not need the
+# tests' fixed-size arms.
 function(modalkin_instance_library name)
-  add_library(${name} STATIC ${ARGN})
+  add_library(${name} STATIC EXCLUDE_FROM_ALL ${ARGN})
   target_include_directories(${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${name} PUBLIC MODALKIN_PRECOMPILED)
   target_compile_options(${name} INTERFACE "SHELL:-include ${CMAKE_CURRENT_SOURCE_DIR}/modalkin_instances.hpp")

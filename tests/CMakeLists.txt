@@ -133,8 +133,9 @@ add_test(NAME clang_format COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check_form
 set_tests_properties(clang_format PROPERTIES LABELS style)
 
 # The Python package (pip install ., which the set-up runs) against its own tests and against the C++
-# results of python_reference.
-if(MODALKIN_WITH_NLOPT)
+# results of python_reference. Not in the sanitizers' build, which runs no Python test (its preset
+# leaves them out): python_reference would be compiled there for nothing.
+if(MODALKIN_WITH_NLOPT AND MODALKIN_SANITIZER_FLAGS_AT EQUAL -1)
   add_executable(python_reference python_reference.cpp)
   target_link_libraries(python_reference PRIVATE modalkin::nlopt modalkin_warnings)
   modalkin_link_instances(python_reference)

@@ -48,18 +48,27 @@ void expect_kind_allocation_free(const Arm& arm) {
       [&](const Eigen::Vector3d& far) { return mk::solve_position(arm, far, arm.zero_joints()).status; });
 }
 
+// One section of each kind, for the arms of both tests below.
+struct KindSections {
+  static constexpr double pi = 3.14159265358979323846;
+  mk::ExtensibleBendingParametersd extensible =
+      mk::ExtensibleBendingParametersd{}.with_max_bend(pi / 2).with_length_range(0.1, 0.14);
+  mk::InextensibleBendingParametersd inextensible =
+      mk::InextensibleBendingParametersd{}.with_length(0.12).with_max_bend(pi / 2);
+  mk::TendonPairsParametersd tendon_pairs =
+      mk::TendonPairsParametersd{}.with_length(0.12).with_radius(0.008).with_max_pull(0.012);
+  mk::SegmentedSectionParametersd segmented =
+      mk::SegmentedSectionParametersd{}.with_rest_length(0.15).with_radius(0.0125).with_limits(0, 0.06).with_segments(
+          3);
+};
+
 TEST(NoAllocation, EverySectionKindAndTheRoutedArm) {
-  constexpr double pi = 3.14159265358979323846;
   using Ext = mk::Arm<double, 2, mk::Modal<11>, mk::ExtensibleBending>;
   using Inext = mk::Arm<double, 2, mk::Modal<11>, mk::InextensibleBending>;
   using Pairs = mk::Arm<double, 2, mk::Modal<11>, mk::TendonPairs>;
   using Seg = mk::Arm<double, 2, mk::Modal<11>, mk::SegmentedExtensors>;
-  const auto e = mk::ExtensibleBendingParametersd{}.with_max_bend(pi / 2).with_length_range(0.1, 0.14);
-  const auto i = mk::InextensibleBendingParametersd{}.with_length(0.12).with_max_bend(pi / 2);
-  const auto t = mk::TendonPairsParametersd{}.with_length(0.12).with_radius(0.008).with_max_pull(0.012);
-  const auto g =
-      mk::SegmentedSectionParametersd{}.with_rest_length(0.15).with_radius(0.0125).with_limits(0, 0.06).with_segments(
-          3);
+  const KindSections p;
+  const auto &e = p.extensible, &i = p.inextensible, &t = p.tendon_pairs, &g = p.segmented;
   expect_kind_allocation_free(Ext({e, e}));
   expect_kind_allocation_free(Inext({i, i}));
   expect_kind_allocation_free(Pairs({t, t}));
@@ -115,17 +124,12 @@ void expect_runtime_allocation_free(const Arm& arm) {
 }
 
 TEST(NoAllocation, RuntimeSectionCountGivenAWorkspace) {
-  constexpr double pi = 3.14159265358979323846;
   using Ext = mk::Arm<double, Eigen::Dynamic, mk::Modal<11>, mk::ExtensibleBending>;
   using Inext = mk::Arm<double, Eigen::Dynamic, mk::Exact, mk::InextensibleBending>;
   using Pairs = mk::Arm<double, Eigen::Dynamic, mk::Modal<11>, mk::TendonPairs>;
   using Seg = mk::Arm<double, Eigen::Dynamic, mk::Modal<11>, mk::SegmentedExtensors>;
-  const auto e = mk::ExtensibleBendingParametersd{}.with_max_bend(pi / 2).with_length_range(0.1, 0.14);
-  const auto i = mk::InextensibleBendingParametersd{}.with_length(0.12).with_max_bend(pi / 2);
-  const auto t = mk::TendonPairsParametersd{}.with_length(0.12).with_radius(0.008).with_max_pull(0.012);
-  const auto g =
-      mk::SegmentedSectionParametersd{}.with_rest_length(0.15).with_radius(0.0125).with_limits(0, 0.06).with_segments(
-          3);
+  const KindSections p;
+  const auto &e = p.extensible, &i = p.inextensible, &t = p.tendon_pairs, &g = p.segmented;
   expect_runtime_allocation_free(mk::paper::prototype_arm_dynamic<double, mk::Modal<11>>(4));
   expect_runtime_allocation_free(mk::paper::prototype_arm_dynamic<double, mk::ModalFull>(3));
   expect_runtime_allocation_free(Ext(Ext::SectionList{e, e, e}));
