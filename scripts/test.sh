@@ -1,5 +1,7 @@
 #!/usr/bin/env bash
-# The test command: set-up, the generator check, a warnings-as-errors build and the whole ctest suite.
+# The test command: set-up, a warnings-as-errors build and the whole ctest suite (the generator check is
+# its codegen_in_sync, which CI=true keeps from skipping: tests/with_venv.py), then the suite again under
+# the sanitizers.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -14,7 +16,6 @@ phase() {
 }
 
 phase "set-up" bash scripts/setup.sh
-phase "generator check" .venv/bin/python3 codegen/generate.py --check
 
 jobs=$(nproc)
 cmake --preset ci >/dev/null
