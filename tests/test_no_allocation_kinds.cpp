@@ -68,7 +68,10 @@ TEST(NoAllocation, EverySectionKindAndTheRoutedArm) {
   using Pairs = mk::Arm<double, 2, mk::Modal<11>, mk::TendonPairs>;
   using Seg = mk::Arm<double, 2, mk::Modal<11>, mk::SegmentedExtensors>;
   const KindSections p;
-  const auto &e = p.extensible, &i = p.inextensible, &t = p.tendon_pairs, &g = p.segmented;
+  const auto& e = p.extensible;
+  const auto& i = p.inextensible;
+  const auto& t = p.tendon_pairs;
+  const auto& g = p.segmented;
   expect_kind_allocation_free(Ext({e, e}));
   expect_kind_allocation_free(Inext({i, i}));
   expect_kind_allocation_free(Pairs({t, t}));
@@ -129,7 +132,10 @@ TEST(NoAllocation, RuntimeSectionCountGivenAWorkspace) {
   using Pairs = mk::Arm<double, Eigen::Dynamic, mk::Modal<11>, mk::TendonPairs>;
   using Seg = mk::Arm<double, Eigen::Dynamic, mk::Modal<11>, mk::SegmentedExtensors>;
   const KindSections p;
-  const auto &e = p.extensible, &i = p.inextensible, &t = p.tendon_pairs, &g = p.segmented;
+  const auto& e = p.extensible;
+  const auto& i = p.inextensible;
+  const auto& t = p.tendon_pairs;
+  const auto& g = p.segmented;
   expect_runtime_allocation_free(mk::paper::prototype_arm_dynamic<double, mk::Modal<11>>(4));
   expect_runtime_allocation_free(mk::paper::prototype_arm_dynamic<double, mk::ModalFull>(3));
   expect_runtime_allocation_free(Ext(Ext::SectionList{e, e, e}));
