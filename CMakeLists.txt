@@ -21,6 +21,7 @@ option(MODALKIN_BUILD_PYTHON "Build the Python extension (pip install . sets it;
 # (instances/, docs/build_times.md) instead of compiling them in every unit; the release preset,
 # whose examples are timed, keeps them header-only, as a user's build is.
 option(MODALKIN_PRECOMPILED_INSTANCES "Compile the shared heavy instantiations once (instances/)" ON)
+option(MODALKIN_PRECOMPILED_RUNTIME_ARMS "The tests' shared instantiations include the runtime-sized arms" ON)
 
 # ccache as the compiler launcher where it is installed (scripts/setup.sh installs it; its cache is
 # outside the clone), unless the caller chose a launcher.

@@ -99,16 +99,17 @@ using TwoExtensible = Fixed<2, ExtensibleBending>;
   MODALKIN_INSTANCES_KINEMATICS(SPEC, instances::TwoInextensible::ExactArm)  \
   MODALKIN_INSTANCES_KINEMATICS(SPEC, instances::TwoExtensible::Msf11Arm)
 
-#ifdef MODALKIN_PRECOMPILED
+// Declared extern where the unit links the library that defines them (its CMake target sets the macro).
 namespace modalkin {
+#ifdef MODALKIN_INSTANCES_RUNTIME
 MODALKIN_INSTANCES_RUNTIME_KIND(extern template, Extensors)
 MODALKIN_INSTANCES_RUNTIME_KIND(extern template, ExtensibleBending)
 MODALKIN_INSTANCES_RUNTIME_KIND(extern template, InextensibleBending)
 MODALKIN_INSTANCES_RUNTIME_KIND(extern template, TendonPairs)
 MODALKIN_INSTANCES_RUNTIME_KIND(extern template, SegmentedExtensors)
+#endif
 #ifdef MODALKIN_INSTANCES_FIXED
 MODALKIN_INSTANCES_PROTOTYPE(extern template)
 MODALKIN_INSTANCES_SMALL_ARMS(extern template)
 #endif
 }  // namespace modalkin
-#endif
