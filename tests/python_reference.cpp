@@ -17,6 +17,7 @@
 #include <modalkin/paper/scenarios.hpp>
 
 #include "dynamics_arms.hpp"
+#include "untimed.hpp"
 
 namespace mk = modalkin;
 
@@ -113,6 +114,24 @@ void print_case(const char* kind, const char* model, bool routed, const Arm& arm
     print_numbers(r.q.data(), arm.num_joints());
     std::printf(", \"status\": \"%s\", \"iterations\": %d, \"restarts\": %d}", mk::to_string(r.status), r.iterations,
                 r.restarts);
+  }
+  // Pose and orientation solves from q = 0, untimed (the outcome must not hang on the machine's load).
+  std::printf("],\n \"pose_solves\": [");
+  for (int sample = 0; sample < 2; ++sample) {
+    const auto target = mk::pose(arm, joints(arm, sample + 20), N);
+    const Eigen::Vector3d p = target.translation();
+    const Eigen::Matrix3d R = target.linear();
+    const auto pose = mk::solve_pose(arm, p, R, arm.zero_joints(), mk::test::untimed());
+    const auto orientation = mk::solve_orientation(arm, R, arm.zero_joints(), mk::test::untimed());
+    std::printf("%s\n  {\"position\": ", sample ? "," : "");
+    print_numbers(p.data(), 3);
+    std::printf(", \"rotation\": ");
+    print_rows(R);
+    std::printf(", \"pose_q\": ");
+    print_numbers(pose.q.data(), arm.num_joints());
+    std::printf(", \"pose_status\": \"%s\", \"orientation_q\": ", mk::to_string(pose.status));
+    print_numbers(orientation.q.data(), arm.num_joints());
+    std::printf(", \"orientation_status\": \"%s\"}", mk::to_string(orientation.status));
   }
   std::printf("]}");
 }

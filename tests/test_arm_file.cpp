@@ -143,6 +143,98 @@ TEST(ArmFile, MillimetresAndDegreesReadAsMetresAndRadians) {
   EXPECT_TRUE(a.joint_offsets[0].matrix().isApprox(b.joint_offsets[0].matrix(), 1e-15));
 }
 
+// A file written by hand as a user writes one: rotations as matrices given by rows (not symmetric, so
+// a matrix read by columns would show), a tip body and every physical field. The judge is the same arm
+// and dynamics built here in code from the numbers the file means: Rz(30 deg) Rx(20 deg) for the base,
+// Ry(25 deg) Rz(-40 deg) for the joint offset, each from Eigen's AngleAxis.
+TEST(ArmFile, AHandWrittenFileIsTheArmAndDynamicsItDescribes) {
+  const std::string text = R"({
+  "modalkin_arm": 1,
+  "kind": "extensors",
+  "model": "exact",
+  "base": {"translation": [0.1, -0.05, 0.6],
+           "rotation": [[0.8660254037844387, -0.46984631039295416, 0.17101007166283433],
+                        [0.49999999999999994, 0.8137976813493738, -0.29619813272602386],
+                        [0.0, 0.3420201433256687, 0.9396926207859084]]},
+  "sections": [
+    {"rest_length": 0.2, "radius": 0.015, "l_min": -0.01, "l_max": 0.05,
+     "joint_offset": {"translation": [0.002, -0.003, 0.012],
+                      "rotation": [[0.6942720440148838, 0.5825634160695853, 0.42261826174069944],
+                                   [-0.6427876096865393, 0.766044443118978, 0.0],
+                                   [-0.3237443709670646, -0.2716537822741844, 0.9063077870366499]]},
+     "physics": {"mass": 0.12, "slice_inertia": [2e-4, 2.5e-4, 3e-4], "bending_stiffness": 0.03,
+                 "axial_stiffness": 900, "rest_arc_length": 0.205, "joint_stiffness": [10, 20, 30],
+                 "joint_damping": 4, "limit_stiffness": 5000, "limit_tolerance": 0.1}},
+    {"rest_length": 0.15, "radius": 0.012, "l_min": 0.0, "l_max": 0.04,
+     "physics": {"mass": 0.08, "disc_radius": 0.012, "bending_stiffness": 0.02,
+                 "joint_damping": [1, 2, 3]},
+     "tip_body": {"mass": 0.03, "center": [0.004, -0.002, 0.015],
+                  "inertia": [2e-5, 3e-7, -4e-7, 3e-7, 2.2e-5, 5e-7, -4e-7, 5e-7, 1.5e-5]}}
+  ],
+  "dynamics": {"gravity": [0.5, -0.2, -9.7], "quadrature_nodes": 7}
+})";
+  using A = mk::Arm<double, Eigen::Dynamic, mk::Exact, mk::Extensors>;
+  const io::ArmDescription d = io::parse_arm_description(text, "hand_written.json");
+  const A from_file = io::make_arm<A>(d);
+  const auto dyn_file = io::make_dynamics(from_file, d);
+
+  const double deg = 3.14159265358979323846 / 180;
+  Eigen::Isometry3d base = Eigen::Isometry3d::Identity(), offset = Eigen::Isometry3d::Identity();
+  base.linear() = (Eigen::AngleAxisd(30 * deg, Eigen::Vector3d::UnitZ()) *
+                   Eigen::AngleAxisd(20 * deg, Eigen::Vector3d::UnitX())).toRotationMatrix();
+  base.translation() = Eigen::Vector3d(0.1, -0.05, 0.6);
+  offset.linear() = (Eigen::AngleAxisd(25 * deg, Eigen::Vector3d::UnitY()) *
+                     Eigen::AngleAxisd(-40 * deg, Eigen::Vector3d::UnitZ())).toRotationMatrix();
+  offset.translation() = Eigen::Vector3d(0.002, -0.003, 0.012);
+  const A in_code({mk::SectionParametersd{}.with_rest_length(0.2).with_radius(0.015).with_limits(-0.01, 0.05),
+                   mk::SectionParametersd{}.with_rest_length(0.15).with_radius(0.012).with_limits(0.0, 0.04)},
+                  {offset, Eigen::Isometry3d::Identity()}, base);
+  using Dyn = mk::ArmDynamics<A>;
+  typename Dyn::Physics p1, p2;
+  p1.with_mass(0.12).with_slice_inertia(Eigen::Vector3d(2e-4, 2.5e-4, 3e-4));
+  p1.bending_stiffness = 0.03;
+  p1.axial_stiffness = 900;
+  p1.rest_arc_length = 0.205;
+  p1.joint_stiffness = Eigen::Vector3d(10, 20, 30);
+  p1.joint_damping = Eigen::Vector3d::Constant(4);
+  p1.limit_stiffness = 5000;
+  p1.limit_tolerance = 0.1;
+  p2.with_mass(0.08).with_disc_inertia(0.012);
+  p2.bending_stiffness = 0.02;
+  p2.joint_damping = Eigen::Vector3d(1, 2, 3);
+  typename Dyn::Body tip;
+  tip.mass = 0.03;
+  tip.center = Eigen::Vector3d(0.004, -0.002, 0.015);
+  tip.inertia << 2e-5, 3e-7, -4e-7, 3e-7, 2.2e-5, 5e-7, -4e-7, 5e-7, 1.5e-5;
+  const Dyn dyn_code(in_code, {p1, p2}, {typename Dyn::Body{}, tip}, Eigen::Vector3d(0.5, -0.2, -9.7), 7);
+
+  EXPECT_LT((from_file.base().matrix() - base.matrix()).norm(), 1e-15);
+  EXPECT_LT((from_file.joint_offset(0).matrix() - offset.matrix()).norm(), 1e-15);
+  EXPECT_EQ(dyn_file.num_nodes(), 7);
+  EXPECT_EQ(dyn_file.gravity(), Eigen::Vector3d(0.5, -0.2, -9.7));
+  for (int k = 0; k < 2; ++k) {
+    EXPECT_EQ(dyn_file.rest_arc_length(k), dyn_code.rest_arc_length(k)) << k;
+    EXPECT_EQ(dyn_file.physics(k).joint_stiffness, dyn_code.physics(k).joint_stiffness) << k;
+    EXPECT_EQ(dyn_file.physics(k).limit_stiffness, dyn_code.physics(k).limit_stiffness) << k;
+    EXPECT_EQ(dyn_file.physics(k).limit_tolerance, dyn_code.physics(k).limit_tolerance) << k;
+  }
+  std::mt19937_64 rng(30);
+  for (int trial = 0; trial < 10; ++trial) {
+    const A::Joints q = mk::test::random_joints(dyn_file, rng), v = mk::test::random_velocity(dyn_file, rng);
+    for (const double xi : {0.7, 1.0, 1.6, 2.0})
+      EXPECT_LT((mk::pose(from_file, q, xi).matrix() - mk::pose(in_code, q, xi).matrix()).norm(), 1e-14) << xi;
+    const Eigen::MatrixXd M_file = mass_matrix_at(dyn_file, q), M_code = mass_matrix_at(dyn_code, q);
+    EXPECT_LT((M_file - M_code).norm(), 1e-12 * M_code.norm());
+    const Eigen::VectorXd h_file = bias_at(dyn_file, q, v), h_code = bias_at(dyn_code, q, v);
+    EXPECT_LT((h_file - h_code).norm(), 1e-12 * h_code.norm());
+  }
+  // Beyond the limits the penalty's stiffness and the stiffnesses of the joints and the axis count too.
+  const A::Joints beyond = (A::Joints(6) << 0.07, 0.02, -0.03, 0.01, 0.05, 0.0).finished();
+  const Eigen::VectorXd h_file = bias_at(dyn_file, beyond, A::Joints::Zero(6)),
+                        h_code = bias_at(dyn_code, beyond, A::Joints::Zero(6));
+  EXPECT_LT((h_file - h_code).norm(), 1e-12 * h_code.norm());
+}
+
 struct BadFile {
   const char* what;
   std::string text;

@@ -119,9 +119,12 @@ TYPED_TEST(BatchLanes, EveryModelMatchesTheScalarArm) {
     expect_rows_match<W>(mk::paper::prototype_arm<double, mk::Modal<11>>(), M, 1);
     expect_rows_match<W>(mk::paper::prototype_arm<double, mk::ModalFull>(), M, 2);
     expect_rows_match<W>(mk::paper::prototype_arm<double, mk::Modal<4>>(), M, 3);
+    // Plumbing only: the exact model has no lane kernels, so its batch is the scalar call per row, the
+    // same call these rows are compared with (strides, statuses and threads are what it checks).
     expect_rows_match<W>(mk::paper::prototype_arm<double, mk::Exact>(), M, 4);
   }
-  // CP: its NaN at the straight pose is the scalar path's too (Status::ok, as the paper has it).
+  // CP: its NaN at the straight pose is the scalar path's too (Status::ok, as the paper has it). Plumbing
+  // only, as for the exact model: CP's batch is the scalar call per row.
   expect_rows_match<W>(mk::paper::prototype_arm<double, mk::CurveParametric>(), 33, 5);
 }
 
@@ -159,6 +162,7 @@ TYPED_TEST(BatchLanes, OffsetsBaseMountRuntimeSizeAndKinds) {
 TEST(Batch, RoutedArmsGoRowByRow) {
   // A RoutedArm is not an Arm: the lane kernels cannot read its prepared sections, so its MSF
   // batches take the row-by-row path (they did not compile before; the Python package batches them).
+  // Plumbing only: each row is the scalar call it is compared with.
   using Tendons = mk::Arm<double, 2, mk::Modal<11>, mk::TendonPairs>;
   const auto t = mk::TendonPairsParametersd{}.with_length(0.12).with_radius(0.008).with_max_pull(0.012);
   Tendons::OffsetList twist{};

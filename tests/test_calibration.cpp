@@ -95,7 +95,7 @@ std::vector<std::pair<std::string, double>> common_truth() {
 // given) replaced by a gross error of 5-30 mm and 3-20 degrees.
 template <class A>
 mk::CalibrationSamples<double> record(const A& truth, const Eigen::VectorXd& zeros, int count, std::uint64_t seed,
-                                      bool noise = true, int outlier_every = 0) {
+                                      bool noise = true, int outlier_every = 0, double noise_scale = 1.0) {
   std::mt19937_64 rng(seed);
   mk::CalibrationSamples<double> samples;
   for (int i = 0; i < count; ++i) {
@@ -103,7 +103,7 @@ mk::CalibrationSamples<double> record(const A& truth, const Eigen::VectorXd& zer
     mk::CalibrationSample<double> sample{q - zeros, {}};
     for (int k = 1; k <= truth.num_sections(); ++k) {
       const Eigen::Isometry3d T = mk::pose(truth, q, double(k), mk::JointFrame::before_offset);
-      Eigen::Isometry3d seen = noise ? mk::test::noisy(T, rng) : T;
+      Eigen::Isometry3d seen = noise ? mk::test::noisy(T, rng, noise_scale) : T;
       if (outlier_every > 0 && i % outlier_every == 0 && k == 2) {
         const Eigen::Vector3d dir =
             Eigen::Vector3d(mk::test::gaussian(rng), mk::test::gaussian(rng), mk::test::gaussian(rng));
@@ -194,18 +194,22 @@ TEST(Calibration, RecoversARoutedTendonArmWithinThreeStandardErrors) {
   EXPECT_LT(after, 0.5 * mk::test::kPositionSigma);  // below the noise of one frame: 200 of them averaged
 }
 
-TEST(Calibration, TheCovarianceIsTheSpreadOfTheEstimates) {
-  // Over 30 recordings (seeds), the error e of the 16 estimates against the truth: with an honest
-  // covariance C, e^T C^-1 e is chi-square with 16 degrees of freedom, and its sum over the seeds
-  // chi-square with 480: mean 480, standard deviation sqrt(960). Each error in its own standard
-  // errors is unit normal too.
+namespace {
+void expect_honest_covariance(double noise) {
   const TendonArm nominal = tendon_arm(false), truth = tendon_arm(true);
   const auto table = tendon_truth();
   double chi2 = 0, z2 = 0;
   int dof = 0;
+  mk::CalibrationOptions options;
+  if (noise > 1) {  // plain least squares: Huber's loss and the outlier test are set at the stated sigma
+    options.huber = 0;
+    options.reject_outliers = false;
+    options.max_residual = 1.5 * noise;  // a noisier tracker than stated is a poor fit otherwise
+  }
   for (std::uint64_t seed = 100; seed < 130; ++seed) {
-    const auto c = mk::calibrate(nominal, record(truth, kTendonZeros, 200, seed));
-    ASSERT_EQ(c.status, mk::CalibrationStatus::ok) << "seed " << seed;
+    const auto c = mk::calibrate(nominal, record(truth, kTendonZeros, 200, seed, true, 0, noise), options);
+    ASSERT_EQ(c.status, mk::CalibrationStatus::ok) << "seed " << seed << ", noise " << noise << " sigma";
+    EXPECT_NEAR(c.residual_rms, noise, 0.05 * noise);
     Eigen::VectorXd e(c.parameters.size());
     for (std::size_t j = 0; j < c.parameters.size(); ++j) {
       e[static_cast<Eigen::Index>(j)] = c.parameters[j].estimate - truth_of(c.parameters[j].name, table);
@@ -215,10 +219,25 @@ TEST(Calibration, TheCovarianceIsTheSpreadOfTheEstimates) {
     dof += static_cast<int>(e.size());
   }
   std::printf(
-      "[tendon, 30 seeds] sum of e^T C^-1 e %.1f for %d degrees of freedom (sd %.1f); RMS error %.3f standard errors\n",
-      chi2, dof, std::sqrt(2.0 * dof), std::sqrt(z2 / dof));
-  EXPECT_NEAR(chi2, dof, 3 * std::sqrt(2.0 * dof));
+      "[tendon, 30 seeds, noise %.0f x the stated sigma] sum of e^T C^-1 e %.1f for %d degrees of freedom (sd %.1f); "
+      "RMS error %.3f standard errors\n",
+      noise, chi2, dof, std::sqrt(2.0 * dof), std::sqrt(z2 / dof));
+  EXPECT_NEAR(chi2, dof, 3 * std::sqrt(2.0 * dof)) << "noise " << noise << " sigma";
 }
+}  // namespace
+
+TEST(Calibration, TheCovarianceIsTheSpreadOfTheEstimates) {
+  // Over 30 recordings (seeds), the error e of the 16 estimates against the truth: with an honest
+  // covariance C, e^T C^-1 e is chi-square with 16 degrees of freedom, and its sum over the seeds
+  // chi-square with 480: mean 480, standard deviation sqrt(960). Each error in its own standard
+  // errors is unit normal too. Recorded at the stated sigma and at twice it: the covariance scales
+  // with the residual's variance, so a covariance from the stated sigma alone fails the second
+  // (its chi-square would be four times the degrees of freedom).
+  for (const double noise : {1.0, 2.0}) {
+    expect_honest_covariance(noise);
+  }
+}
+
 
 TEST(Calibration, NamesWhatTheDataCannotSeeAndFitsTheRest) {
   // An extensor section's rest length and the mean of its actuators' zeros move s alike: the data
@@ -346,6 +365,111 @@ TEST(Calibration, AModelThatDoesNotFitIsPoorFitNotOutliers) {
   EXPECT_GT(c.residual_rms, 10.0);    // over every observation: none set aside
   EXPECT_GT(c.outliers.size(), 25u);  // beyond the threshold, reported, yet kept in the fit
   EXPECT_GT(c.position_rms, 10 * mk::test::kPositionSigma);
+}
+
+// ---- frames that are not the identity, and the tool offset -------------------------------------------
+// What the tracker sees is composed here by hand: tracker_from_world * pose(xi) * F for a tracked body
+// with frame offset F, tracker_from_world * (pose(xi) * m) for a marker at m. Noise-free, the true arm
+// must come back to rounding; the tracker frame dropped, or an offset composed on the wrong side, leave
+// millimetres in the parameters.
+TEST(Calibration, FitsRingsAndABodySeenInATiltedTrackerFrame) {
+  const TendonArm nominal = tendon_arm(false), truth = tendon_arm(true);
+  const Eigen::Isometry3d world_from_tracker = rigid(0.8, Eigen::Vector3d(-0.3, 1, 0.4), {1.2, -0.4, 0.3});
+  const Eigen::Isometry3d body = rigid(0.9, Eigen::Vector3d(1, -2, 0.7), {0.011, -0.017, 0.024});  // on section 1
+  std::mt19937_64 rng(12);
+  mk::CalibrationSamples<double> samples;
+  for (int i = 0; i < 40; ++i) {
+    const TendonArm::Joints q = mk::test::random_feasible(truth, rng);
+    mk::CalibrationSample<double> sample{q - kTendonZeros, {}};
+    sample.observations.world_from_tracker = world_from_tracker;
+    const Eigen::Isometry3d tracker_from_world = world_from_tracker.inverse();
+    sample.observations.frames.push_back(
+        {1.0, tracker_from_world * mk::pose(truth, q, 1.0, mk::JointFrame::before_offset) * body, body});
+    const Eigen::Isometry3d tip = mk::pose(truth, q, 2.0, mk::JointFrame::before_offset);
+    for (int m = 0; m < 3; ++m) {
+      const double a = 2 * kPi * m / 3 + 0.2;
+      const Eigen::Vector3d offset(0.014 * std::cos(a), 0.014 * std::sin(a), 0.003);
+      sample.observations.points.push_back({2.0, tracker_from_world * (tip * offset), offset});
+    }
+    samples.push_back(sample);
+  }
+  const auto c = mk::calibrate(nominal, samples);
+  print_report("tendon, rings in a tracker frame", c);
+  ASSERT_EQ(c.status, mk::CalibrationStatus::ok);
+  EXPECT_EQ(c.rank, 16);
+  const auto table = tendon_truth();
+  for (const auto& p : c.parameters)
+    EXPECT_NEAR(p.estimate, truth_of(p.name, table), 1e-8) << p.name;
+  EXPECT_LT(tip_error(c.arm, c.zeros, truth, kTendonZeros), 1e-9);
+  // Read as if the tracker were the world, the base mount takes the tracker frame up: the same data
+  // fits with the base the tracker sees, inverse(world_from_tracker) * the true base.
+  for (auto& sample : samples) sample.observations.world_from_tracker = Eigen::Isometry3d::Identity();
+  const auto blind = mk::calibrate(nominal, samples);
+  EXPECT_LT((blind.arm.chain().base().matrix() - (world_from_tracker.inverse() * truth.chain().base()).matrix()).norm(),
+            1e-8);
+}
+
+TEST(Calibration, SaysTheToolOffsetIsUnseenWhenEveryMarkerIsBeforeIt) {
+  // Observations at xi = N are the last section's tip before its joint offset, the tool: nothing the
+  // tracker sees moves with the tool offset's six corrections, and the calibration names all six
+  // unidentifiable, leaves them at zero (to rounding), and fits the rest as without them.
+  const TendonArm nominal = tendon_arm(false), truth = tendon_arm(true);
+  const auto samples = record(truth, kTendonZeros, 200, 1);
+  mk::CalibrationOptions options;
+  options.tool_offset = true;
+  const auto c = mk::calibrate(nominal, samples, options);
+  print_report("tendon, tool offset asked for", c);
+  ASSERT_EQ(c.status, mk::CalibrationStatus::ok);
+  EXPECT_EQ(c.parameters.size(), 16u + 6u);
+  EXPECT_EQ(c.rank, 16);
+  ASSERT_EQ(c.unidentifiable.size(), 6u);
+  for (const char* axis : {"x", "y", "z", "rx", "ry", "rz"}) {
+    const auto* p = c.find(std::string("offset2.") + axis);
+    ASSERT_NE(p, nullptr) << axis;
+    EXPECT_EQ(p->group, mk::ParameterGroup::tool_offset);
+    EXPECT_FALSE(p->identifiable) << axis;
+    EXPECT_TRUE(std::isinf(p->standard_error)) << axis;
+    EXPECT_LT(std::abs(p->estimate), 1e-9) << axis;  // left where it was, to the solver's rounding
+  }
+  for (const auto& d : c.unidentifiable) {
+    ASSERT_EQ(d.terms.size(), 1u) << d.description;  // each a tool correction alone, tied to nothing seen
+    EXPECT_EQ(c.parameters[static_cast<std::size_t>(d.terms[0].first)].group, mk::ParameterGroup::tool_offset);
+  }
+  EXPECT_LT((c.arm.chain().joint_offset(1).matrix() - nominal.chain().joint_offset(1).matrix()).norm(), 1e-9);
+  expect_within_three_sigma(c.parameters, tendon_truth());
+}
+
+TEST(Calibration, AppliesEachCorrectionInItsNominalFramesOwnAxes) {
+  // Where a correction [Exp(r), t] goes: right-multiplied onto the nominal transform (docs/calibration.md),
+  // so that t and r are in that frame's own axes. Built here with Eigen's AngleAxis from the tool
+  // correction's six values; the tool frame a tracked body on the tool would see is tip_pose, and a
+  // body there with frame offset F reads as tip_pose * F.
+  const TendonArm nominal = tendon_arm(false);
+  mk::CalibrationOptions options;
+  options.geometry = options.joint_offsets = options.actuator_zeros = false;
+  options.tool_offset = true;
+  const mk::detail::ParameterSet<TendonArm> set(nominal, options);
+  ASSERT_EQ(set.size(), 12);
+  const Eigen::Matrix<double, 6, 1> base_twist = (Eigen::Matrix<double, 6, 1>() << 0.003, -0.002, 0.004, 0.02, -0.03, 0.05).finished();
+  const Eigen::Matrix<double, 6, 1> tool_twist = (Eigen::Matrix<double, 6, 1>() << 0.01, 0.02, 0.035, -0.1, 0.25, 0.3).finished();
+  std::vector<double> theta(12);
+  for (int c = 0; c < 6; ++c) theta[static_cast<std::size_t>(c)] = base_twist[c], theta[static_cast<std::size_t>(6 + c)] = tool_twist[c];
+  const TendonArm moved = set.arm(nominal, theta);
+  const auto by_hand = [](const Eigen::Matrix<double, 6, 1>& twist) {
+    const Eigen::Vector3d r = twist.tail<3>();
+    return rigid(r.norm(), r, twist.head<3>());
+  };
+  EXPECT_TRUE(moved.chain().base().isApprox(nominal.chain().base() * by_hand(base_twist), 1e-14));
+  std::mt19937_64 rng(3);
+  const Eigen::Isometry3d F = rigid(0.7, Eigen::Vector3d(2, -1, 0.3), {0.01, 0.02, -0.005});
+  for (int i = 0; i < 20; ++i) {
+    const TendonArm::Joints q = mk::test::random_feasible(nominal, rng);
+    const Eigen::Isometry3d tip_before = mk::pose(nominal, q, 2.0, mk::JointFrame::before_offset);
+    const Eigen::Isometry3d expected =
+        nominal.chain().base() * by_hand(base_twist) * nominal.chain().base().inverse() * tip_before *
+        nominal.chain().joint_offset(1) * by_hand(tool_twist) * F;
+    EXPECT_LT(((mk::tip_pose(moved, q) * F).matrix() - expected.matrix()).norm(), 1e-12) << "sample " << i;
+  }
 }
 
 // ---- every kind: noise-free data read back to rounding --------------------------------------------

@@ -55,7 +55,9 @@ void expect_bound_holds(const Arm& arm, const char* name) {
   }
   EXPECT_LE(farthest, bound.distance) << name;
   EXPECT_LE(most_turned, bound.angle) << name;
-  EXPECT_GT(farthest, 0.5 * bound.distance) << name << ": a bound this loose shows nothing";
+  // The farthest of 20000 samples came to 0.85-0.97 of the bound (the extensors' lowest: the straight,
+  // fully extended arm is rarely drawn); 0.8 leaves room for the sampling, not for a loose bound.
+  EXPECT_GT(farthest, 0.8 * bound.distance) << name << ": a bound this loose shows nothing";
   std::printf("%-28s reach bound %.4f m (farthest sampled %.4f), bend bound %.3f rad (most turned %.3f)\n", name,
               bound.distance, farthest, bound.angle, most_turned);
 }
@@ -85,14 +87,14 @@ void expect_shown_unreachable(const Arm& arm, const char* name) {
   const mk::ReachBound bound = mk::reach_bound(arm);
   const auto& base = mk::chain_of(arm).base();
   const Eigen::Vector3d far = base * Eigen::Vector3d(0.0, 0.0, bound.distance * 1.1);
-  const auto r = mk::solve_pose(arm, far, Eigen::Matrix3d(base.linear()), arm.zero_joints());
+  const auto r = mk::solve_pose(arm, far, Eigen::Matrix3d(base.linear()), arm.zero_joints(), mk::test::untimed());
   EXPECT_EQ(r.status, mk::SolveStatus::unreachable) << name;
   EXPECT_NE(std::string(r.detail).find("farther"), std::string::npos) << name << ": " << r.detail;
   EXPECT_TRUE(mk::within_limits(arm, r.q)) << name;
   const auto p = mk::solve_position(arm, far, arm.zero_joints());
   EXPECT_EQ(p.status, mk::SolveStatus::unreachable) << name;
   EXPECT_NE(std::string(p.detail).find("farther"), std::string::npos) << name << ": " << p.detail;
-  const auto a = mk::solve_aim(arm, far, Eigen::Vector3d::UnitZ(), arm.zero_joints());
+  const auto a = mk::solve_aim(arm, far, Eigen::Vector3d::UnitZ(), arm.zero_joints(), mk::test::untimed());
   EXPECT_EQ(a.status, mk::SolveStatus::unreachable) << name;
 }
 
@@ -120,12 +122,13 @@ TEST(Unreachable, AnOrientationNoFeasibleQGives) {
       Eigen::Matrix3d(arm.base().linear()) * Eigen::AngleAxisd(2.5, Eigen::Vector3d::UnitX()).toRotationMatrix();
   const Eigen::Vector3d p = mk::tip_pose(arm, arm.zero_joints()).translation();
   for (const auto& r :
-       {mk::solve_pose(arm, p, R, arm.zero_joints()), mk::solve_orientation(arm, R, arm.zero_joints())}) {
+       {mk::solve_pose(arm, p, R, arm.zero_joints(), mk::test::untimed()),
+        mk::solve_orientation(arm, R, arm.zero_joints(), mk::test::untimed())}) {
     EXPECT_EQ(r.status, mk::SolveStatus::unreachable);
     EXPECT_NE(std::string(r.detail).find("bend"), std::string::npos) << r.detail;
     EXPECT_TRUE(mk::within_limits(arm, r.q));
   }
-  const auto aim = mk::solve_aim(arm, p, Eigen::Vector3d(R.col(2)), arm.zero_joints());
+  const auto aim = mk::solve_aim(arm, p, Eigen::Vector3d(R.col(2)), arm.zero_joints(), mk::test::untimed());
   EXPECT_EQ(aim.status, mk::SolveStatus::unreachable) << aim.detail;
 }
 

@@ -250,7 +250,9 @@ TEST(Sensing, HoldsTheLengthOfAnInextensibleSection) {
   const auto estimate = mk::estimate_shape(arm, tip_frames(arm, q, &rng));
   EXPECT_EQ(estimate.sections[0].s, 0.12);
   EXPECT_EQ(estimate.sections[0].s_sigma, 0.0);
-  EXPECT_LT((estimate.q - q).norm(), 5 * estimate.joint_sigma.norm());
+  for (int j = 0; j < 2; ++j) EXPECT_LT(std::abs(estimate.q[j] - q[j]), 3 * estimate.joint_sigma[j]) << j;
+  // Noise-free, the bend itself, to rounding.
+  EXPECT_LT((mk::estimate_shape(arm, tip_frames(arm, q, nullptr)).q - q).norm(), 1e-10);
 }
 
 TEST(Sensing, ReportsAPoorFitForAShapeTheModelCannotTake) {
@@ -313,6 +315,71 @@ TEST(Sensing, TakesTheTrackerFrame) {
   tracker.world_from_tracker = rigid(-1.1, Eigen::Vector3d(0.2, 1, 0.5), Eigen::Vector3d(2, 1, 0));
   for (auto& o : tracker.frames) o.measured = tracker.world_from_tracker.inverse() * o.measured;
   EXPECT_LT((mk::estimate_shape(arm, tracker).q - q).norm(), 1e-10);
+}
+
+// ---- frames that are not the identity, judged from outside -----------------------------------------
+// The measurements are made here by composing transforms by hand: a tracked body at xi seen as
+// tracker_from_world * pose(xi) * F, a marker as tracker_from_world * (pose(xi) * m). An offset composed
+// on the wrong side (F * pose), its inverse used for it, or a tracker frame dropped each move q by
+// millimetres of joint, far beyond the 1e-9 asked here.
+
+// Tilted, non-symmetric rigid transforms: a turn about a skew axis and a translation off every axis.
+Eigen::Isometry3d tilted_body(int k) {
+  return rigid(0.6 + 0.35 * k, Eigen::Vector3d(1.0, -2.0, 0.5 + k), Eigen::Vector3d(0.012, -0.02 + 0.004 * k, 0.031));
+}
+const Eigen::Isometry3d kTrackerInWorld = rigid(-1.1, Eigen::Vector3d(0.2, 1, 0.5), Eigen::Vector3d(2, 1, -0.3));
+
+template <class A>
+typename A::Joints bent_joints(const A& arm) {
+  const auto& chain = mk::chain_of(arm);
+  typename A::Kind::template Joints<double> lower, upper;
+  A::Kind::limits(chain.sections()[0], lower, upper);
+  const double length = A::Kind::configuration(chain.sections()[0], ((lower + upper) / 2).eval()).arc_length();
+  const typename A::Joints q_chain = chain_joints_for(chain, path_point(50, 120, arm.num_sections(), length));
+  if constexpr (mk::kMapsJoints<A>) {
+    return arm.motors(q_chain);
+  } else {
+    return q_chain;
+  }
+}
+
+template <class Kind>
+class SensingTiltedFrames : public ::testing::Test {};
+TYPED_TEST_SUITE(SensingTiltedFrames, Kinds);
+
+TYPED_TEST(SensingTiltedFrames, ReadsBodiesOffTheBackboneThroughTheirOffsets) {
+  const auto arm = wide_arm<TypeParam>(2);
+  const auto q = bent_joints(arm);
+  mk::Observationsd obs;
+  for (const double xi : {0.6, 1.0, 2.0}) {
+    const Eigen::Isometry3d F = tilted_body(static_cast<int>(10 * xi));
+    obs.frames.push_back({xi, mk::pose(arm, q, xi, mk::JointFrame::before_offset) * F, F});
+  }
+  const auto estimate = mk::estimate_shape(arm, obs);
+  EXPECT_EQ(estimate.status, mk::SensingStatus::ok);
+  EXPECT_LT((estimate.q - q).norm(), 1e-9) << TypeParam::name() << ": " << (estimate.q - q).transpose();
+}
+
+TYPED_TEST(SensingTiltedFrames, ReadsRingsAndBodiesInATiltedTrackerFrame) {
+  const auto arm = wide_arm<TypeParam>(2);
+  const auto q = bent_joints(arm);
+  mk::Observationsd obs;
+  obs.world_from_tracker = kTrackerInWorld;
+  const Eigen::Isometry3d tracker_from_world = kTrackerInWorld.inverse();
+  const Eigen::Isometry3d F = tilted_body(3);
+  obs.frames.push_back({1.0, tracker_from_world * mk::pose(arm, q, 1.0, mk::JointFrame::before_offset) * F, F});
+  const Eigen::Isometry3d tip = mk::pose(arm, q, 2.0, mk::JointFrame::before_offset);
+  for (int m = 0; m < 3; ++m) {  // a ring of 15 mm radius, 4 mm above the tip disc
+    const double a = 2 * kPi * m / 3 + 0.3;
+    const Eigen::Vector3d offset(0.015 * std::cos(a), 0.015 * std::sin(a), 0.004);
+    obs.points.push_back({2.0, tracker_from_world * (tip * offset), offset});
+  }
+  const auto estimate = mk::estimate_shape(arm, obs);
+  EXPECT_EQ(estimate.status, mk::SensingStatus::ok);
+  EXPECT_LT((estimate.q - q).norm(), 1e-9) << TypeParam::name() << ": " << (estimate.q - q).transpose();
+  // The same markers read as if the tracker were the world: the tracker frame is no small term.
+  obs.world_from_tracker = Eigen::Isometry3d::Identity();
+  EXPECT_GT((mk::estimate_shape(arm, obs).q - q).norm(), 1e-3);
 }
 
 TEST(SectionConfiguration, ReadsBendsBeyond180Degrees) {

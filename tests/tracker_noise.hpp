@@ -20,12 +20,13 @@ inline double gaussian(std::mt19937_64& rng) {  // Box-Muller on the test's own 
   return std::sqrt(-2.0 * std::log(u)) * std::cos(2.0 * kPi * v);
 }
 
-// T seen by the tracker: 0.2 mm per axis on its position, 0.2 degrees per axis on its rotation.
-inline Eigen::Isometry3d noisy(const Eigen::Isometry3d& T, std::mt19937_64& rng) {
+// T seen by the tracker: 0.2 mm per axis on its position, 0.2 degrees per axis on its rotation (times
+// scale: a tracker noisier than its stated sigma).
+inline Eigen::Isometry3d noisy(const Eigen::Isometry3d& T, std::mt19937_64& rng, double scale = 1.0) {
   const Eigen::Vector3d dp(gaussian(rng), gaussian(rng), gaussian(rng)), w(gaussian(rng), gaussian(rng), gaussian(rng));
   Eigen::Isometry3d N = T;
-  N.translation() += kPositionSigma * dp;
-  const Eigen::Vector3d r = kRotationSigma * w;
+  N.translation() += scale * kPositionSigma * dp;
+  const Eigen::Vector3d r = scale * kRotationSigma * w;
   N.linear() = T.linear() * Eigen::AngleAxisd(r.norm(), r.normalized()).toRotationMatrix();
   return N;
 }

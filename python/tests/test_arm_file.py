@@ -172,6 +172,59 @@ def test_units_and_a_hand_written_file(tmp_path):
     np.testing.assert_allclose(arm.tip_pose(arm.zero_joints())[:3, 3], [0, 0, 0.6 - 0.33], atol=1e-15)
 
 
+def test_rotation_matrices_are_read_by_rows_and_every_physical_field_counts(tmp_path):
+    """Rotations given as matrices by rows, as docs/arm_file.md says, not symmetric (a matrix read by
+    columns shows), a tip body and every physical field: the same arm and dynamics as built here from
+    the numbers the file means, Rz(30 deg) Rx(20 deg) and Ry(25 deg) Rz(-40 deg) by numpy."""
+    c, s = np.cos, np.sin
+    a, b = np.radians(30), np.radians(20)
+    base = np.eye(4)
+    base[:3, :3] = np.array([[c(a), -s(a), 0], [s(a), c(a), 0], [0, 0, 1]]) @ np.array([[1, 0, 0], [0, c(b), -s(b)], [0, s(b), c(b)]])
+    base[:3, 3] = [0.1, -0.05, 0.6]
+    a, b = np.radians(25), np.radians(-40)
+    offset = np.eye(4)
+    offset[:3, :3] = np.array([[c(a), 0, s(a)], [0, 1, 0], [-s(a), 0, c(a)]]) @ np.array([[c(b), -s(b), 0], [s(b), c(b), 0], [0, 0, 1]])
+    offset[:3, 3] = [0.002, -0.003, 0.012]
+    rows = lambda R: [[repr(float(x)) for x in row] for row in R[:3, :3]]  # noqa: E731
+    matrix = lambda R: "[" + ", ".join("[" + ", ".join(r) + "]" for r in rows(R)) + "]"  # noqa: E731
+    path = write(tmp_path, """{
+      "modalkin_arm": 1, "kind": "extensors",
+      "base": {"translation": [0.1, -0.05, 0.6], "rotation": BASE},
+      "sections": [
+        {"rest_length": 0.2, "radius": 0.015, "l_min": -0.01, "l_max": 0.05,
+         "joint_offset": {"translation": [0.002, -0.003, 0.012], "rotation": OFFSET},
+         "physics": {"mass": 0.12, "slice_inertia": [2e-4, 2.5e-4, 3e-4], "bending_stiffness": 0.03,
+                     "axial_stiffness": 900, "rest_arc_length": 0.205, "joint_stiffness": [10, 20, 30],
+                     "joint_damping": 4, "limit_stiffness": 5000, "limit_tolerance": 0.1}},
+        {"rest_length": 0.15, "radius": 0.012, "l_min": 0.0, "l_max": 0.04,
+         "physics": {"mass": 0.08, "disc_radius": 0.012, "bending_stiffness": 0.02, "joint_damping": [1, 2, 3]},
+         "tip_body": {"mass": 0.03, "center": [0.004, -0.002, 0.015],
+                      "inertia": [2e-5, 3e-7, -4e-7, 3e-7, 2.2e-5, 5e-7, -4e-7, 5e-7, 1.5e-5]}}
+      ],
+      "dynamics": {"gravity": [0.5, -0.2, -9.7], "quadrature_nodes": 7}
+    }""".replace("BASE", matrix(base)).replace("OFFSET", matrix(offset)))
+    from_file = mk.Dynamics.load(path)
+    np.testing.assert_allclose(from_file.arm.base, base, rtol=0, atol=1e-15)
+    np.testing.assert_allclose(from_file.arm.joint_offsets[0], offset, rtol=0, atol=1e-15)
+    arm = mk.Arm([mk.SectionParameters(0.2, 0.015, -0.01, 0.05), mk.SectionParameters(0.15, 0.012, 0.0, 0.04)],
+                 [offset, np.eye(4)], base, model="exact")
+    physics = [mk.SectionPhysics(0.12, [2e-4, 2.5e-4, 3e-4], bending_stiffness=0.03, axial_stiffness=900,
+                                 rest_arc_length=0.205, joint_stiffness=[10, 20, 30], joint_damping=4,
+                                 limit_stiffness=5000, limit_tolerance=0.1),
+               mk.SectionPhysics(0.08, bending_stiffness=0.02, joint_damping=[1, 2, 3], disc_radius=0.012)]
+    inertia = np.array([[2e-5, 3e-7, -4e-7], [3e-7, 2.2e-5, 5e-7], [-4e-7, 5e-7, 1.5e-5]])
+    tips = [mk.TipBody(), mk.TipBody(0.03, [0.004, -0.002, 0.015], inertia)]
+    in_code = mk.Dynamics(arm, physics, tips, [0.5, -0.2, -9.7], 7)
+    rng = np.random.default_rng(31)
+    lo, hi = arm.lower_limits, arm.upper_limits
+    for q in list(lo + rng.random((8, 6)) * (hi - lo)) + [np.array([0.07, 0.02, -0.03, 0.01, 0.05, 0.0])]:
+        np.testing.assert_allclose(from_file.arm.pose(q, 1.6), arm.pose(q, 1.6), rtol=0, atol=1e-14)
+        M = in_code.mass_matrix(q)
+        np.testing.assert_allclose(from_file.mass_matrix(q), M, rtol=0, atol=1e-12 * np.abs(M).max())
+        h = in_code.holding_forces(q)  # gravity, the stiffnesses, the limits' penalty beyond them
+        np.testing.assert_allclose(from_file.holding_forces(q), h, rtol=0, atol=1e-12 * np.abs(h).max())
+
+
 def test_the_name_is_kept(tmp_path):
     """An arm file's name survives load, save, to_dict, from_dict and pickling; an arm built in Python
     has none until given one."""

@@ -90,6 +90,31 @@ def test_recovers_the_hanging_tendon_arm_within_three_standard_errors():
     assert cal.covariance.shape == (16, 16) and "status=ok" in repr(cal)
 
 
+def test_rings_and_a_body_seen_in_a_tilted_tracker_frame_give_the_true_arm():
+    """Noise-free, the tracker in its own frame: a body on section 1 with a tilted frame offset and a ring
+    of three markers on the tip, composed here by hand. The true arm comes back to rounding."""
+    nominal, truth = tendon_arm(False), tendon_arm(True)
+    world_from_tracker = rigid([0.2, -0.7, 0.3], [1.2, -0.4, 0.3])
+    tracker_from_world = np.linalg.inv(world_from_tracker)
+    body = rigid([0.5, -0.9, 0.35], [0.011, -0.017, 0.024])
+    angles = 0.2 + 2 * math.pi * np.arange(3) / 3
+    ring = np.stack([0.014 * np.cos(angles), 0.014 * np.sin(angles), np.full(3, 0.003)], axis=1)
+    Q = random_joints(truth, 40, seed=12)
+    frames = np.array([[tracker_from_world @ truth.pose(q, 1.0, mk.JointFrame.before_offset) @ body] for q in Q])
+    tips = np.array([tracker_from_world @ truth.pose(q, 2.0, mk.JointFrame.before_offset) for q in Q])
+    points = np.einsum("sij,pj->spi", tips[:, :3, :3], ring) + tips[:, None, :3, 3]
+    seen = dict(frame_xi=[1.0], frame_offsets=[body], points=points, point_xi=[2.0] * 3, point_offsets=ring)
+    cal = nominal.calibrate(Q - ZEROS, frames, **seen, world_from_tracker=world_from_tracker)
+    assert cal.ok and cal.rank == 16
+    table = truth_table()
+    np.testing.assert_allclose(cal.estimate, [table[n] for n in cal.names], rtol=0, atol=1e-8)
+    assert tip_error(cal.arm, cal.zeros, truth) < 1e-9
+    # Read as if the tracker were the world, the base mount takes the tracker frame up: it fits the
+    # same data with the base the tracker sees, inv(world_from_tracker) @ the true base.
+    blind = nominal.calibrate(Q - ZEROS, frames, **seen, check="none")
+    np.testing.assert_allclose(blind.arm.base, tracker_from_world @ truth.base, rtol=0, atol=1e-8)
+
+
 def test_keeps_the_arms_model_and_writes_the_calibrated_arm_to_a_file(tmp_path):
     nominal, truth = tendon_arm(False, model="msf11"), tendon_arm(True)
     commands, frames = record(truth, 60, seed=2)

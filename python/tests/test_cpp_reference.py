@@ -9,6 +9,7 @@ reached judged by the module's own pose, and the solution found from the same st
 never the iteration counts."""
 
 import json
+import math
 import os
 import subprocess
 
@@ -88,3 +89,42 @@ def test_paper_scenarios_are_the_cpp_ones():
         np.testing.assert_allclose(getattr(paper, name)(7), expected[name], rtol=0, atol=1e-13, err_msg=name)
     np.testing.assert_allclose(paper.line_orientations(), expected["line_orientations"], rtol=0, atol=1e-13)
     np.testing.assert_array_equal(paper.sweep_position(), expected["sweep_position"])
+
+
+def rotation_angle(A, B):
+    """The angle between two rotations from the chord |A - B|_F = 2 sqrt(2) sin(angle / 2), each first taken
+    to its nearest rotation (U V^T of its SVD: a truncated model's R is orthonormal only to its order),
+    apart from the library's log map."""
+    def nearest(R):
+        U, _, Vt = np.linalg.svd(np.asarray(R, dtype=float))
+        return U @ Vt
+    chord = np.linalg.norm(nearest(A) - nearest(B))
+    return 2.0 * np.arcsin(min(1.0, chord / (2.0 * np.sqrt(2.0))))
+
+
+def test_pose_and_orientation_solves_reach_the_cpp_targets(cases):
+    """The same targets as C++'s: the same status, the pose reached judged by the arm's pose and the
+    chord angle above (a rotation read transposed reaches R^T, about as reachable, and fails here),
+    and the C++ answer reaching it too by the module's own pose. The solver stops at 1e-6 rad by its
+    own measure; 2e-6 here leaves room for a truncated model's rotation, orthonormal only to its order."""
+    for case in cases:
+        arm = arm_of(case)
+        for solve in case["pose_solves"]:
+            p = np.asarray(solve["position"])
+            R = np.asarray(solve["rotation"]).reshape(3, 3)
+            zeros = np.zeros(arm.num_joints)
+            r = mk.solve_pose(arm, p, R, zeros, max_time=math.inf)
+            o = mk.solve_orientation(arm, R, zeros, max_time=math.inf)
+            assert r.status.name == solve["pose_status"] and o.status.name == solve["orientation_status"], case["kind"]
+            # The same solution from the same start: to 1e-9 for the pose (the builds' roundings part it by
+            # 5e-12 at most), 1e-6 for the orientation alone, whose free joints drift with them (8e-9 seen).
+            np.testing.assert_allclose(r.q, solve["pose_q"], rtol=0, atol=1e-9, err_msg=case["kind"])
+            np.testing.assert_allclose(o.q, solve["orientation_q"], rtol=0, atol=1e-6, err_msg=case["kind"])
+            for q, converged in ((r.q, r.ok), (np.asarray(solve["pose_q"]), solve["pose_status"] == "converged")):
+                if converged:
+                    T = arm.pose(q)
+                    assert np.linalg.norm(T[:3, 3] - p) <= 1e-7 and rotation_angle(T[:3, :3], R) <= 2e-6, case["kind"]
+            for q, converged in ((o.q, o.ok), (np.asarray(solve["orientation_q"]),
+                                              solve["orientation_status"] == "converged")):
+                if converged:
+                    assert rotation_angle(arm.pose(q)[:3, :3], R) <= 2e-6, case["kind"]

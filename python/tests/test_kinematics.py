@@ -34,9 +34,10 @@ def test_pose_is_the_constant_curvature_arm(kind, model):
             np.testing.assert_allclose(arm.pose(q, xi), expected, rtol=0, atol=1e-12)
 
 
-# The largest msf11 tip error of the 50 seeded configurations below, measured (numpy's PCG64 draws the
-# same numbers on every machine).
-WORST_MSF11_TIP = 3.414e-5
+# A regression pin, not a reference: the largest msf11 tip error of the 50 seeded configurations below,
+# as this code computed it (numpy's PCG64 draws the same numbers on every machine). It catches a change
+# in the truncation; the reference is the paper's bound of 1e-4 m, asserted beside it.
+WORST_MSF11_TIP_PIN = 3.414e-5
 
 
 def test_prototype_is_the_constant_curvature_arm_to_its_truncation(prototype):
@@ -48,7 +49,8 @@ def test_prototype_is_the_constant_curvature_arm_to_its_truncation(prototype):
         np.testing.assert_allclose(exact.pose(q), cc.pose_of(prototype_design(), q, 3.0, cc.extensor_configuration),
                                    atol=1e-12)
         worst = max(worst, np.abs(prototype.pose(q)[:3, 3] - exact.pose(q)[:3, 3]).max())
-    assert WORST_MSF11_TIP * 0.99 < worst < WORST_MSF11_TIP * 1.01, worst
+    assert worst < 1e-4, worst  # the paper's Figure 12 bound
+    assert WORST_MSF11_TIP_PIN * 0.99 < worst < WORST_MSF11_TIP_PIN * 1.01, worst  # the regression pin
     np.testing.assert_allclose(prototype.pose(np.zeros(9))[:3, 3], [0, 0, 0.45], rtol=0, atol=1e-15)
 
 

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 import modalkin as mk
-from modalkin.transforms import rotation
+from modalkin.transforms import rigid, rotation
 from conftest import base_mount, kind_arms, random_joints
 
 SIGMA_P, SIGMA_R = 2e-4, math.radians(0.2)
@@ -80,6 +80,45 @@ def test_a_tracker_frame_other_than_the_world():
     frames = np.linalg.inv(world_from_tracker) @ tip_frames(arm, mu)
     est = arm.estimate_shape(frames, world_from_tracker=world_from_tracker)
     np.testing.assert_allclose(est.q, mu, atol=1e-10)
+
+
+# Frames that are not the identity, composed here by hand: a tracked body at xi with frame offset F is
+# seen at tracker_from_world @ pose(xi) @ F, a marker at m at tracker_from_world @ pose(xi) @ [m, 1]. An
+# offset composed on the wrong side, its inverse used for it, or the tracker frame dropped would move q
+# by millimetres of joint, far beyond the 1e-9 asked here.
+BODIES = [rigid([0.4, -0.8, 0.2 + 0.3 * k], [0.012, -0.02 + 0.004 * k, 0.031]) for k in range(6)]
+TRACKER_IN_WORLD = rigid([0.3, -0.9, 0.5], [2.0, 1.0, -0.3])
+
+
+@pytest.mark.parametrize("kind", ["extensors", "extensible_bending", "inextensible_bending", "tendon_pairs"])
+def test_bodies_off_the_backbone_read_back_through_their_frame_offsets(kind):
+    arm = kind_arms("exact")[kind]
+    xi = np.concatenate([[0.6], np.arange(1.0, arm.num_sections + 1)])
+    bodies = np.array(BODIES[:len(xi)])
+    for q in random_joints(arm, 5, seed=14):
+        frames = np.array([arm.pose(q, x, mk.JointFrame.before_offset) @ F for x, F in zip(xi, bodies)])
+        est = arm.estimate_shape(frames, frame_xi=xi, frame_offsets=bodies)
+        assert est.ok, est
+        np.testing.assert_allclose(est.q, q, atol=1e-9)
+
+
+def test_rings_and_a_body_in_a_tilted_tracker_frame():
+    arm = hanging_tendon_arm()
+    tracker_from_world = np.linalg.inv(TRACKER_IN_WORLD)
+    angles = 0.3 + 2 * math.pi * np.arange(3) / 3
+    ring = np.stack([0.015 * np.cos(angles), 0.015 * np.sin(angles), np.full(3, 0.004)], axis=1)
+    for step in (5, 30, 55, 79):  # bends up to 270 degrees (random motor pulls may curl a section past 360)
+        q = arm.motor_joints(0.008 * path(step, 80, 2).reshape(-1))
+        body = tracker_from_world @ arm.pose(q, 1.0, mk.JointFrame.before_offset) @ BODIES[0]
+        tip = tracker_from_world @ arm.pose(q, 2.0, mk.JointFrame.before_offset)
+        points = ring @ tip[:3, :3].T + tip[:3, 3]
+        seen = dict(frames=[body], frame_xi=[1.0], frame_offsets=[BODIES[0]], points=points,
+                    point_xi=[2.0] * 3, point_offsets=ring)
+        est = arm.estimate_shape(**seen, world_from_tracker=TRACKER_IN_WORLD)
+        assert est.ok, est
+        np.testing.assert_allclose(est.q, q, atol=1e-9)
+        wrong = arm.estimate_shape(**seen, check="none")  # the tracker taken for the world
+        assert np.abs(wrong.q - q).max() > 1e-3
 
 
 def path(step, steps, sections):

@@ -38,16 +38,32 @@ def test_unreachable_target_gives_the_closest_realizable_shape(prototype):
     assert "unreachable" in repr(r)
 
 
+UNTIMED = {"max_time": math.inf}  # no wall-time stop: the outcome must not hang on the machine's load
+
+
+def rotation_angle(A, B):
+    """The angle between two rotations from the chord |A - B|_F = 2 sqrt(2) sin(angle / 2), each first taken
+    to its nearest rotation (U V^T of its SVD: a truncated model's R is orthonormal only to its order),
+    apart from the library's log map."""
+    def nearest(R):
+        U, _, Vt = np.linalg.svd(np.asarray(R, dtype=float))
+        return U @ Vt
+    chord = np.linalg.norm(nearest(A) - nearest(B))
+    return 2.0 * np.arcsin(min(1.0, chord / (2.0 * np.sqrt(2.0))))
+
+
 def test_pose_orientation_and_aim_round_trips(prototype):
     for q in random_joints(prototype, 5, seed=22):
         T = prototype.pose(q)
-        r = mk.solve_pose(prototype, T[:3, 3], T[:3, :3])
+        r = mk.solve_pose(prototype, T[:3, 3], T[:3, :3], **UNTIMED)
         assert r.ok and r.position_error <= 1e-7 and r.orientation_error <= 1e-6
-        r2 = mk.solve_pose(prototype, T)  # the (4, 4) form
-        assert r2.ok
-        o = mk.solve_orientation(prototype, T[:3, :3])
-        assert o.ok and o.position_error == 0
-        a = mk.solve_aim(prototype, T[:3, 3], 2.5 * T[:3, 2])
+        reached = prototype.pose(r.q)  # judged apart from the solver's own figures
+        assert np.linalg.norm(reached[:3, 3] - T[:3, 3]) <= 1e-7 and rotation_angle(reached[:3, :3], T[:3, :3]) <= 2e-6
+        r2 = mk.solve_pose(prototype, T, **UNTIMED)  # the (4, 4) form
+        assert r2.ok and rotation_angle(prototype.pose(r2.q)[:3, :3], T[:3, :3]) <= 2e-6
+        o = mk.solve_orientation(prototype, T[:3, :3], **UNTIMED)
+        assert o.ok and o.position_error == 0 and rotation_angle(prototype.pose(o.q)[:3, :3], T[:3, :3]) <= 2e-6
+        a = mk.solve_aim(prototype, T[:3, 3], 2.5 * T[:3, 2], **UNTIMED)
         assert a.ok
         R = prototype.pose(a.q)
         z, z_target = (v / np.linalg.norm(v) for v in (R[:3, 2], T[:3, 2]))  # msf11: unit to its truncation
@@ -86,10 +102,28 @@ def test_batch_starts_per_row_and_shared(prototype):
 def test_batch_pose_solves(prototype):
     Q = random_joints(prototype, 6, seed=25)
     T = prototype.pose(Q)
-    for batch in (mk.solve_pose(prototype, T, threads=2), mk.solve_pose(prototype, T[:, :3, 3], T[:, :3, :3]),
-                  mk.solve_orientation(prototype, T[:, :3, :3]), mk.solve_aim(prototype, T[:, :3, 3], T[:, :3, 2])):
+    t = UNTIMED
+    for batch in (mk.solve_pose(prototype, T, threads=2, **t), mk.solve_pose(prototype, T[:, :3, 3], T[:, :3, :3], **t),
+                  mk.solve_orientation(prototype, T[:, :3, :3], **t),
+                  mk.solve_aim(prototype, T[:, :3, 3], T[:, :3, 2], **t)):
         assert batch.ok.all(), batch
         assert batch.q.shape == (6, 9)
+
+
+def test_batch_pose_rows_reach_their_own_targets(prototype):
+    """Each row of an (M, 4, 4) or (M, 3) + (M, 3, 3) batch judged by the arm's pose against its own target
+    with the chord angle: a wrong stride or a transposed rotation gives another row's (or R^T's) shape."""
+    Q = random_joints(prototype, 6, seed=26)
+    T = prototype.pose(Q)
+    assert min(rotation_angle(T[i, :3, :3], T[i, :3, :3].T) for i in range(6)) > 0.05  # R^T is another target
+    for batch in (mk.solve_pose(prototype, T, **UNTIMED), mk.solve_pose(prototype, T[:, :3, 3], T[:, :3, :3], **UNTIMED)):
+        reached = prototype.pose(batch.q)
+        for i in range(6):
+            assert np.linalg.norm(reached[i, :3, 3] - T[i, :3, 3]) <= 1e-7, i
+            assert rotation_angle(reached[i, :3, :3], T[i, :3, :3]) <= 2e-6, i
+    o = mk.solve_orientation(prototype, T[:, :3, :3], **UNTIMED)
+    for i, R in enumerate(prototype.pose(o.q)[:, :3, :3]):
+        assert rotation_angle(R, T[i, :3, :3]) <= 2e-6, i
 
 
 def test_paper_solver_and_options(prototype):
@@ -100,7 +134,7 @@ def test_paper_solver_and_options(prototype):
     assert r.ok and r.position_error <= 1e-10
     r = mk.solve_position(prototype, [0.1, 0.05, 0.4], max_iterations=1, restarts=0)
     assert r.status == mk.SolveStatus.iteration_limit and prototype.within_limits(r.q)
-    r = mk.solve_pose(prototype, prototype.pose(q), algorithm=mk.PoseAlgorithm.slsqp)
+    r = mk.solve_pose(prototype, prototype.pose(q), algorithm=mk.PoseAlgorithm.slsqp, **UNTIMED)
     assert r.ok
 
 

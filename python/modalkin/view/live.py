@@ -20,6 +20,7 @@ import numpy as np
 import modalkin as mk
 
 from ..tube import ring_faces, tube_vertices
+from .real_time import RealTimeClock
 
 CEILING = np.array([[1.0, 0, 0, 0], [0, -1.0, 0, 0], [0, 0, -1.0, 0.6], [0, 0, 0, 1.0]])  # 0.6 m up, z down
 DT = 1e-3  # s, the step
@@ -96,7 +97,7 @@ class LiveSimulation:
         self.q, self.v = self.q_kinematic.copy(), np.zeros(self.arm.num_joints)
         self.time = 0.0
         self.status = mk.StepStatus.ok
-        self.lagging = 0  # frames that could not keep real time
+        self.clock = RealTimeClock(DT, MAX_LAG)  # the steps owed to the wall clock at each frame
         self.applied_tau = self.tau.copy()  # the forces of the last step (the controller's under control)
         self.tensions = None  # tendon pairs: the least tensions giving applied_tau, and their status
         self.energy = {"t": [], "kinetic": [], "potential": [], "total": []}
@@ -199,26 +200,22 @@ class LiveSimulation:
         tips = self.tips[:-1] + [mk.TipBody(last.mass + self.payload, last.center, last.inertia)]
         return mk.Dynamics(self.arm, self.physics, tips)
 
+    @property
+    def lagging(self) -> int:
+        """Frames that could not keep real time (their debt dropped: real_time.RealTimeClock)."""
+        return self.clock.lagging
+
     def _loop(self):
-        last, owed = time.perf_counter(), 0.0  # owed: simulated time behind the wall clock (times the scale)
         while self._alive:
             if not self._running.is_set():
                 self._running.wait()
-                last, owed = time.perf_counter(), 0.0
+                self.clock.restart()
                 continue
             now = time.perf_counter()
             with self._lock:
-                owed += (now - last) * self.time_scale
-                last = now
-                if owed > MAX_LAG * self.time_scale:  # the machine cannot keep up: drop the debt, not spiral
-                    self.lagging += 1
-                    owed = MAX_LAG * self.time_scale
-                steps = int(owed / DT)
-                if self._changed.is_set():
-                    self._changed.clear()
-                    if steps == 0 and owed > -DT:  # the new forces in a step now: at most 2 steps ahead
-                        steps = 1
-                owed -= steps * DT
+                prompt = self._changed.is_set()
+                self._changed.clear()
+                steps = self.clock.steps(self.time_scale, prompt)  # a moved control: its forces in a step now
                 if steps > 0:
                     self._advance(steps)
                 state = (self.q.copy(), self.status)

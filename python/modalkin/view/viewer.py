@@ -124,6 +124,9 @@ class Viewer:
         self.statics_answer = None  # (q, StaticsStatus) of the last show_statics
         self.solve_times: list[float] = []  # seconds of every solve since the start
         self.scenario_report = ""
+        self.scenario_solves = []
+        # The pose solvers' budget: a frame's worth, so that a drag stays live (a test sets no limit).
+        self.pose_options = dict(POSE_OPTIONS)
         self.scenarios = paper_scenarios.all_scenarios()
         self._custom_arm = arm
         self._file_physics = None  # (physics, tips) of an arm file, for the dynamics mode
@@ -600,9 +603,9 @@ class Viewer:
             if mode == "position":
                 r = mk.solve_position(self.arm, position, self.q, xi=xi, **POSITION_OPTIONS)
             elif mode == "pose":
-                r = mk.solve_pose(self.arm, position, rotation, self.q, xi=xi, **POSE_OPTIONS)
+                r = mk.solve_pose(self.arm, position, rotation, self.q, xi=xi, **self.pose_options)
             else:
-                r = mk.solve_aim(self.arm, position, rotation[:, 2], self.q, xi=xi, **POSE_OPTIONS)
+                r = mk.solve_aim(self.arm, position, rotation[:, 2], self.q, xi=xi, **self.pose_options)
             seconds = time.perf_counter() - started
             self.solve_times.append(seconds)
             self.q = r.q  # the best point found: the closest realizable shape when unreachable
@@ -634,6 +637,7 @@ class Viewer:
             self._scenario_nodes.append(scene.add_icosphere(f"/scenario/object{i}", radius=radius,
                                                             color=(150, 150, 160), position=tuple(centre)))
         reached, times = 0, []
+        self.scenario_solves = []  # (step, Solve) of the last scenario played, for its report to be checked
         for step in scenario.steps:
             if self._stop_playback.is_set():
                 break
@@ -643,6 +647,7 @@ class Viewer:
                 self.target.wxyz = tuple(_wxyz(step.rotation))
             rotation = step.rotation if step.rotation is not None else np.eye(3)
             s = self._solve(step.mode, step.position, rotation, step.xi)
+            self.scenario_solves.append((step, s))
             reached += s.result.ok
             times.append(s.seconds)
             time.sleep(max(0.0, 1.0 / fps - (time.perf_counter() - shown)))
