@@ -397,6 +397,7 @@ TEST(Calibration, FitsRingsAndABodySeenInATiltedTrackerFrame) {
   print_report("tendon, rings in a tracker frame", c);
   ASSERT_EQ(c.status, mk::CalibrationStatus::ok);
   EXPECT_EQ(c.rank, 16);
+  EXPECT_TRUE(c.outliers.empty()) << c.outliers.size() << " outliers in noise-free data";  // none set aside
   const auto table = tendon_truth();
   for (const auto& p : c.parameters)
     EXPECT_NEAR(p.estimate, truth_of(p.name, table), 1e-8) << p.name;
@@ -444,7 +445,12 @@ TEST(Calibration, AppliesEachCorrectionInItsNominalFramesOwnAxes) {
   // so that t and r are in that frame's own axes. Built here with Eigen's AngleAxis from the tool
   // correction's six values; the tool frame a tracked body on the tool would see is tip_pose, and a
   // body there with frame offset F reads as tip_pose * F.
-  const TendonArm nominal = tendon_arm(false);
+  // The rig with a gripper on its tip: a tool offset 30 mm out and turned (with the identity there, a
+  // correction on either side would be the same).
+  const TendonArm rig = tendon_arm(false);
+  TendonChain::OffsetList offsets = rig.chain().joint_offsets();
+  offsets[1] = rigid(0.8, Eigen::Vector3d(1, -2, 0.5), {0.01, 0.02, 0.03});
+  const TendonArm nominal(TendonChain(rig.chain().sections(), offsets, rig.chain().base()));
   mk::CalibrationOptions options;
   options.geometry = options.joint_offsets = options.actuator_zeros = false;
   options.tool_offset = true;

@@ -382,6 +382,27 @@ TYPED_TEST(SensingTiltedFrames, ReadsRingsAndBodiesInATiltedTrackerFrame) {
   EXPECT_GT((mk::estimate_shape(arm, obs).q - q).norm(), 1e-3);
 }
 
+TEST(Sensing, ReadsABodyOnTheToolThroughItsFrameOffset) {
+  // Observations are before the joint offset at their xi, so a body on the tool (after the last joint
+  // offset, a gripper 30 mm out and turned) is given at xi = N with the tool offset in its frame
+  // offset: measured tip_pose * F (the arm's frame after the offset), offset T_tool * F.
+  using A = mk::Arm<double, Eigen::Dynamic, mk::Exact, mk::Extensors>;
+  const Eigen::Isometry3d tool = rigid(0.9, Eigen::Vector3d(0.3, -1, 2), Eigen::Vector3d(0.004, -0.01, 0.03));
+  const A arm({wide_section<mk::Extensors>(), wide_section<mk::Extensors>()},
+              {rigid(0.4, Eigen::Vector3d::UnitZ(), Eigen::Vector3d::Zero()), tool},
+              rigid(2.5, Eigen::Vector3d(1, 0.3, 0), Eigen::Vector3d(0.1, -0.2, 1.5)));
+  const auto q = bent_joints(arm);
+  const Eigen::Isometry3d F = tilted_body(4);
+  mk::Observationsd obs;
+  obs.frames.push_back({1.0, mk::pose(arm, q, 1.0, mk::JointFrame::before_offset), Eigen::Isometry3d::Identity()});
+  obs.frames.push_back({2.0, mk::tip_pose(arm, q) * F, tool * F});
+  const auto estimate = mk::estimate_shape(arm, obs);
+  EXPECT_EQ(estimate.status, mk::SensingStatus::ok);
+  EXPECT_LT((estimate.q - q).norm(), 1e-9) << (estimate.q - q).transpose();
+  obs.frames[1].offset = F;  // the tool offset left out: the tip is read 30 mm off
+  EXPECT_GT((mk::estimate_shape(arm, obs).q - q).norm(), 1e-3);
+}
+
 TEST(SectionConfiguration, ReadsBendsBeyond180Degrees) {
   const auto arm = wide_arm<mk::ExtensibleBending>(1);
   std::mt19937_64 rng(11);

@@ -105,7 +105,7 @@ def test_rings_and_a_body_seen_in_a_tilted_tracker_frame_give_the_true_arm():
     points = np.einsum("sij,pj->spi", tips[:, :3, :3], ring) + tips[:, None, :3, 3]
     seen = dict(frame_xi=[1.0], frame_offsets=[body], points=points, point_xi=[2.0] * 3, point_offsets=ring)
     cal = nominal.calibrate(Q - ZEROS, frames, **seen, world_from_tracker=world_from_tracker)
-    assert cal.ok and cal.rank == 16
+    assert cal.ok and cal.rank == 16 and cal.outliers == []  # noise-free: nothing set aside as an outlier
     table = truth_table()
     np.testing.assert_allclose(cal.estimate, [table[n] for n in cal.names], rtol=0, atol=1e-8)
     assert tip_error(cal.arm, cal.zeros, truth) < 1e-9
