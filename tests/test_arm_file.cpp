@@ -180,11 +180,13 @@ TEST(ArmFile, AHandWrittenFileIsTheArmAndDynamicsItDescribes) {
 
   const double deg = 3.14159265358979323846 / 180;
   Eigen::Isometry3d base = Eigen::Isometry3d::Identity(), offset = Eigen::Isometry3d::Identity();
-  base.linear() = (Eigen::AngleAxisd(30 * deg, Eigen::Vector3d::UnitZ()) *
-                   Eigen::AngleAxisd(20 * deg, Eigen::Vector3d::UnitX())).toRotationMatrix();
+  base.linear() =
+      (Eigen::AngleAxisd(30 * deg, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(20 * deg, Eigen::Vector3d::UnitX()))
+          .toRotationMatrix();
   base.translation() = Eigen::Vector3d(0.1, -0.05, 0.6);
-  offset.linear() = (Eigen::AngleAxisd(25 * deg, Eigen::Vector3d::UnitY()) *
-                     Eigen::AngleAxisd(-40 * deg, Eigen::Vector3d::UnitZ())).toRotationMatrix();
+  offset.linear() =
+      (Eigen::AngleAxisd(25 * deg, Eigen::Vector3d::UnitY()) * Eigen::AngleAxisd(-40 * deg, Eigen::Vector3d::UnitZ()))
+          .toRotationMatrix();
   offset.translation() = Eigen::Vector3d(0.002, -0.003, 0.012);
   const A in_code({mk::SectionParametersd{}.with_rest_length(0.2).with_radius(0.015).with_limits(-0.01, 0.05),
                    mk::SectionParametersd{}.with_rest_length(0.15).with_radius(0.012).with_limits(0.0, 0.04)},

@@ -238,7 +238,6 @@ TEST(Calibration, TheCovarianceIsTheSpreadOfTheEstimates) {
   }
 }
 
-
 TEST(Calibration, NamesWhatTheDataCannotSeeAndFitsTheRest) {
   // An extensor section's rest length and the mean of its actuators' zeros move s alike: the data
   // cannot tell them apart, and the calibration says so instead of returning either.
@@ -399,8 +398,7 @@ TEST(Calibration, FitsRingsAndABodySeenInATiltedTrackerFrame) {
   EXPECT_EQ(c.rank, 16);
   EXPECT_TRUE(c.outliers.empty()) << c.outliers.size() << " outliers in noise-free data";  // none set aside
   const auto table = tendon_truth();
-  for (const auto& p : c.parameters)
-    EXPECT_NEAR(p.estimate, truth_of(p.name, table), 1e-8) << p.name;
+  for (const auto& p : c.parameters) EXPECT_NEAR(p.estimate, truth_of(p.name, table), 1e-8) << p.name;
   EXPECT_LT(tip_error(c.arm, c.zeros, truth, kTendonZeros), 1e-9);
   // Read as if the tracker were the world, the base mount takes the tracker frame up: the same data
   // fits with the base the tracker sees, inverse(world_from_tracker) * the true base.
@@ -456,10 +454,13 @@ TEST(Calibration, AppliesEachCorrectionInItsNominalFramesOwnAxes) {
   options.tool_offset = true;
   const mk::detail::ParameterSet<TendonArm> set(nominal, options);
   ASSERT_EQ(set.size(), 12);
-  const Eigen::Matrix<double, 6, 1> base_twist = (Eigen::Matrix<double, 6, 1>() << 0.003, -0.002, 0.004, 0.02, -0.03, 0.05).finished();
-  const Eigen::Matrix<double, 6, 1> tool_twist = (Eigen::Matrix<double, 6, 1>() << 0.01, 0.02, 0.035, -0.1, 0.25, 0.3).finished();
+  const Eigen::Matrix<double, 6, 1> base_twist =
+      (Eigen::Matrix<double, 6, 1>() << 0.003, -0.002, 0.004, 0.02, -0.03, 0.05).finished();
+  const Eigen::Matrix<double, 6, 1> tool_twist =
+      (Eigen::Matrix<double, 6, 1>() << 0.01, 0.02, 0.035, -0.1, 0.25, 0.3).finished();
   std::vector<double> theta(12);
-  for (int c = 0; c < 6; ++c) theta[static_cast<std::size_t>(c)] = base_twist[c], theta[static_cast<std::size_t>(6 + c)] = tool_twist[c];
+  for (int c = 0; c < 6; ++c)
+    theta[static_cast<std::size_t>(c)] = base_twist[c], theta[static_cast<std::size_t>(6 + c)] = tool_twist[c];
   const TendonArm moved = set.arm(nominal, theta);
   const auto by_hand = [](const Eigen::Matrix<double, 6, 1>& twist) {
     const Eigen::Vector3d r = twist.tail<3>();
@@ -471,9 +472,8 @@ TEST(Calibration, AppliesEachCorrectionInItsNominalFramesOwnAxes) {
   for (int i = 0; i < 20; ++i) {
     const TendonArm::Joints q = mk::test::random_feasible(nominal, rng);
     const Eigen::Isometry3d tip_before = mk::pose(nominal, q, 2.0, mk::JointFrame::before_offset);
-    const Eigen::Isometry3d expected =
-        nominal.chain().base() * by_hand(base_twist) * nominal.chain().base().inverse() * tip_before *
-        nominal.chain().joint_offset(1) * by_hand(tool_twist) * F;
+    const Eigen::Isometry3d expected = nominal.chain().base() * by_hand(base_twist) * nominal.chain().base().inverse() *
+        tip_before * nominal.chain().joint_offset(1) * by_hand(tool_twist) * F;
     EXPECT_LT(((mk::tip_pose(moved, q) * F).matrix() - expected.matrix()).norm(), 1e-12) << "sample " << i;
   }
 }

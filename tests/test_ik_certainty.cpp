@@ -121,9 +121,8 @@ TEST(Unreachable, AnOrientationNoFeasibleQGives) {
   const Eigen::Matrix3d R =
       Eigen::Matrix3d(arm.base().linear()) * Eigen::AngleAxisd(2.5, Eigen::Vector3d::UnitX()).toRotationMatrix();
   const Eigen::Vector3d p = mk::tip_pose(arm, arm.zero_joints()).translation();
-  for (const auto& r :
-       {mk::solve_pose(arm, p, R, arm.zero_joints(), mk::test::untimed()),
-        mk::solve_orientation(arm, R, arm.zero_joints(), mk::test::untimed())}) {
+  for (const auto& r : {mk::solve_pose(arm, p, R, arm.zero_joints(), mk::test::untimed()),
+                        mk::solve_orientation(arm, R, arm.zero_joints(), mk::test::untimed())}) {
     EXPECT_EQ(r.status, mk::SolveStatus::unreachable);
     EXPECT_NE(std::string(r.detail).find("bend"), std::string::npos) << r.detail;
     EXPECT_TRUE(mk::within_limits(arm, r.q));

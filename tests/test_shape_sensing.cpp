@@ -225,7 +225,7 @@ TYPED_TEST(SensingEveryKind, ReadsExactWorldFramesBackToRounding) {
     }
     if (!within_a_turn) continue;
     const auto estimate = mk::estimate_shape(arm, tip_frames(arm, q, nullptr));
-    EXPECT_EQ(estimate.status, mk::SensingStatus::ok);
+    EXPECT_EQ(estimate.status, mk::SensingStatus::ok) << mk::to_string(estimate.status);
     EXPECT_LT((estimate.q - q).cwiseAbs().maxCoeff(), 1e-9) << q.transpose();
     EXPECT_LT(estimate.max_position_error, 1e-12);
   }
@@ -356,7 +356,7 @@ TYPED_TEST(SensingTiltedFrames, ReadsBodiesOffTheBackboneThroughTheirOffsets) {
     obs.frames.push_back({xi, mk::pose(arm, q, xi, mk::JointFrame::before_offset) * F, F});
   }
   const auto estimate = mk::estimate_shape(arm, obs);
-  EXPECT_EQ(estimate.status, mk::SensingStatus::ok);
+  EXPECT_EQ(estimate.status, mk::SensingStatus::ok) << mk::to_string(estimate.status);
   EXPECT_LT((estimate.q - q).norm(), 1e-9) << TypeParam::name() << ": " << (estimate.q - q).transpose();
 }
 
@@ -375,7 +375,7 @@ TYPED_TEST(SensingTiltedFrames, ReadsRingsAndBodiesInATiltedTrackerFrame) {
     obs.points.push_back({2.0, tracker_from_world * (tip * offset), offset});
   }
   const auto estimate = mk::estimate_shape(arm, obs);
-  EXPECT_EQ(estimate.status, mk::SensingStatus::ok);
+  EXPECT_EQ(estimate.status, mk::SensingStatus::ok) << mk::to_string(estimate.status);
   EXPECT_LT((estimate.q - q).norm(), 1e-9) << TypeParam::name() << ": " << (estimate.q - q).transpose();
   // The same markers read as if the tracker were the world: the tracker frame is no small term.
   obs.world_from_tracker = Eigen::Isometry3d::Identity();
@@ -397,7 +397,7 @@ TEST(Sensing, ReadsABodyOnTheToolThroughItsFrameOffset) {
   obs.frames.push_back({1.0, mk::pose(arm, q, 1.0, mk::JointFrame::before_offset), Eigen::Isometry3d::Identity()});
   obs.frames.push_back({2.0, mk::tip_pose(arm, q) * F, tool * F});
   const auto estimate = mk::estimate_shape(arm, obs);
-  EXPECT_EQ(estimate.status, mk::SensingStatus::ok);
+  EXPECT_EQ(estimate.status, mk::SensingStatus::ok) << mk::to_string(estimate.status);
   EXPECT_LT((estimate.q - q).norm(), 1e-9) << (estimate.q - q).transpose();
   obs.frames[1].offset = F;  // the tool offset left out: the tip is read 30 mm off
   EXPECT_GT((mk::estimate_shape(arm, obs).q - q).norm(), 1e-3);

@@ -9,7 +9,7 @@ class RealTimeClock:
     """Counts simulated time owed to the wall clock (times the time scale) in steps of dt. A frame that
     falls more than max_lag of wall time behind gives the rest up (dropped, and counted in lagging)
     instead of spiralling into ever longer catch-ups. At every frame the bookkeeping holds:
-    simulated + dropped + owed == wall * scale, owed within one step."""
+    simulated + dropped + owed == wall * scale, owed within two steps of zero."""
 
     def __init__(self, dt: float, max_lag: float, clock: Callable[[], float] = time.perf_counter):
         self.dt, self.max_lag, self._clock = dt, max_lag, clock
