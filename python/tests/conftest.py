@@ -75,3 +75,14 @@ def prototype_design():
     rz = np.eye(4)
     rz[:2, :2] = [[math.cos(math.pi / 3), -math.sin(math.pi / 3)], [math.sin(math.pi / 3), math.cos(math.pi / 3)]]
     return Design([mk.SectionParameters(0.15, 0.0125, 0.0, 0.06)] * 3, np.array([rz] * 3), np.eye(4), 3)
+
+
+def rotation_angle(A, B):
+    """The angle between two rotations from the chord |A - B|_F = 2 sqrt(2) sin(angle / 2), each first taken
+    to its nearest rotation (U V^T of its SVD: a truncated model's R is orthonormal only to its order),
+    apart from the library's log map."""
+    def nearest(R):
+        U, _, Vt = np.linalg.svd(np.asarray(R, dtype=float))
+        return U @ Vt
+    chord = np.linalg.norm(nearest(A) - nearest(B))
+    return 2.0 * np.arcsin(min(1.0, chord / (2.0 * np.sqrt(2.0))))

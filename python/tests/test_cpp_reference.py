@@ -18,6 +18,8 @@ import pytest
 
 import modalkin as mk
 
+from conftest import rotation_angle
+
 PARAMETERS = {
     "extensors": mk.SectionParameters,
     "extensible_bending": mk.ExtensibleBendingParameters,
@@ -91,20 +93,9 @@ def test_paper_scenarios_are_the_cpp_ones():
     np.testing.assert_array_equal(paper.sweep_position(), expected["sweep_position"])
 
 
-def rotation_angle(A, B):
-    """The angle between two rotations from the chord |A - B|_F = 2 sqrt(2) sin(angle / 2), each first taken
-    to its nearest rotation (U V^T of its SVD: a truncated model's R is orthonormal only to its order),
-    apart from the library's log map."""
-    def nearest(R):
-        U, _, Vt = np.linalg.svd(np.asarray(R, dtype=float))
-        return U @ Vt
-    chord = np.linalg.norm(nearest(A) - nearest(B))
-    return 2.0 * np.arcsin(min(1.0, chord / (2.0 * np.sqrt(2.0))))
-
-
 def test_pose_and_orientation_solves_reach_the_cpp_targets(cases):
     """The same targets as C++'s: the same status, the pose reached judged by the arm's pose and the
-    chord angle above (a rotation read transposed reaches R^T, about as reachable, and fails here),
+    chord angle of conftest.rotation_angle (a rotation read transposed reaches R^T, about as reachable, and fails here),
     and the C++ answer reaching it too by the module's own pose. The solver stops at 1e-6 rad by its
     own measure; 2e-6 here leaves room for a truncated model's rotation, orthonormal only to its order."""
     for case in cases:

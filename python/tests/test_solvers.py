@@ -7,7 +7,7 @@ import pytest
 
 import modalkin as mk
 
-from conftest import kind_arms, random_joints
+from conftest import kind_arms, random_joints, rotation_angle
 
 
 def test_position_round_trips(prototype):
@@ -39,17 +39,6 @@ def test_unreachable_target_gives_the_closest_realizable_shape(prototype):
 
 
 UNTIMED = {"max_time": math.inf}  # no wall-time stop: the outcome must not hang on the machine's load
-
-
-def rotation_angle(A, B):
-    """The angle between two rotations from the chord |A - B|_F = 2 sqrt(2) sin(angle / 2), each first taken
-    to its nearest rotation (U V^T of its SVD: a truncated model's R is orthonormal only to its order),
-    apart from the library's log map."""
-    def nearest(R):
-        U, _, Vt = np.linalg.svd(np.asarray(R, dtype=float))
-        return U @ Vt
-    chord = np.linalg.norm(nearest(A) - nearest(B))
-    return 2.0 * np.arcsin(min(1.0, chord / (2.0 * np.sqrt(2.0))))
 
 
 def test_pose_orientation_and_aim_round_trips(prototype):
