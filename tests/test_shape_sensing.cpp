@@ -120,6 +120,26 @@ typename A::Joints chain_joints_for(const A& chain, const PathPoint& p) {
   return q;
 }
 
+// The first section's arc length half way through its limits: the path's length.
+template <class A>
+double mid_length(const A& arm) {
+  const auto& chain = mk::chain_of(arm);
+  typename A::Kind::template Joints<double> lower, upper;
+  A::Kind::limits(chain.sections()[0], lower, upper);
+  return A::Kind::configuration(chain.sections()[0], ((lower + upper) / 2).eval()).arc_length();
+}
+
+// The arm's own joints (a routed arm's motors) at a path point.
+template <class A>
+typename A::Joints arm_joints_for(const A& arm, const PathPoint& p) {
+  const typename A::Joints q_chain = chain_joints_for(mk::chain_of(arm), p);
+  if constexpr (mk::kMapsJoints<A>) {
+    return arm.motors(q_chain);
+  } else {
+    return q_chain;
+  }
+}
+
 template <class A>
 mk::Observationsd tip_frames(const A& arm, const typename A::Joints& q, std::mt19937_64* rng) {
   mk::Observationsd o;
@@ -162,7 +182,6 @@ struct Spread {
 
 template <class A>
 void track_through_270_degrees(const A& arm, bool rings) {
-  const auto& chain = mk::chain_of(arm);
   std::mt19937_64 rng(2026);
   mk::SensingWorkspace<A> ws(arm);
   mk::ShapeEstimateOf<A> estimate;
@@ -173,13 +192,8 @@ void track_through_270_degrees(const A& arm, bool rings) {
   Spread b_spread, q_spread;
   typename A::Joints previous;
   for (int step = 0; step < steps; ++step) {
-    typename A::Kind::template Joints<double> lower, upper;  // the length half way through the limits
-    A::Kind::limits(chain.sections()[0], lower, upper);
-    const double base_length = A::Kind::configuration(chain.sections()[0], ((lower + upper) / 2).eval()).arc_length();
-    const PathPoint truth = path_point(step, steps, arm.num_sections(), base_length);
-    const typename A::Joints q_chain = chain_joints_for(chain, truth);
-    typename A::Joints q = q_chain;
-    if constexpr (mk::kMapsJoints<A>) q = arm.motors(q_chain);
+    const PathPoint truth = path_point(step, steps, arm.num_sections(), mid_length(arm));
+    const typename A::Joints q = arm_joints_for(arm, truth);
     const mk::Observationsd obs = rings ? tip_rings(arm, q, rng) : tip_frames(arm, q, &rng);
     const mk::SensingStatus status =
         mk::try_estimate_shape(arm, ws, obs, step > 0 ? &previous : nullptr, estimate, options);
@@ -331,16 +345,7 @@ const Eigen::Isometry3d kTrackerInWorld = rigid(-1.1, Eigen::Vector3d(0.2, 1, 0.
 
 template <class A>
 typename A::Joints bent_joints(const A& arm) {
-  const auto& chain = mk::chain_of(arm);
-  typename A::Kind::template Joints<double> lower, upper;
-  A::Kind::limits(chain.sections()[0], lower, upper);
-  const double length = A::Kind::configuration(chain.sections()[0], ((lower + upper) / 2).eval()).arc_length();
-  const typename A::Joints q_chain = chain_joints_for(chain, path_point(50, 120, arm.num_sections(), length));
-  if constexpr (mk::kMapsJoints<A>) {
-    return arm.motors(q_chain);
-  } else {
-    return q_chain;
-  }
+  return arm_joints_for(arm, path_point(50, 120, arm.num_sections(), mid_length(arm)));
 }
 
 template <class Kind>
