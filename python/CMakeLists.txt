@@ -64,6 +64,6 @@ add_custom_command(OUTPUT ${package_dir}/modalkin/_build.py
 add_custom_target(_modalkin_fingerprint ALL DEPENDS ${package_dir}/modalkin/_build.py)
 
 install(TARGETS _modalkin LIBRARY DESTINATION modalkin COMPONENT python)
-install(FILES ${PROJECT_SOURCE_DIR}/arms/paper_prototype.json DESTINATION modalkin/arms COMPONENT python)
+install(FILES ${PROJECT_SOURCE_DIR}/arms/paper_prototype.json ${PROJECT_SOURCE_DIR}/arms/ceiling_tendon_arm.json DESTINATION modalkin/arms COMPONENT python)
 install(FILES ${package_dir}/modalkin/_build.py DESTINATION modalkin COMPONENT python)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/_modalkin.pyi ${CMAKE_CURRENT_BINARY_DIR}/py.typed DESTINATION modalkin COMPONENT python)

@@ -27,7 +27,7 @@ LAYERS = [
     ["arm"],
     ["kinematics"],
     ["ik", "dynamics", "sensing"],
-    ["batch", "analysis", "io", "calibration"],
+    ["batch", "analysis", "io", "calibration", "effort"],
     ["paper"],
 ]
 ROLE = {
@@ -45,6 +45,7 @@ ROLE = {
     "batch": "many configurations at once: SIMD lanes and threads",
     "analysis": "model accuracy, order selection, box maximum",
     "io": "the arm as a description, and arm files (arm_file.hpp: JSON, link modalkin::arm_file)",
+    "effort": "IK that uses the dynamics: of the joints that reach a target, those held with the least effort",
     "paper": "the paper's prototype, scenarios and its order 11 (namespace modalkin::paper)",
 }
 RANK = {folder: rank for rank, layer in enumerate(LAYERS) for folder in layer}

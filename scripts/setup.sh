@@ -48,7 +48,23 @@ fi
 # nanobind's headers in a temporary folder, and the next build, seeing them in .venv, would compile
 # the whole module again. So the README's two commands in a row compile it once.
 start=$SECONDS
-step "building the Python package (build/python; the first time compiles the module, about 9 min on 2 cores)"
+step "building the Python package (build/python; the first time compiles the module, about 10 min on 2 cores)"
+# pip is quiet while ninja compiles: a line a minute says how far it is (object files written since
+# the build began, of all the module's).
+stamp=$(mktemp)
+progress() {
+  while sleep 60; do
+    local done_units all
+    done_units=$(find build/python -name '*.o' -newer "$stamp" 2>/dev/null | wc -l)
+    all=$( [ -f build/python/build.ninja ] && grep -c '^build [^:]*\.o:' build/python/build.ninja || echo '?')
+    echo "setup:   $((SECONDS - start)) s: $done_units units compiled (the module has $all)"
+  done
+}
+progress &
+reporter=$!
+trap 'kill $reporter 2>/dev/null || true; rm -f "$stamp"' EXIT
 .venv/bin/python3 -m pip install -q --disable-pip-version-check --no-build-isolation \
   --config-settings=build-dir=build/python --config-settings=cmake.define.MODALKIN_NATIVE=ON .
+kill $reporter 2>/dev/null || true
+rm -f "$stamp"
 took $start

@@ -43,6 +43,23 @@ modalkin_test(test_calibration LABEL calibration)
 if(MODALKIN_WITH_ARM_FILE)
   modalkin_test(test_arm_file modalkin::arm_file LABEL io)
   target_compile_definitions(test_arm_file PRIVATE MODALKIN_ARMS_DIR="${PROJECT_SOURCE_DIR}/arms")
+  # docs/arm_file.md's C++ program, built and run (a user's unit) on the page's own schema example.
+  file(READ ${PROJECT_SOURCE_DIR}/docs/arm_file.md arm_file_page)
+  string(REGEX MATCH "<!-- arm-file-example:begin -->\n```cpp\n(.*)```\n<!-- arm-file-example:end -->" _
+               "${arm_file_page}")
+  set(arm_file_program "${CMAKE_MATCH_1}")
+  string(REGEX MATCH "## The schema, version 1\n\n```json\n([^`]*)```" _ "${arm_file_page}")
+  if(NOT arm_file_program OR NOT CMAKE_MATCH_1)
+    message(FATAL_ERROR "docs/arm_file.md: no program between the arm-file-example markers, or no schema example")
+  endif()
+  file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/arm_file_example.cpp "${arm_file_program}")
+  file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/arm_file_example_files)
+  file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/arm_file_example_files/my_arm.json "${CMAKE_MATCH_1}")
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/docs/arm_file.md)
+  add_executable(arm_file_example ${CMAKE_CURRENT_BINARY_DIR}/arm_file_example.cpp)
+  target_link_libraries(arm_file_example PRIVATE modalkin::arm_file modalkin_warnings)
+  add_test(NAME arm_file_example COMMAND arm_file_example WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/arm_file_example_files)
+  set_tests_properties(arm_file_example PROPERTIES LABELS docs)
 endif()
 if(MODALKIN_REFERENCE_TESTS)  # CMakeLists.txt says why the sanitizers' build leaves these out
   modalkin_test(test_section_kinds LABEL kinds)
@@ -96,6 +113,7 @@ if(MODALKIN_WITH_NLOPT)
   target_include_directories(test_paper_results PRIVATE ${PROJECT_SOURCE_DIR}/examples/paper)  # the Figure 19 study
   modalkin_test(test_property modalkin::nlopt LABEL kinematics)
   modalkin_test(test_kind_ik modalkin::nlopt LABEL ik)
+  modalkin_test(test_least_effort modalkin::nlopt LABEL ik)
   modalkin_test(test_ik_certainty modalkin::nlopt LABEL ik)
   # Cold-start IK on the seeded suites of every kind (bench/ik_suites.cpp, the report's table): every
   # target reached, none called unreachable; the pose solver's wall-time budget lifted so that the

@@ -271,7 +271,19 @@ void print_dynamics_case(const char* kind, const char* model, const mk::ArmDynam
       mk::TendonDrive<A> drive(arm);
       typename mk::TendonDrive<A>::Tensions t(drive.num_tendons());
       drive.try_least_tensions(tau, t, 0.5);
-      print_vector("tensions", t, "}");
+      print_vector("tensions", t);
+      typename A::Joints from_tensions(dyn.num_joints());
+      drive.try_joint_forces(t, from_tensions);
+      print_vector("joint_forces", from_tensions);
+      // Elastic tendons (2 kN/m) whose motors take in 3 mm past each tendon's pull at q: some slack.
+      mk::TendonDrive<A> elastic(arm, 2000.0);
+      typename mk::TendonDrive<A>::Tensions pulls(drive.num_tendons()), motors(drive.num_tendons());
+      elastic.pulls(q, pulls);
+      for (int c = 0; c < motors.size(); ++c) motors[c] = pulls[c] + (c % 3 == 0 ? -0.002 : 0.003);
+      typename mk::TendonDrive<A>::Tensions elastic_t(drive.num_tendons());
+      elastic.try_tensions(motors, q, elastic_t);
+      print_vector("motors", motors);
+      print_vector("elastic_tensions", elastic_t, "}");
     }
   }
   std::printf("],\n \"equilibrium\": {");

@@ -127,6 +127,51 @@ TEST(ArmFile, ThePrototypeFileIsThePapersArm) {
   expect_same_dynamics(mk::paper::prototype_dynamics(paper), io::make_dynamics(from_file, d), rng);
 }
 
+// The arm a new user brought (arms/ceiling_tendon_arm.json: three routed tendon-pair sections hung
+// 500 mm up, base turned 180 degrees about x, a 30 g gripper), end to end in C++: it hangs straight
+// down from its own base; a bent pose's holding forces, as least tendon tensions, hold it in forward
+// statics and in a 3 s simulation; written back, it is routed still.
+TEST(ArmFile, TheCeilingTendonArmHangsFromItsOwnBaseAndHoldsAPoseByTendons) {
+  using Chain = mk::Arm<double, 3, mk::Exact, mk::TendonPairs>;
+  const io::ArmDescription d = io::read_arm_file(MODALKIN_ARMS_DIR "/ceiling_tendon_arm.json");
+  const auto arm = io::make_arm<mk::RoutedArm<Chain>>(d);
+  const auto dyn = io::make_dynamics(arm, d);
+  mk::DynamicsWorkspace<Chain> ws(dyn);
+  // Straight, hanging: gravity along the backbone bends nothing; the tip 370 mm below the ceiling mount.
+  Chain::Joints q = Chain::Joints::Zero();
+  ASSERT_EQ(mk::try_equilibrium(dyn, ws, Chain::Joints::Zero().eval(), q), mk::StaticsStatus::converged);
+  EXPECT_LT(q.cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_LT((mk::tip_pose(arm.chain(), q).translation() - Eigen::Vector3d(0, 0, 0.5 - 0.37)).norm(), 1e-12);
+  EXPECT_LT((mk::tip_pose(arm.chain(), q).linear() - d.base.linear()).norm(), 1e-12);
+
+  // A bent pose held by tendons: the tensions' joint forces hold it, statically and in time.
+  const Chain::Joints motors = (Chain::Joints() << 0.006, -0.003, 0.009, -0.001, 0.011, 0.004).finished();
+  ASSERT_TRUE(mk::within_limits(arm, motors));
+  const Chain::Joints target = arm.section_joints(motors);
+  Chain::Joints hold(6), tau(6);
+  ASSERT_EQ(mk::try_holding_forces(dyn, ws, target, hold), mk::Status::ok);
+  mk::TendonDrive<Chain> drive(arm.chain());
+  mk::TendonDrive<Chain>::Tensions t;
+  ASSERT_EQ(drive.try_least_tensions(hold, t), mk::TensionStatus::ok);
+  EXPECT_GE(t.minCoeff(), 0.0);
+  ASSERT_EQ(drive.try_joint_forces(t, tau), mk::Status::ok);
+  EXPECT_LT((tau - hold).cwiseAbs().maxCoeff(), 1e-12 * hold.cwiseAbs().maxCoeff());
+  q.setZero();
+  ASSERT_EQ(mk::try_equilibrium(dyn, ws, tau, q), mk::StaticsStatus::converged);
+  EXPECT_LT((q - target).cwiseAbs().maxCoeff(), 1e-9);
+  const auto run = mk::simulate(dyn, Chain::Joints::Zero().eval(), Chain::Joints::Zero().eval(), 3.0, 1e-3,
+                                [&](double, const Chain::Joints&, const Chain::Joints&, Chain::Joints& f) { f = tau; });
+  EXPECT_EQ(run.status, mk::StepStatus::ok);
+  EXPECT_LT((run.q.back() - target).cwiseAbs().maxCoeff(), 1e-5);  // settled: 6 mm to 0.6 um in 3 s
+  EXPECT_LT(run.v.back().cwiseAbs().maxCoeff(), 1e-4);
+
+  const io::ArmDescription again = io::parse_arm_description(io::arm_description_json(io::describe(arm, dyn)));
+  EXPECT_TRUE(again.routed);
+  EXPECT_TRUE(again.has_physics);
+  std::mt19937_64 rng(46);
+  expect_same_dynamics(dyn, io::make_dynamics(io::make_arm<mk::RoutedArm<Chain>>(again), again), rng);
+}
+
 TEST(ArmFile, MillimetresAndDegreesReadAsMetresAndRadians) {
   const std::string si = R"({"modalkin_arm": 1, "kind": "inextensible_bending",
     "sections": [{"length": 0.15, "max_bend": 1.5707963267948966,

@@ -581,16 +581,16 @@ TEST(SectionKinds, UnitMistakesAndImpossibleGeometryAreRejected) {
            "length is over 10 m");
   contains(
       construction_error<Pairs>({mk::TendonPairsParametersd{}.with_length(0.1).with_radius(0.01).with_max_pull(0.5)}),
-      "max_pull must be shorter than the section's length");
-  contains(
-      construction_error<Pairs>({mk::TendonPairsParametersd{}.with_length(0.1).with_radius(0.1).with_max_pull(0.01)}),
-      "radius must be smaller than the length");
+      "max_pull must be shorter than the section's length: a tendon drawn in by max_pull spans length - max_pull");
+  // A short piece of a split section, wider than it is long: the model needs no radius-to-length rule.
+  EXPECT_EQ(construction_error<Pairs>(
+                {mk::TendonPairsParametersd{}.with_length(0.0075).with_radius(0.012).with_max_pull(7.5e-4)}),
+            "no throw");
   contains(
       construction_error<Pairs>({mk::TendonPairsParametersd{}.with_length(0.1).with_radius(0.001).with_max_pull(0.05)}),
       "max_pull allows a bend of 50 rad");
   contains(construction_error<Extensor>({mk::SectionParametersd{150, 12.5, 0, 60}}), "rest_length is over 10 m");
-  contains(construction_error<Extensor>({mk::SectionParametersd{0.15, 0.2, 0, 0.06}}),
-           "radius must be smaller than rest_length = 0.15");
+  EXPECT_EQ(construction_error<Extensor>({mk::SectionParametersd{0.015, 0.0125, 0, 0.006}}), "no throw");
   // The library's own arms pass.
   EXPECT_EQ(construction_error<Extensor>({mk::paper::prototype_section<double>()}), "no throw");
 }

@@ -40,6 +40,7 @@ from ._modalkin import (
     ActuatorLayout,
     Arm,
     ArmFileError,
+    BeyondLimitsWarning,
     BatchSolveResult,
     Calibration,
     CalibrationError,
@@ -87,6 +88,7 @@ from ._modalkin import (
     solve_orientation,
     solve_pose,
     solve_position,
+    solve_position_least_effort,
     zxz_from_rotation,
 )
 
@@ -94,6 +96,8 @@ __version__ = "0.1.0"
 
 # The paper's prototype (arms/paper_prototype.json), installed with the package.
 PAPER_PROTOTYPE_FILE = _Path(__file__).with_name("arms") / "paper_prototype.json"
+# A lab tendon arm: three routed tendon-pair sections hung from a ceiling, with physics and a gripper.
+TENDON_ARM_FILE = _Path(__file__).with_name("arms") / "ceiling_tendon_arm.json"
 
 __all__ = [
     "ActuatorFit",
@@ -101,6 +105,7 @@ __all__ = [
     "Arm",
     "ArmFileError",
     "BatchSolveResult",
+    "BeyondLimitsWarning",
     "Calibration",
     "CalibrationError",
     "CalibrationStatus",
@@ -147,5 +152,6 @@ __all__ = [
     "solve_orientation",
     "solve_pose",
     "solve_position",
+    "solve_position_least_effort",
     "zxz_from_rotation",
 ]

@@ -2,6 +2,7 @@
 poses and dynamics to the last bit; a mistake in a file is an ArmFileError naming the file, line and
 field; dicts, numpy values and paths are taken as a user would pass them."""
 
+import contextlib
 import json
 
 import numpy as np
@@ -221,8 +222,10 @@ def test_rotation_matrices_are_read_by_rows_and_every_physical_field_counts(tmp_
         np.testing.assert_allclose(from_file.arm.pose(q, 1.6), arm.pose(q, 1.6), rtol=0, atol=1e-14)
         M = in_code.mass_matrix(q)
         np.testing.assert_allclose(from_file.mass_matrix(q), M, rtol=0, atol=1e-12 * np.abs(M).max())
-        h = in_code.holding_forces(q)  # gravity, the stiffnesses, the limits' penalty beyond them
-        np.testing.assert_allclose(from_file.holding_forces(q), h, rtol=0, atol=1e-12 * np.abs(h).max())
+        # Gravity, the stiffnesses, and the limits' penalty beyond them (flagged there).
+        with pytest.warns(mk.BeyondLimitsWarning) if not arm.within_limits(q) else contextlib.nullcontext():
+            h = in_code.holding_forces(q)
+            np.testing.assert_allclose(from_file.holding_forces(q), h, rtol=0, atol=1e-12 * np.abs(h).max())
 
 
 def test_the_name_is_kept(tmp_path):

@@ -93,8 +93,8 @@ def test_unit_mistakes_and_impossible_sections_are_rejected_naming_the_mistake()
         mk.Arm([mk.TendonPairsParameters(length=180, radius=8, max_pull=15)])
     with pytest.raises(ValueError, match="degrees"):
         mk.Arm([mk.InextensibleBendingParameters(length=0.12, max_bend=120)])
-    with pytest.raises(ValueError, match="radius must be smaller than the length"):
-        mk.Arm([mk.TendonPairsParameters(0.1, 0.1, 0.01)])
+    with pytest.raises(ValueError, match="none would be left"):  # the message says why
+        mk.Arm([mk.TendonPairsParameters(0.1, 0.01, 0.1)])
 
 
 def test_statuses_say_what_happened():

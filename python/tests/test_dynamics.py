@@ -82,6 +82,8 @@ def test_equations_of_motion_are_the_cpp_ones(cases):
                 t, status = dyn.least_tensions(s["tau"], 0.5)
                 assert status == mk.TensionStatus.ok
                 assert relative(t, s["tensions"]) < 1e-14
+                assert relative(dyn.joint_forces(s["tensions"]), s["joint_forces"]) < 1e-14
+                np.testing.assert_array_equal(dyn.tensions(s["motors"], s["q"], 2000.0), s["elastic_tensions"])
 
 
 def test_statics_and_rollouts_are_the_cpp_ones(cases):
@@ -309,8 +311,8 @@ def test_tendon_tensions_give_the_joint_forces():
     arm = mk.Arm([mk.TendonPairsParameters(0.2, 0.01, 0.012)] * 2, routed=True)
     physics = [mk.SectionPhysics(0.04, disc_radius=0.01, bending_stiffness=0.01, joint_damping=0.01)] * 2
     dyn = mk.Dynamics(arm, physics, [mk.TipBody(0.0), mk.TipBody(0.05)])
-    q = np.array([0.3, -0.2, 0.5, 0.1])
-    tau = dyn.holding_forces(q)
+    q = np.array([0.008, -0.005, 0.011, 0.002])  # motors, within their box
+    tau = dyn.holding_forces(arm.section_joints(q))
     t, status = dyn.least_tensions(tau)
     assert status == mk.TensionStatus.ok and (t >= 0).all() and t.shape == (8,)
     # Opposite tendons: one of each pair slack, as the least tensions have it.

@@ -85,7 +85,8 @@ def test_viewer_in_a_browser(tmp_path):
         assert "converged" in viewer.status.content and "solved in" in viewer.status.content
         if os.environ.get("MODALKIN_VIEWER_SCREENSHOT"):  # the README's screenshot, by this same path
             viewer.move_target([0.15, -0.1, 0.38])
-            browser.screenshot(viewer.url, Path(os.environ["MODALKIN_VIEWER_SCREENSHOT"]), size=(1400, 1000))
+            with browser.Page(viewer.url, size=(1400, 1000)) as page:  # once the panel is on the page
+                page.screenshot(Path(os.environ["MODALKIN_VIEWER_SCREENSHOT"]), showing="Target (inverse kinematics)")
         s = viewer.move_target([0.0, 0.0, 1.5])
         assert s.result.status.name == "unreachable" and viewer.arm.within_limits(viewer.q)
         assert "closest realizable shape" in viewer.status.content
@@ -156,10 +157,19 @@ def test_an_arm_of_ones_own():
     arm = mk.Arm([mk.InextensibleBendingParameters(length=0.2, max_bend=2.0)] * 2, model="exact")
     with Viewer(arm, port=0) as viewer:
         assert viewer.arm is arm and len(viewer.sliders) == 4
-        viewer.model_dropdown.value = "msf4"  # no factory for a given arm: it stays
-        assert viewer.arm is arm
+        # The panel says which arm it shows: one's own, in its own model.
+        label = "your arm: inextensible_bending: 2 sections"
+        assert viewer.kind_dropdown.value == label and viewer.kind_dropdown.options[-1] == label
+        assert viewer.model_dropdown.value == "exact"
+        viewer.model_dropdown.value = "msf4"  # one's own arm, in the model chosen
+        assert viewer.arm.model == "msf4" and viewer.arm.sections == arm.sections
+        assert viewer.kind_dropdown.value == label
+        viewer.kind_dropdown.value = "prototype: 3 extensor sections"
+        viewer.kind_dropdown.value = label  # and back to it
+        assert viewer.arm.kind == "inextensible_bending" and viewer.arm.model == "msf4"
         viewer.play("Arc", wait=True, fps=1000)
         assert viewer.arm.kind == "extensors" and viewer.arm.num_sections == 3
+        assert viewer.kind_dropdown.value == "prototype: 3 extensor sections"
         assert viewer.scenario_report.startswith("Arc: 100/100")
         viewer.model_dropdown.value = "msf5"  # the prototype again, with a model its bends outrun: said in the panel
         assert "**Warning:**" in viewer._arm_note.content and "beyond its accuracy" in viewer._arm_note.content
@@ -178,6 +188,16 @@ def colour_pixels(png, colours, threshold=0.995):
     return found
 
 
+def wait_simulated(live, until, wall_limit=600.0):
+    """Until the simulation's clock reads `until` s (a safety stop after wall_limit s of wall time):
+    what a test waits for is simulated time, at whatever pace the machine runs it."""
+    import time
+
+    deadline = time.perf_counter() + wall_limit
+    while live.time < until and time.perf_counter() < deadline:
+        time.sleep(0.05)
+
+
 def test_dynamics_mode_in_a_browser(tmp_path):
     """The dynamics mode: the bent prototype hung under gravity swings down between two screenshots with
     the force sliders at rest, draws its energy, applies a slider's force, comes to rest at the statics
@@ -189,6 +209,7 @@ def test_dynamics_mode_in_a_browser(tmp_path):
     import matplotlib.image
 
     import modalkin as mk
+    from modalkin.view.live import MAX_LAG
     from modalkin.view.viewer import ENERGY_COLORS
 
     with Viewer(port=0) as viewer:
@@ -247,7 +268,8 @@ def test_dynamics_mode_in_a_browser(tmp_path):
             assert len(page_delays) == 10
         time.sleep(0.5)  # the page's last update in flight lands first (viser resends a control's value 50 ms on)
         viewer._on_run("Reset")  # the panel's Reset: the start pose at rest, the sliders at rest
-        assert live.time == 0.0 and all(s.value == f for s, f in zip(viewer._force_sliders, live.rest_forces))
+        # Still playing: the loop may have taken a frame's steps since (at most MAX_LAG of them).
+        assert live.time <= MAX_LAG + 1e-9 and all(s.value == f for s, f in zip(viewer._force_sliders, live.rest_forces))
 
         # At rest, where the statics says (the time scale only speeds the wait).
         viewer.set_time_scale(4.0)  # at rest after about 20 s simulated, 5 s of wall time
@@ -270,13 +292,14 @@ def test_dynamics_mode_in_a_browser(tmp_path):
             time.sleep(1.5)
             viewer.show_statics()
             path = Path(os.environ["MODALKIN_VIEWER_SCREENSHOT"]).with_name("viewer_dynamics.png")
-            browser.screenshot(viewer.url, path, size=(1400, 1000))
+            with browser.Page(viewer.url, size=(1400, 1000)) as page:  # once the panel shows the simulation
+                page.screenshot(path, showing="simulated / wall time")
 
         # A dragged target, followed by computed torque.
         goal = viewer.arm.pose(live.q)[:3, 3] + [0.03, 0.02, 0.0]
         s = viewer.move_target(goal)
         assert s.mode == "computed torque" and s.result.ok
-        time.sleep(1.5)  # 6 s simulated: the path takes 0.6 s
+        wait_simulated(live, live.time + 3.0)  # the path takes 0.6 s
         assert np.linalg.norm(viewer.arm.pose(live.q)[:3, 3] - goal) < 1e-4
         assert "computed torque follows the target" in viewer._dynamics_note.content
 
@@ -291,8 +314,8 @@ def test_dynamics_mode_in_a_browser(tmp_path):
         np.testing.assert_allclose(viewer.arm.pose(live.q), CEILING @ viewer._kinematic_state[0].pose(motors),
                                    atol=1e-12)
         live.play()
-        time.sleep(1.0)
-        assert live.status == mk.StepStatus.ok and live.time > 0.5
+        wait_simulated(live, 0.5)
+        assert live.status == mk.StepStatus.ok and live.time >= 0.5
         tensions, tension_status = live.tensions
         assert tensions.shape == (12,) and np.all(tensions >= 0) and tension_status == mk.TensionStatus.ok
         assert "tendon tensions (N)" in viewer._dynamics_note.content
@@ -346,6 +369,57 @@ def test_an_arm_file_in_a_browser(tmp_path):
         assert process.wait(timeout=30) == 0
     finally:
         process.kill()
+
+
+def test_an_arm_file_with_its_own_base_is_shown_and_simulated_at_that_base():
+    """A file's base is the arm's base in the dynamics mode too (the tendon arm hung from its own
+    ceiling mount hangs, it does not stand up on a second ceiling); the panel's Kind and Model boxes
+    name the file's arm, in the page as in Python; the sliders start at the joints, within the limits."""
+    import time
+
+    import modalkin as mk
+
+    file_arm = mk.Arm.load(mk.TENDON_ARM_FILE)
+    with Viewer(port=0) as viewer:
+        viewer.open_arm_file(mk.TENDON_ARM_FILE)
+        label = "arm file: ceiling_tendon_arm.json"
+        assert viewer.kind_dropdown.value == label and viewer.model_dropdown.value == "exact"
+        lower, upper = viewer.arm.lower_limits, viewer.arm.upper_limits
+        for slider, q, lo, hi in zip(viewer.sliders, viewer.q, lower, upper):
+            assert slider.min == lo and slider.max == hi and slider.value == q and lo <= q <= hi
+        with browser.Page(viewer.url) as page:
+            inputs = "Array.from(document.querySelectorAll('input')).map(i => i.value)"
+            deadline = time.perf_counter() + 60
+            while label not in (page.evaluate(inputs) or []) and time.perf_counter() < deadline:
+                time.sleep(0.2)
+            shown = page.evaluate(inputs)
+            assert label in shown and "exact" in shown, shown
+            assert "prototype: 3 extensor sections" not in shown and "msf11" not in shown, shown
+
+        live = viewer.start_dynamics(play=False)
+        np.testing.assert_array_equal(live.arm.base, file_arm.base)
+        np.testing.assert_allclose(viewer.arm.pose(live.q), file_arm.pose(viewer._kinematic_state[1]), rtol=0,
+                                   atol=1e-12)
+        live.set_forces(np.zeros(6))  # let go: it hangs straight down from the mount
+        live.play()
+        wait_simulated(live, 5.0)
+        assert live.status == mk.StepStatus.ok, live.status
+        tip, mount = viewer.arm.pose(live.q)[:3, 3], file_arm.base[:3, 3]
+        assert np.linalg.norm(tip - (mount - [0, 0, 0.37])) < 1e-3, tip
+
+
+def test_a_script_that_fails_with_the_viewer_running_exits_cleanly(tmp_path):
+    """An exception in a user's script while the viewer simulates: the traceback, and no word from
+    nanobind about leaked objects (the viewer stops itself at exit)."""
+    import subprocess
+    import sys
+
+    script = tmp_path / "fails.py"
+    script.write_text("from modalkin.view import Viewer\nviewer = Viewer(port=0)\nviewer.start_dynamics()\n"
+                      "raise RuntimeError('a mistake in the script')\n")
+    done = subprocess.run([sys.executable, str(script)], capture_output=True, text=True, timeout=300)
+    assert done.returncode == 1 and "RuntimeError: a mistake in the script" in done.stderr, done.stderr
+    assert "leaked" not in done.stderr and "reference counting" not in done.stderr, done.stderr
 
 
 class FakeClock:

@@ -7,6 +7,9 @@
 //   const io::ArmDescription d = io::read_arm_file("my_arm.json");
 //   const auto arm = io::make_arm<Arm<double, 2, Exact, TendonPairs>>(d);  // throws on a mismatch
 //   const auto dynamics = io::make_dynamics(arm, d);
+//
+// A routed description ("routed": true) is a RoutedArm<Chain> (motor pulls for joints); its dynamics
+// are its chain's (the sections' own pulls), and describe(arm, dynamics) writes it back routed.
 
 #include <cstddef>
 #include <limits>
@@ -19,12 +22,14 @@
 
 #include "modalkin/arm/arm.hpp"
 #include "modalkin/arm/arm_traits.hpp"
+#include "modalkin/arm/routed_arm.hpp"
 #include "modalkin/dynamics/arm_dynamics.hpp"
 #include "modalkin/dynamics/physical_parameters.hpp"
 #include "modalkin/kinds/extensible_bending.hpp"
 #include "modalkin/kinds/extensors.hpp"
 #include "modalkin/kinds/inextensible_bending.hpp"
 #include "modalkin/kinds/segmented_extensors.hpp"
+#include "modalkin/io/detail/make_chain.hpp"
 #include "modalkin/kinds/tendon_pairs.hpp"
 #include "modalkin/models/model_name.hpp"
 
@@ -121,45 +126,6 @@ struct ArmDescription {
   }
 };
 
-namespace detail {
-[[noreturn]] inline void mismatch(const std::string& what) {
-  throw std::invalid_argument("modalkin: the arm description " + what);
-}
-
-template <class Chain>
-Chain make_chain(const ArmDescription& d) {
-  static_assert(std::is_same_v<typename Chain::Scalar, double>, "make_arm: an arm of doubles (cast() it after)");
-  using Section = typename Chain::Section;
-  const auto* sections = std::get_if<std::vector<Section>>(&d.sections);
-  if (sections == nullptr) {
-    mismatch(std::string("has ") + d.kind() + " sections, the arm type " + Chain::Kind::name());
-  }
-  if (d.model != model_name<typename Chain::Model>()) {
-    mismatch("names the model '" + d.model + "', the arm type '" + model_name<typename Chain::Model>() + "'");
-  }
-  const std::size_t n = sections->size();
-  if constexpr (Chain::kSections != Eigen::Dynamic) {
-    if (n != static_cast<std::size_t>(Chain::kSections)) {
-      mismatch("has " + std::to_string(n) + " sections, the arm type " + std::to_string(Chain::kSections));
-    }
-  }
-  if (d.joint_offsets.size() != n) {
-    mismatch("has " + std::to_string(d.joint_offsets.size()) + " joint offsets for " + std::to_string(n) + " sections");
-  }
-  typename Chain::SectionList s{};
-  typename Chain::OffsetList o{};
-  if constexpr (Chain::kSections == Eigen::Dynamic) {
-    s.resize(n);
-    o.resize(n);
-  }
-  for (std::size_t k = 0; k < n; ++k) {
-    s[k] = (*sections)[k];
-    o[k] = d.joint_offsets[k];
-  }
-  return Chain(s, o, d.base);
-}
-}  // namespace detail
-
 // The typed arm the description describes: an Arm, or a RoutedArm for a routed one. Throws
 // std::invalid_argument when the kind, model, section count or routing differ from the type's, or for
 // a parameter the arm rejects.
@@ -208,6 +174,15 @@ ArmDescription describe(const ArmDynamics<Chain>& dynamics) {
   if (!any_tip) d.physics.tips.clear();
   d.physics.gravity = dynamics.gravity();
   d.physics.nodes = dynamics.num_nodes();
+  return d;
+}
+
+// A routed arm's dynamics (its chain's: make_dynamics) described with the routing, as the arm's file
+// has it; describe(dynamics) alone describes the chain, whose joints are the sections' own pulls.
+template <class Chain>
+ArmDescription describe(const RoutedArm<Chain>& /*the routing*/, const ArmDynamics<Chain>& dynamics) {
+  ArmDescription d = describe(dynamics);
+  d.routed = true;
   return d;
 }
 

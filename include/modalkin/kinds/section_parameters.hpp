@@ -48,7 +48,8 @@ using SectionParametersd = SectionParameters<double>;
 using SectionParametersf = SectionParameters<float>;
 
 // Throws std::invalid_argument naming the section (numbered from 1), the field and its value when the
-// parameters cannot describe a real section. `index` is the 0-based position in the arm.
+// parameters cannot describe a real section. `index` is the 0-based position in the arm. The radius is
+// not held below the length: the model needs no such rule, and a section split into short pieces breaks it.
 template <class Scalar>
 void validate_values(const SectionParameters<Scalar>& p, int index) {
   using detail::is_finite;
@@ -69,9 +70,6 @@ void validate_values(const SectionParameters<Scalar>& p, int index) {
   if (!(p.rest_length + p.l_min > 0)) {
     detail::reject_section(index, "l_min", p.l_min,
                            "must be > -rest_length = " + value(-p.rest_length) + " (actuator length stays positive)");
-  }
-  if (!(p.radius < p.rest_length)) {
-    detail::reject_section(index, "radius", p.radius, "must be smaller than rest_length = " + value(p.rest_length));
   }
 }
 

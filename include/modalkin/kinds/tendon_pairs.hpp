@@ -78,12 +78,12 @@ struct TendonPairs {
     if (!(p.length > 0)) detail::reject_section(index, "length", p.length, "must be > 0");
     if (!(p.radius > 0)) detail::reject_section(index, "radius", p.radius, "must be > 0");
     if (!(p.max_pull > 0)) detail::reject_section(index, "max_pull", p.max_pull, "must be > 0");
-    if (!(p.radius < p.length)) {
-      detail::reject_section(index, "radius", p.radius, "must be smaller than the length (tendons around a backbone)");
-    }
+    // The tendon drawn in by d spans s - d of the section: none would be left at d = s. (A radius
+    // wider than a short piece of a split section is fine: the model spaces no discs.)
     if (!(p.max_pull < p.length)) {
       detail::reject_section(index, "max_pull", p.max_pull,
-                             "must be shorter than the section's length (a tendon pull)");
+                             "must be shorter than the section's length: a tendon drawn in by max_pull spans length - "
+                             "max_pull of the section, and none would be left");
     }
     detail::reject_long_section(index, "length", p.length);
     detail::reject_wide_bend(index, "max_pull", p.max_pull, Scalar(p.max_pull / p.radius),

@@ -154,6 +154,25 @@ class Page:
         r = self.evaluate(SETTLED % {"quiet": 1000 * quiet, "limit": 1000 * limit})
         return bool(r["settled"]), r["waited"] / 1000, r["busy"] / 1000
 
+    def screenshot(self, path, *, showing: str, timeout: float = 120.0) -> Path:
+        """A PNG of the page once its text includes `showing` (the panel's controls arrive over the
+        websocket after the page loads: a picture taken at a fixed time may miss them) and its main
+        thread has settled."""
+        import base64
+        import json
+        import time
+
+        deadline = time.monotonic() + timeout
+        has_text = f"(document.body ? document.body.innerText : '').includes({json.dumps(showing)})"
+        while not self.evaluate(has_text):
+            if time.monotonic() > deadline:
+                raise RuntimeError(f"the page did not show {showing!r} within {timeout} s")
+            time.sleep(0.2)
+        self.wait_until_settled()
+        path = Path(path).resolve()
+        path.write_bytes(base64.b64decode(self.call("Page.captureScreenshot", format="png")["data"]))
+        return path
+
     def focus_box(self, label: str) -> str | None:
         """Focuses the text box of the control labelled `label` (a viser slider's number box), its text
         selected for type_text to replace: its value, or None before the page has that control."""

@@ -7,8 +7,10 @@ hold the kinematic pose without gravity, so that switching gravity on is what mo
 rides on the tip. The statics answer under the same forces is drawn on demand as a ghost beside the
 weightless (kinematic) one; a dragged target is followed by a computed-torque controller.
 
-Standing up, the prototype's published parameters buckle under its own weight (docs/python.md): arms
-here hang, base z down, as such arms are mounted.
+An arm of one's own (an arm file's, or one given to the viewer) is simulated where its own base puts
+it, gravity along the world's -z. The panel's built-in arms stand at the origin, and standing up the
+prototype's published parameters buckle under its own weight (docs/python.md): those are hung from a
+ceiling first, base z down, as such arms are mounted.
 """
 
 import math
@@ -33,11 +35,13 @@ GHOST_RINGS = 16  # per section
 MODELS = ("msf11", "exact")  # the models with dynamics
 
 
-def hanging_arm(arm: mk.Arm) -> mk.Arm:
-    """The arm hung from CEILING, in a model with dynamics (msf11 unless exact), routing dropped: the
-    dynamics of a routed arm is in its sections' own joints, whose forces the sliders then set."""
+def simulated_arm(arm: mk.Arm, *, own_base: bool) -> mk.Arm:
+    """The arm the simulation steps, in a model with dynamics (msf11 unless exact), routing dropped (the
+    dynamics of a routed arm is in its sections' own joints, whose forces the sliders then set): at its
+    own base, or (own_base False, the panel's built-in arms) hung from CEILING."""
     model = arm.model if arm.model in MODELS else "msf11"
-    return mk.Arm(arm.sections, arm.joint_offsets, CEILING @ arm.base, model=model, routed=False)
+    base = arm.base if own_base else CEILING @ arm.base
+    return mk.Arm(arm.sections, arm.joint_offsets, base, model=model, routed=False, name=arm.name)
 
 
 def physics_of(arm: mk.Arm) -> list:
@@ -79,10 +83,12 @@ class LiveSimulation:
     """The running simulation behind the dynamics panel; the viewer owns it (Viewer.live). Every control
     is also a method, so that tests and scripts drive what the browser does."""
 
-    def __init__(self, viewer, kinematic_arm: mk.Arm, q_kinematic: np.ndarray, physics=None, tips=None):
-        """physics, tips: the arm's own (an arm file's), else physics_of's and no tip bodies."""
+    def __init__(self, viewer, kinematic_arm: mk.Arm, q_kinematic: np.ndarray, physics=None, tips=None, *,
+                 own_base: bool = True):
+        """physics, tips: the arm's own (an arm file's), else physics_of's and no tip bodies. own_base:
+        simulated at the arm's own base, else hung from CEILING (simulated_arm)."""
         self.viewer = viewer
-        self.arm = hanging_arm(kinematic_arm)
+        self.arm = simulated_arm(kinematic_arm, own_base=own_base)
         self.physics = list(physics) if physics is not None else physics_of(self.arm)
         self.tips = list(tips) if tips is not None else [mk.TipBody()] * self.arm.num_sections
         self.weightless = mk.Dynamics(self.arm, self.physics, gravity=[0.0, 0.0, 0.0])

@@ -7,6 +7,7 @@ select_arm, start_dynamics, show_statics, ...), so scripts, notebooks and tests 
 browser does.
 """
 
+import atexit
 import json
 import math
 import os
@@ -14,6 +15,7 @@ import socket
 import threading
 import time
 import warnings
+import weakref
 from dataclasses import dataclass
 
 import numpy as np
@@ -66,6 +68,21 @@ ARMS = {
         [mk.SegmentedSectionParameters(0.15, 0.0125, 0.0, 0.06, 6)] * 3, _offsets(3), model=model),
 }
 DEFAULT_ARM = "prototype: 3 extensor sections"
+
+
+def _own_label(arm: mk.Arm) -> str:
+    """The Kind box's entry for an arm given to the viewer."""
+    name = arm.name or f"{arm.kind}{', routed' if arm.routed else ''}: {arm.num_sections} sections"
+    return f"your arm: {name}"
+
+
+def _accuracy_warnings(arm: mk.Arm) -> list[str]:
+    """The model's accuracy warnings for an arm built elsewhere (Arm() warned its caller): built again
+    to hear them."""
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        mk.Arm(arm.sections, arm.joint_offsets, arm.base, model=arm.model, routed=arm.routed)
+    return [str(w.message) for w in caught if issubclass(w.category, UserWarning)]
 
 
 def _has_physics(path) -> bool:
@@ -128,9 +145,13 @@ class Viewer:
         # The pose solvers' budget: a frame's worth, so that a drag stays live (a test sets no limit).
         self.pose_options = dict(POSE_OPTIONS)
         self.scenarios = paper_scenarios.all_scenarios()
-        self._custom_arm = arm
+        self._custom_arm = arm  # the arm of one's own on show (None: one of the panel's ARMS)
         self._file_physics = None  # (physics, tips) of an arm file, for the dynamics mode
         self.arm_file = None  # the path of the arm file shown, if any
+        # One's own arm, while the panel offers it beside ARMS: its Kind label, arm, file physics and path.
+        self._own = None if arm is None else dict(label=_own_label(arm), arm=arm, physics=None, path=None)
+        self._panel_follows = False  # set while the Kind and Model boxes follow the arm shown
+        self._stopped = False
         self._sliders = []
         self._workspace = None
         self._arm_nodes = {}  # name -> scene handle: the tube's sections and the joints
@@ -142,7 +163,15 @@ class Viewer:
         self._live_frames = 0
         self._build_panel(model)
         self._build_scene()
-        self.select_arm(DEFAULT_ARM if arm is None else None, model, arm=arm)
+        if arm is None:
+            self.select_arm(DEFAULT_ARM, model)
+        else:
+            self._show_own()
+        # A script that ends on an exception leaves the viewer's threads running at exit, holding the
+        # arm: stopped first, so that nothing outlives the interpreter's teardown.
+        viewer = weakref.ref(self)
+        self._stop_at_exit = lambda: viewer() is not None and viewer().stop()
+        atexit.register(self._stop_at_exit)
 
     # ---- what scripts and tests use --------------------------------------------------------------
     @property
@@ -231,14 +260,16 @@ class Viewer:
 
     # ---- the dynamics mode ---------------------------------------------------------------------------
     def start_dynamics(self, *, play: bool = True) -> "live_mode.LiveSimulation":
-        """Hangs the current arm from the ceiling under gravity and simulates it live from the current
-        pose at rest, the force sliders at the forces that hold that pose without gravity."""
+        """Simulates the current arm live under gravity from the current pose at rest, the force sliders
+        at the forces that hold that pose without gravity. An arm of one's own (a file's, or one given)
+        stays at its own base; the panel's built-in arms are hung from a ceiling (live.py)."""
         self.stop_playback()
         self.stop_dynamics()
         with self._lock:
             self._kinematic_state = (self.arm, self.q.copy())
             physics, tips = self._file_physics if self._file_physics else (None, None)
-            simulation = live_mode.LiveSimulation(self, self.arm, self.q, physics, tips)
+            simulation = live_mode.LiveSimulation(self, self.arm, self.q, physics, tips,
+                                                  own_base=self._custom_arm is not None)
             self.arm, self.q = simulation.arm, simulation.q.copy()
             self._clear_arm()
             self._draw_arm(converged=True)
@@ -307,30 +338,50 @@ class Viewer:
         mode's. Raises ArmFileError naming the file, line and field of what is wrong."""
         arm = mk.Arm.load(path)
         dynamics = mk.Dynamics.load(path) if _has_physics(path) else None
-        self._custom_arm = arm
-        self.select_arm(None, arm=arm)
-        with self._lock:
-            self._file_physics = (dynamics.physics, dynamics.tips) if dynamics is not None else None
-            self.arm_file = os.fspath(path)
-            self._arm_note.content = f"**{os.path.basename(self.arm_file)}**" + (
-                " (with its physics)" if dynamics is not None else "") + "\n\n" + self._arm_note.content
+        physics = (dynamics.physics, dynamics.tips) if dynamics is not None else None
+        self._own = dict(label=f"arm file: {os.path.basename(os.fspath(path))}", arm=arm, physics=physics,
+                         path=os.fspath(path))
+        self._show_own()
 
     def select_arm(self, name: str | None, model: str | None = None, *, arm: mk.Arm | None = None) -> None:
-        """Switches the arm: one of ARMS by name (with a model name), or any arm the package builds."""
+        """Switches the arm: one of ARMS by name (with a model name), or any arm the package builds (then
+        the panel offers it as the Kind box's last entry)."""
+        if arm is not None:
+            self._own = dict(label=_own_label(arm), arm=arm, physics=None, path=None)
+            self._show_own()
+        else:
+            self._custom_arm = None
+            with warnings.catch_warnings(record=True) as caught:  # shown in the panel, where the user looks
+                warnings.simplefilter("always")
+                built = ARMS[name](model or self.model_dropdown.value)
+            self._show(built, name, [str(w.message) for w in caught if issubclass(w.category, UserWarning)])
+
+    def _show_own(self, warned: list[str] | None = None):
+        """One's own arm (self._own) on show, with its file's physics and name, and its model's warnings
+        (None: heard again here)."""
+        own = self._own
+        self._custom_arm = own["arm"]
+        self._show(own["arm"], own["label"], _accuracy_warnings(own["arm"]) if warned is None else warned)
+        with self._lock:
+            self._file_physics, self.arm_file = own["physics"], own["path"]
+            if own["path"] is not None:
+                self._arm_note.content = f"**{os.path.basename(own['path'])}**" + (
+                    " (with its physics)" if own["physics"] is not None else "") + "\n\n" + self._arm_note.content
+
+    def _show(self, arm: mk.Arm, label: str, warned: list[str]) -> None:
+        """Shows arm under the Kind box's label, with the warnings its model gave (the panel's note)."""
         self._file_physics, self.arm_file = None, None
         self.stop_playback()
         self.stop_dynamics()
         with self._lock:
-            model = model or self.model_dropdown.value
-            with warnings.catch_warnings(record=True) as caught:  # shown in the panel, where the user looks
-                warnings.simplefilter("always")
-                self.arm = arm if arm is not None else ARMS[name](model)
+            self.arm = arm
+            self._follow_in_panel(label)
             lower, upper = self.arm.lower_limits, self.arm.upper_limits
             self.q = self.arm.project_to_limits(lower + 0.3 * (upper - lower))
             self._radius = _tube_radius(self.arm)
             self._build_sliders()
             self._arm_note.content = f"`{self.arm!r}`" + "".join(
-                f"\n\n**Warning:** {w.message}" for w in caught if issubclass(w.category, UserWarning))
+                f"\n\n**Warning:** {w}" for w in warned)
             self._hide_workspace()
             self._clear_arm()
             self._draw_arm(converged=True)
@@ -341,6 +392,10 @@ class Viewer:
             self.status.content = "Drag the target: the arm follows by IK."
 
     def stop(self) -> None:
+        if self._stopped:
+            return
+        self._stopped = True
+        atexit.unregister(self._stop_at_exit)
         self.stop_playback()
         self.stop_dynamics()
         self.server.stop()
@@ -359,11 +414,10 @@ class Viewer:
             self.model_dropdown = gui.add_dropdown("Model", tuple(mk.model_names()), initial_value=model)
             self._arm_note = gui.add_markdown("")
         self.kind_dropdown.on_update(lambda _: self._on_kind())
-        self.model_dropdown.on_update(
-            lambda _: self.select_arm(self.kind_dropdown.value) if self._custom_arm is None else None)
+        self.model_dropdown.on_update(lambda _: self._on_model())
         self._joints_folder = gui.add_folder("Joints (forward kinematics)")
         with gui.add_folder("Dynamics (gravity on)"):
-            start = gui.add_button("Simulate: hang it under gravity")
+            start = gui.add_button("Simulate under gravity")
             self._dynamics_controls = gui.add_folder("Simulation", visible=False)
             with self._dynamics_controls:
                 play = gui.add_button_group("Run", ("Play", "Pause", "Reset", "Statics", "Back to kinematics"))
@@ -574,9 +628,39 @@ class Viewer:
                 self._sync_sliders()
             self._draw_arm(converged=True)
 
+    def _follow_in_panel(self, label):
+        """The Kind and Model boxes show the arm on screen (their callbacks stand aside meanwhile)."""
+        options = tuple(ARMS) + ((self._own["label"],) if self._own is not None else ())
+        self._panel_follows = True
+        try:
+            if tuple(self.kind_dropdown.options) != options:
+                self.kind_dropdown.options = options
+            self.kind_dropdown.value = label
+            self.model_dropdown.value = self.arm.model
+        finally:
+            self._panel_follows = False
+
     def _on_kind(self):
-        self._custom_arm = None  # the panel's choice replaces an arm given to the viewer
-        self.select_arm(self.kind_dropdown.value)
+        if self._panel_follows:
+            return
+        if self._own is not None and self.kind_dropdown.value == self._own["label"]:
+            self._show_own()
+        else:
+            self.select_arm(self.kind_dropdown.value)
+
+    def _on_model(self):
+        """A built-in arm is built again in the model chosen; one's own too, its file's physics kept."""
+        if self._panel_follows:
+            return
+        model = self.model_dropdown.value
+        if self._custom_arm is None:
+            self.select_arm(self.kind_dropdown.value, model)
+            return
+        a = self._own["arm"]
+        with warnings.catch_warnings(record=True) as caught:  # shown in the panel, where the user looks
+            warnings.simplefilter("always")
+            self._own["arm"] = mk.Arm(a.sections, a.joint_offsets, a.base, model=model, routed=a.routed, name=a.name)
+        self._show_own([str(w.message) for w in caught if issubclass(w.category, UserWarning)])
 
     def _on_mode(self, _):
         self.mode = self.mode_dropdown.value

@@ -378,6 +378,69 @@ nb::object forward_dynamics(const PyDynamics& self, nb::handle q, nb::handle v, 
   return checked("forward_dynamics", dyn.forward_dynamics(Q, V, T, out.data()), out);
 }
 
+PyObject* beyond_limits_warning = nullptr;  // the warning type, made once in bind_dynamics; the module's for its life
+
+// The arm whose joints are the dynamics' state: the given arm, or a routed arm's chain (the sections'
+// own pulls), so that one set of coordinates goes with a Dynamics.
+nb::object dynamics_arm(PyDynamics& self) {
+  const PyArm& given = nb::cast<const PyArm&>(self.arm);
+  if (!given.routed) return self.arm;
+  if (!self.chain.is_valid()) {
+    io::ArmDescription chain = description_of_arm(given);
+    chain.routed = false;
+    self.chain = arm_object(chain);
+  }
+  return self.chain;
+}
+
+// Warns BeyondLimitsWarning (raises when warnings are errors) for a pose outside the feasible set: what
+// the model gives there is an extrapolation past the arm's mechanical limits.
+void flag_beyond_limits(const AnyDynamics& dyn, const Eigen::VectorXd& q, const char* what) {
+  if (dyn.within_limits(q)) return;
+  const Eigen::VectorXd lo = dyn.lower_limits(), hi = dyn.upper_limits();
+  std::ostringstream m;
+  m.precision(6);
+  m << what << ": q is outside the arm's joint limits";
+  for (Eigen::Index j = 0; j < q.size(); ++j) {
+    if (q[j] < lo[j] || q[j] > hi[j]) {
+      m << " (q[" << j << "] = " << q[j] << " beyond [" << lo[j] << ", " << hi[j] << "])";
+      break;
+    }
+  }
+  m << ": the forces there are the model's extrapolation past the arm's mechanical limits, with the physics' limit "
+       "penalty (limit_stiffness; none at 0)";
+  if (PyErr_WarnEx(beyond_limits_warning, m.str().c_str(), 1) != 0) throw nb::python_error();
+}
+
+nb::object joint_forces(const PyDynamics& self, nb::handle tensions) {
+  const AnyDynamics& dyn = *self.impl;
+  const std::string why = dyn.tension_support();
+  if (!why.empty()) throw nb::value_error(("joint_forces" + why.substr(why.find(':'))).c_str());
+  const InArray t = as_float64(tensions, "tensions");
+  require_shape(t, "tensions", {static_cast<long>(2 * dyn.num_joints())});
+  require_finite(t, "joint_forces", "tensions");
+  const Eigen::VectorXd T = to_vector(t);
+  if ((T.array() < 0).any())
+    throw nb::value_error("joint_forces: tensions must be >= 0 (N): a tendon pulls, never pushes");
+  OutArray out = new_array({static_cast<std::size_t>(dyn.num_joints())});
+  return checked("joint_forces", dyn.joint_forces(T, out.data()), out);
+}
+
+nb::object tendon_tensions(const PyDynamics& self, nb::handle motors, nb::handle q, double stiffness) {
+  const AnyDynamics& dyn = *self.impl;
+  const std::string why = dyn.tension_support();
+  if (!why.empty()) throw nb::value_error(("tensions" + why.substr(why.find(':'))).c_str());
+  const InArray m = as_float64(motors, "motors");
+  require_shape(m, "motors", {static_cast<long>(2 * dyn.num_joints())});
+  require_finite(m, "tensions", "motors");
+  const Eigen::VectorXd Q = joints_of(dyn, q, "q", "tensions");
+  if (!(stiffness > 0) || !std::isfinite(stiffness)) {
+    throw nb::value_error("tensions: stiffness must be finite and > 0 (N/m): each tendon's, from motor to anchor");
+  }
+  OutArray out = new_array({static_cast<std::size_t>(2 * dyn.num_joints())});
+  return checked("tensions", dyn.tensions(to_vector(m), Q, stiffness, out.data()), out);
+}
+
 Energies<double> energies(const PyDynamics& self, nb::handle q, nb::handle v) {
   const AnyDynamics& dyn = *self.impl;
   Eigen::VectorXd &Q = dyn.scratch(0), &V = dyn.scratch(1);
@@ -396,6 +459,7 @@ nb::object holding_forces(const PyDynamics& self, nb::handle q) {
   const AnyDynamics& dyn = *self.impl;
   Eigen::VectorXd& Q = dyn.scratch(0);
   joints_into(dyn, q, "q", "holding_forces", Q);
+  flag_beyond_limits(dyn, Q, "holding_forces");
   OutArray out = new_array({static_cast<std::size_t>(dyn.num_joints())});
   return checked("holding_forces", dyn.holding_forces(Q, out.data()), out);
 }
@@ -916,8 +980,38 @@ void bind_dynamics(nb::module_& m) {
                    "int = 1) -> Trajectory")
                       .c_str()),
           "simulate(self, ...): see modalkin.simulate.")
+      .def_prop_ro("arm", &dynamics_arm,
+                   "The modalkin.Arm whose joints are this dynamics' q: the arm given, or for a routed arm its\n"
+                   "chain (the sections' own pulls, routed=False), so that dyn.arm.pose(q) is the pose of the\n"
+                   "state q. The routed arm itself, in motor space, is routed_arm.")
       .def_prop_ro(
-          "arm", [](const PyDynamics& d) { return d.arm; }, "The modalkin.Arm.")
+          "routed_arm", [](const PyDynamics& d) { return nb::cast<const PyArm&>(d.arm).routed ? d.arm : nb::none(); },
+          "The routed arm given (motor pulls for joints), or None: its section_joints(motors) is the\n"
+          "dynamics' q, its motor_joints(q) the motors of a state q.")
+      .def(
+          "tip_pose", [](PyDynamics& d, nb::handle q) { return dynamics_arm(d).attr("tip_pose")(q); }, "q"_a,
+          nb::sig(("def tip_pose(self, q: " + array_like + ") -> " + ndarray).c_str()),
+          "The tip's pose (4, 4) at the dynamics' joints q (for a routed arm the sections' own pulls):\n"
+          "self.arm.tip_pose(q).")
+      .def(
+          "backbone",
+          [](PyDynamics& d, nb::handle q, nb::handle count) { return dynamics_arm(d).attr("backbone")(q, count); },
+          "q"_a, "count"_a = 32,
+          nb::sig(("def backbone(self, q: " + array_like + ", count: int = 32) -> " + ndarray).c_str()),
+          "Frames at count points evenly spaced in xi over [0, N], (count, 4, 4), at the dynamics' joints q:\n"
+          "self.arm.backbone(q, count).")
+      .def("joint_forces", &joint_forces, "tensions"_a,
+           nb::sig(("def joint_forces(self, tensions: " + array_like + ") -> " + ndarray).c_str()),
+           "Tendon pairs: the generalised force tau (n,) that tendon tensions (4N,) >= 0 give, tau = W^T t\n"
+           "(t in least_tensions' order; the C++ TendonDrive::try_joint_forces). ValueError for other\n"
+           "kinds and for negative or non-finite tensions.")
+      .def("tensions", &tendon_tensions, "motors"_a, "q"_a, "stiffness"_a,
+           nb::sig(
+               ("def tensions(self, motors: " + array_like + ", q: " + array_like + ", stiffness: float) -> " + ndarray)
+                   .c_str()),
+           "Tendon pairs: the tensions (4N,) of elastic tendons of stiffness N/m, each pulled in by its\n"
+           "motor by motors (4N,) m, at joints q: k max(0, motor - pull(q)), a slack tendon carrying none\n"
+           "(the C++ TendonDrive::try_tensions). ValueError for other kinds.")
       .def_prop_ro(
           "physics",
           [](const PyDynamics& d) {
@@ -966,6 +1060,14 @@ void bind_dynamics(nb::module_& m) {
                                                   from_vector(d.spec.gravity), d.spec.nodes));
            })
       .def("__repr__", &dynamics_repr);
+
+  beyond_limits_warning = PyErr_NewExceptionWithDoc(
+      "modalkin._modalkin.BeyondLimitsWarning",
+      "A pose outside the arm's joint limits went in where the answer is the model's extrapolation past\n"
+      "them (holding_forces). A UserWarning: warnings.simplefilter('error', BeyondLimitsWarning) raises it.",
+      PyExc_UserWarning, nullptr);
+  if (beyond_limits_warning == nullptr) throw nb::python_error();
+  m.attr("BeyondLimitsWarning") = nb::handle(beyond_limits_warning);
 
   m.def("simulate", &simulate, "dynamics"_a, "q0"_a, "v0"_a.none() = nb::none(), "forces"_a.none() = nb::none(),
         nb::kw_only(), "duration"_a = 1.0, "dt"_a = 1e-3, "integrator"_a = Integrator::semi_implicit_euler,

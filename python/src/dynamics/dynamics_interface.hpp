@@ -19,6 +19,7 @@
 #include "modalkin/dynamics/simulate.hpp"
 #include "modalkin/dynamics/statics.hpp"
 #include "modalkin/dynamics/tendon_drive.hpp"
+#include "modalkin/effort/least_effort.hpp"
 #include "modalkin/batch/array.hpp"
 #include "modalkin/batch/workers.hpp"
 #include "dynamics/dynamics_factory.hpp"
@@ -63,6 +64,9 @@ class AnyDynamics {
   virtual Eigen::VectorXd lower_limits() const = 0;
   virtual Eigen::VectorXd upper_limits() const = 0;
   virtual Eigen::VectorXd rest_arc_lengths() const = 0;
+  // Whether q (the sections' own joints) is in the arm's feasible set: holding forces outside it are
+  // the model's extrapolation, flagged to the caller.
+  virtual bool within_limits(const Eigen::VectorXd& q) const noexcept = 0;
 
   // Scratch of the arm's size for the single calls, which hold the GIL.
   virtual Eigen::VectorXd& scratch(int which) const noexcept = 0;  // which: 0, 1, 2
@@ -83,6 +87,18 @@ class AnyDynamics {
   virtual std::string tension_support() const = 0;
   virtual TensionStatus least_tensions(const Eigen::VectorXd& tau, double pretension, double max_tension,
                                        double* t) const noexcept = 0;
+  // TendonDrive's try_joint_forces (tau of 4N tensions) and try_tensions (4N tensions of elastic tendons
+  // of `stiffness` N/m at motor positions `motors` and joints q); invalid_input as theirs.
+  virtual Status joint_forces(const Eigen::VectorXd& tensions, double* tau) const noexcept = 0;
+  virtual Status tensions(const Eigen::VectorXd& motors, const Eigen::VectorXd& q, double stiffness,
+                          double* t) const = 0;
+
+  // Position IK with the least holding effort (effort/least_effort.hpp) over this chain, or over its
+  // RoutedArm (`routed`: q0 and the answer in motor pulls), in the chain's model.
+  virtual SolveResult<Eigen::VectorXd, double> solve_position_least_effort(const Eigen::Vector3d& target,
+                                                                           const Eigen::VectorXd& q0,
+                                                                           const LeastEffortOptions& options,
+                                                                           bool routed) const noexcept = 0;
 
   // M rollouts from rows of q0 and v0; models: M dynamics of this one's type (domain randomisation),
   // or null for this one. A callback force runs them one after another on this thread.

@@ -13,7 +13,8 @@ namespace modalkin::python {
 
 struct PyDynamics {
   std::shared_ptr<const AnyDynamics> impl;
-  nanobind::object arm;  // the modalkin.Arm
+  nanobind::object arm;    // the modalkin.Arm as given (a routed arm's motors for joints)
+  nanobind::object chain;  // a routed arm's chain: the arm of the dynamics' own joints, made when first asked
   DynamicsSpec spec;
   bool tips_given = false;
 };

@@ -13,6 +13,7 @@
 #include "dynamics/dynamics_interface.hpp"
 #include "core/model_list.hpp"
 #include "modalkin/arm/arm.hpp"
+#include "modalkin/arm/feasible_set.hpp"
 #include "modalkin/dynamics/dynamics.hpp"
 
 namespace modalkin::python {
@@ -52,6 +53,10 @@ class TypedDynamics final : public AnyDynamics {
     Eigen::VectorXd s(dyn_.num_sections());
     for (int k = 0; k < s.size(); ++k) s[k] = dyn_.rest_arc_length(k);
     return s;
+  }
+
+  bool within_limits(const Eigen::VectorXd& q) const noexcept override {
+    return modalkin::within_limits(dyn_.arm(), q);
   }
 
   Eigen::VectorXd& scratch(int which) const noexcept override { return which == 0 ? q_ : which == 1 ? v_ : x_; }
@@ -105,6 +110,47 @@ class TypedDynamics final : public AnyDynamics {
       (void)tau, (void)pretension, (void)max_tension, (void)out;
       return TensionStatus::invalid_input;
     }
+  }
+
+  Status joint_forces(const Eigen::VectorXd& tensions, double* out) const noexcept override {
+    if constexpr (kTendons) {
+      if (!drive_) return Status::invalid_input;
+      return written(drive_->try_joint_forces(tensions, out_), out);
+    } else {
+      (void)tensions, (void)out;
+      return Status::invalid_input;
+    }
+  }
+  Status tensions(const Eigen::VectorXd& motors, const Eigen::VectorXd& q, double stiffness,
+                  double* out) const override {
+    if constexpr (kTendons) {
+      if (!drive_) return Status::invalid_input;
+      const TendonDrive<Chain> elastic(dyn_.arm(), stiffness);  // throws for a stiffness not > 0
+      const Status s = elastic.try_tensions(motors, q, tensions_);
+      if (s == Status::ok) std::copy(tensions_.data(), tensions_.data() + tensions_.size(), out);
+      return s;
+    } else {
+      (void)motors, (void)q, (void)stiffness, (void)out;
+      return Status::invalid_input;
+    }
+  }
+
+  SolveResult<Eigen::VectorXd, double> solve_position_least_effort(const Eigen::Vector3d& target,
+                                                                   const Eigen::VectorXd& q0,
+                                                                   const LeastEffortOptions& options,
+                                                                   bool routed) const noexcept override {
+    if constexpr (kTendons) {
+      if (routed) {
+        if (!drive_) {
+          SolveResult<Eigen::VectorXd, double> refused;
+          refused.q = q0;
+          refused.detail = "least-effort IK: a routing through offsets that tilt the backbone is not modelled";
+          return refused;
+        }
+        return modalkin::solve_position_least_effort(dyn_, drive_->routing(), target, q0, options);
+      }
+    }
+    return modalkin::solve_position_least_effort(dyn_, dyn_.arm(), target, q0, options);
   }
 
   void rollouts(Workers* workers, std::size_t M, const AnyDynamics* const* models, BatchArray<const double> q0,

@@ -12,6 +12,7 @@
 
 #include "core/arrays.hpp"
 #include "bindings.hpp"
+#include "dynamics/dynamics_object.hpp"
 
 namespace modalkin::python {
 
@@ -184,6 +185,38 @@ nb::object solve_position(const PyArm& self, nb::handle target, nb::handle q0, d
   BatchColumns columns(M);
   for (std::size_t r = 0; r < M; ++r) columns.set(r, to_result(solutions[r]));
   return nb::cast(columns.finish(Q, M));
+}
+
+PySolveResult solve_position_least_effort(const PyDynamics& dyn, nb::handle target, nb::handle q0, int starts_count,
+                                          int max_evaluations, double tolerance, int restarts, nb::handle xi) {
+  const PyArm& given = nb::cast<const PyArm&>(dyn.arm);
+  const AnyArm& arm = *given.impl;
+  LeastEffortOptions options;
+  options.starts = starts_count;
+  options.max_evaluations = max_evaluations;
+  options.position.tolerance = tolerance;
+  options.position.restarts = restarts;
+  options.position.xi = xi_option(xi);
+  check(option_error(options.position));
+  if (options.starts < 1) throw nb::value_error("starts must be >= 1");
+  if (options.max_evaluations < 1) throw nb::value_error("max_evaluations must be >= 1");
+  if (options.position.xi > arm.num_sections()) throw nb::value_error("xi must be <= the section count");
+  if (!arm.box_limits()) {
+    throw nb::value_error(("solve_position_least_effort: box-limited kinds only, not " + std::string(arm.kind()) +
+                           " (a bending disk is not a box)")
+                              .c_str());
+  }
+  const InArray T = as_float64(target, "target");
+  require_shape(T, "target", {3});
+  const Starts start = starts(arm, q0, 1, false);
+  const Eigen::Vector3d p = to_vector3(T);
+  const Eigen::VectorXd x0 = start.row(0, arm.num_joints());
+  SolveResult<Eigen::VectorXd, double> r;
+  {
+    nb::gil_scoped_release released;
+    r = dyn.impl->solve_position_least_effort(p, x0, options, given.routed);
+  }
+  return to_python(r);
 }
 
 // The pose solvers' shared body: one task, targets as position rows and rotation rows.
@@ -368,6 +401,21 @@ void bind_solvers(nb::module_& m) {
         "`threads` threads with the GIL released. q0: the start (n,), or (M, n) one per row; None is q = 0\n"
         "clamped into the limits. tolerance (m) on |p(q) - target|; max_step (m) per damped step; max_time (s)\n"
         "bounds the whole solve (checked every few iterations).");
+
+  m.def("solve_position_least_effort", &solve_position_least_effort, "dynamics"_a, "target"_a,
+        "q0"_a.none() = nb::none(), nb::kw_only(), "starts"_a = 8, "max_evaluations"_a = 400, "tolerance"_a = 1e-9,
+        "restarts"_a = 8, "xi"_a.none() = nb::none(),
+        nb::sig(("def solve_position_least_effort(dynamics: Dynamics, target: " + array_like + ", q0: " + array_like +
+                 " | None = None, *, starts: int = 8, max_evaluations: int = 400, tolerance: float = 1e-09, restarts: "
+                 "int = 8, xi: float | None = None) -> SolveResult")
+                    .c_str()),
+        "Position IK with the least holding effort: of the joints of the arm the Dynamics was built from\n"
+        "(for a routed arm its motors, in their box) that put the tip (or xi) at target, those held\n"
+        "against gravity and elasticity with the least actuator force |f| (a routed tendon arm's: the norm\n"
+        "of the least tendon tensions). SLSQP from `starts` reaching starts (solve_position's answers\n"
+        "from q0, then Halton points), polished onto the target (tolerance, m). q0 and result.q are in\n"
+        "that arm's joints, as solve_position's: dynamics.routed_arm.section_joints(result.q) is the\n"
+        "dynamics' state. Box-limited kinds (ValueError for a bending disk). The GIL is released.");
 
   const PoseOptions pp;
   const std::string pose_kwargs =
