@@ -114,6 +114,24 @@ if(MODALKIN_WITH_NLOPT)
   modalkin_test(test_property modalkin::nlopt LABEL kinematics)
   modalkin_test(test_kind_ik modalkin::nlopt LABEL ik)
   modalkin_test(test_least_effort modalkin::nlopt LABEL ik)
+  if(MODALKIN_BUILD_EXAMPLES)  # with the examples, which the sanitizers' preset leaves out
+    # The C++ fragments of docs/, compiled and run (test_docs_fragments.cpp gives them the names their
+    # pages' prose defines); a fragment's #include lines are the test file's.
+    foreach(page batch calibration dynamics kinds_and_models sensing)
+      file(READ ${PROJECT_SOURCE_DIR}/docs/${page}.md text)
+      string(REGEX MATCH "```cpp\n([^`]*)```" _ "${text}")
+      if(NOT CMAKE_MATCH_1)
+        message(FATAL_ERROR "docs/${page}.md: no cpp block")
+      endif()
+      string(REGEX REPLACE "#include [^\n]*\n" "" fragment "${CMAKE_MATCH_1}")
+      file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/docs_fragments/${page}.inc "${fragment}")
+      set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/docs/${page}.md)
+    endforeach()
+    modalkin_test(test_docs_fragments modalkin::nlopt LABEL docs)
+    target_include_directories(test_docs_fragments PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
+    # The fragments name fields as statements (c.status;): no effect, and meant so.
+    target_compile_options(test_docs_fragments PRIVATE -Wno-unused-value -Wno-unused-variable)
+  endif()
   modalkin_test(test_ik_certainty modalkin::nlopt LABEL ik)
   # Cold-start IK on the seeded suites of every kind (bench/ik_suites.cpp, the report's table): every
   # target reached, none called unreachable; the pose solver's wall-time budget lifted so that the

@@ -209,11 +209,11 @@ SolveResult<typename Arm::Joints, double> solve_position_least_effort(const ArmD
       problem.set_scale(std::max(0.5 * at_start * at_start, 1e-300));
       problem.to_unit(reached.q, z.data());
       nlopt_opt opt = nlopt_create(NLOPT_LD_SLSQP, n);
+      if (opt == nullptr) continue;  // out of memory: this start's reaching point is all it gives
       nlopt_set_lower_bounds1(opt, 0.0);
       nlopt_set_upper_bounds1(opt, 1.0);
       nlopt_set_min_objective(opt, &detail::LeastEffortProblem<Arm, Chain>::objective, &problem);
-      const double tolerances[3] = {0.1 * options.position.tolerance, 0.1 * options.position.tolerance,
-                                    0.1 * options.position.tolerance};
+      const double tol = 0.1 * options.position.tolerance, tolerances[3] = {tol, tol, tol};
       nlopt_add_equality_mconstraint(opt, 3, &detail::LeastEffortProblem<Arm, Chain>::reach, &problem, tolerances);
       nlopt_set_maxeval(opt, options.max_evaluations);
       nlopt_set_xtol_rel(opt, 1e-10);

@@ -40,7 +40,9 @@ class SensingWorkspace {
  private:
   void resize(const Chain& chain) {
     const int n = chain.num_joints();
-    kinematics = Workspace<Chain>(chain);
+    // A compile-time section count's workspace is sized already: moving a fresh one in would copy its
+    // unwritten scratch (GCC 12 at -O3 says so, -Werror or not, in a user's unit).
+    if constexpr (Chain::kSections == Eigen::Dynamic) kinematics = Workspace<Chain>(chain);
     J.resize(6, n);
     rows.resize(3, n);
     unobserved.resize(n);
