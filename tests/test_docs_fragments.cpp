@@ -30,7 +30,8 @@ TEST(DocsFragments, Batch) {
 TEST(DocsFragments, Calibration) {
   // docs/calibration.md: an arm as drawn, and one recorded pose of it (the tips seen at a command).
   using Arm = mk::Arm<double, 2, mk::Exact>;
-  const Arm nominal_arm(Arm::SectionList{mk::paper::prototype_section<double>(), mk::paper::prototype_section<double>()});
+  const Arm nominal_arm(
+      Arm::SectionList{mk::paper::prototype_section<double>(), mk::paper::prototype_section<double>()});
   const Eigen::VectorXd command = Eigen::VectorXd::Constant(6, 0.02);
   mk::Observationsd observations;
   for (const double xi : {1.0, 2.0})
@@ -68,7 +69,8 @@ TEST(DocsFragments, Sensing) {
   using Arm = mk::Arm<double, 3, mk::Modal<11>>;
   const Arm arm = mk::paper::prototype_arm<double, mk::Modal<11>>();
   Eigen::Isometry3d world_from_tracker = Eigen::Isometry3d::Identity();
-  world_from_tracker.translate(Eigen::Vector3d(0.3, -0.1, 0.2)).rotate(Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitY()));
+  world_from_tracker.translate(Eigen::Vector3d(0.3, -0.1, 0.2))
+      .rotate(Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitY()));
   const Arm::Joints q = Arm::Joints::Constant(0.02), previous_q = Arm::Joints::Constant(0.019);
   std::vector<Eigen::Isometry3d, Eigen::aligned_allocator<Eigen::Isometry3d>> tip_frames;
   for (int k = 1; k <= 3; ++k)
