@@ -185,7 +185,8 @@ const bool registered = [] {
   benchmark::RegisterBenchmark("forward_dynamics_derivatives/extensors/exact/3", [](benchmark::State& s) {
     run_derivatives(s, mk::paper::prototype_arm<double, mk::Exact>());
   });
-  for (const auto integrator : {mk::Integrator::semi_implicit_euler, mk::Integrator::rk4}) {
+  for (const auto integrator :
+       {mk::Integrator::semi_implicit_euler, mk::Integrator::rk4, mk::Integrator::implicit_midpoint}) {
     const std::string name = mk::to_string(integrator);
     benchmark::RegisterBenchmark(("step/" + name + "/extensors/msf11/3").c_str(), [integrator](benchmark::State& s) {
       run_steps(s, mk::paper::prototype_arm<double, mk::Modal<11>>(), integrator, 1,
@@ -201,6 +202,9 @@ const bool registered = [] {
   }
   benchmark::RegisterBenchmark("simulated_second/semi_implicit_euler/extensors/msf11/3", [](benchmark::State& s) {
     run_steps(s, mk::paper::prototype_arm<double, mk::Modal<11>>(), mk::Integrator::semi_implicit_euler, 1000, 1e-3);
+  })->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("simulated_second/implicit_midpoint/extensors/msf11/3", [](benchmark::State& s) {
+    run_steps(s, mk::paper::prototype_arm<double, mk::Modal<11>>(), mk::Integrator::implicit_midpoint, 1000, 1e-3);
   })->Unit(benchmark::kMillisecond);
   // Independent rollouts: each thread its own model copy and workspace, one simulated second each.
   benchmark::RegisterBenchmark("rollouts/extensors/msf11/3",

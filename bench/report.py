@@ -277,16 +277,20 @@ def dynamics(b: dict, cp: float) -> list[str]:
     lines += ["", "Forward dynamics of every kind, 3 sections, msf11:", ""]
     lines += table(["kind", "us", "/ cp"], rows)
     second = b["simulated_second/semi_implicit_euler/extensors/msf11/3"]["seconds"]
+    midpoint = b["simulated_second/implicit_midpoint/extensors/msf11/3"]["seconds"]
     one = b["rollouts/extensors/msf11/3/real_time/threads:1"]["seconds"]
     two = b["rollouts/extensors/msf11/3/real_time/threads:2"]["seconds"]
     fd = b["forward_dynamics/extensors/msf11/3"]["seconds"] / cp
     slope = b["inverse_dynamics/extensors/msf11/dynamic/12"]["seconds"] / b["inverse_dynamics/extensors/msf11/dynamic/6"]["seconds"]
     lines += ["", f"A step: semi-implicit Euler {us('step/semi_implicit_euler/extensors/msf11/3'):.1f} us, "
-              f"RK4 {us('step/rk4/extensors/msf11/3'):.1f} us. A simulated second (1000 steps of 1 ms, semi-implicit "
-              f"Euler): {second * 1e3:.1f} ms, {1 / second:.0f} x faster than real time. Independent rollouts, wall "
+              f"RK4 {us('step/rk4/extensors/msf11/3'):.1f} us, implicit midpoint "
+              f"{us('step/implicit_midpoint/extensors/msf11/3'):.1f} us. A simulated second (1000 steps of 1 ms): "
+              f"semi-implicit Euler {second * 1e3:.1f} ms, {1 / second:.0f} x faster than real time; implicit midpoint "
+              f"{midpoint * 1e3:.1f} ms, {1 / midpoint:.0f} x. Independent rollouts, wall "
               f"time per simulated second: 1 thread {one * 1e3:.1f} ms, 2 threads {two * 1e3:.1f} ms.", ""]
     targets = [("forward_dynamics/extensors/msf11/3 <= 150 x cp", fd, fd <= 150),
                ("a simulated second at 1 ms >= 50 x faster than real time", 1 / second, 1 / second >= 50),
+               ("the same with the implicit midpoint rule", 1 / midpoint, 1 / midpoint >= 50),
                ("inverse dynamics O(N): x per doubling 6 -> 12 sections <= 2.2", slope, slope <= 2.2),
                ("2 threads of rollouts >= 1.8 x one", one / two, one / two >= 1.8)]
     lines += table(["target", "measured", "met"], [[t, f"{v:.3g}", "yes" if ok else "MISSED"] for t, v, ok in targets])

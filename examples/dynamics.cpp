@@ -1,6 +1,6 @@
 // Modal dynamics, the questions users ask first (docs/dynamics.md), each into a CSV of OUT:
 //   1. the prototype released from a bent pose under gravity: tip path and energies (dynamics_release.csv),
-//      and, undamped, the energy drift of RK4 over 10 s against its step (dynamics_energy_drift.csv);
+//      and, undamped, the energy drift of RK4 and the midpoint rule over 10 s (dynamics_energy_drift.csv);
 //   2. a 25 N step of one actuator's force, as the ROBIO 2011 paper shows: overshoot and settling
 //      (dynamics_step.csv);
 //   3. a two-section tendon arm with a 50 g payload: its sag beside the kinematic pose, and the least
@@ -15,6 +15,7 @@
 #include <vector>
 #include <cstdio>
 #include <string>
+#include <utility>
 
 #include "example_support.hpp"
 #include "modalkin/dynamics/dynamics.hpp"
@@ -61,7 +62,9 @@ bool release(const example::Args& args) {
 }
 
 // 1b. Undamped, no limit penalty, a bent pose held about mid-range by a constant force: the drift of
-// the conserved energy over the horizon, per RK4 step.
+// the conserved energy over the horizon against the largest kinetic energy of the motion (the energy
+// that moves, not the spring and holding potential), with RK4 at three steps and the implicit
+// midpoint rule at 1 ms. Every step's status is checked.
 bool energy_drift(const example::Args& args) {
   auto physics = mk::paper::prototype_section_physics<double>();
   physics.with_joint_damping(0).with_limit_stiffness(0);
@@ -70,28 +73,45 @@ bool energy_drift(const example::Args& args) {
   const mk::ArmDynamics<Prototype> dyn(mk::paper::prototype_arm<double, mk::Modal<11>>(), list);
   mk::DynamicsWorkspace<Prototype> ws(dyn);
   const Prototype::Joints tau = Prototype::Joints::Constant(0.03 * mk::paper::kPrototypeActuatorStiffness);
-  example::Csv csv(args.out / "dynamics_energy_drift.csv", "dt,horizon,drift,steps_per_second_wall");
+  example::Csv csv(args.out / "dynamics_energy_drift.csv",
+                   "integrator,dt,horizon,drift_per_largest_kinetic,steps_per_second_wall");
   const double horizon = args.short_run ? 0.2 : 10.0;
   bool reached = false;
-  for (const double dt : {2e-4, 1e-4, 5e-5}) {
-    Prototype::Joints q = bent_pose() * 0.5 + Prototype::Joints::Constant(0.015), v = Prototype::Joints::Zero();
+  const std::pair<mk::Integrator, double> runs[] = {{mk::Integrator::rk4, 2e-4},
+                                                    {mk::Integrator::rk4, 1e-4},
+                                                    {mk::Integrator::rk4, 5e-5},
+                                                    {mk::Integrator::implicit_midpoint, 1e-3}};
+  for (const auto& [integrator, dt] : runs) {
+    Prototype::Joints q, v = Prototype::Joints::Zero();
+    q << 0.024, 0.034, 0.034, 0.03, 0.026, 0.034, 0.034, 0.027,
+        0.03;  // a milder bend: the motion stays inside the limits
+    mk::Energies<double> e;
     auto energy = [&] {
-      mk::Energies<double> e;
       mk::try_energies(dyn, ws, q, v, e);
       return e.total() - tau.dot(q);
     };
     const double e0 = energy();
-    double drift = 0;
+    double drift = 0, largest_kinetic = 0;
     const auto start = std::chrono::steady_clock::now();
     const int steps = static_cast<int>(horizon / dt);
     for (int i = 1; i <= steps; ++i) {
-      mk::try_step(dyn, ws, q, v, tau, dt, mk::Integrator::rk4);
-      if (i % 200 == 0) drift = std::max(drift, std::abs(energy() - e0) / std::abs(e0));
+      const mk::StepStatus status = mk::try_step(dyn, ws, q, v, tau, dt, integrator);
+      if (status != mk::StepStatus::ok) {
+        std::printf("  %s, dt = %.1e s: %s at t = %.4f s\n", mk::to_string(integrator), dt, mk::to_string(status),
+                    i * dt);
+        return false;
+      }
+      if (i % 20 == 0) {
+        drift = std::max(drift, std::abs(energy() - e0));
+        largest_kinetic = std::max(largest_kinetic, e.kinetic);
+      }
     }
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    std::fprintf(csv.get(), "%.1e,%.1f,%.3e,%.0f\n", dt, horizon, drift, steps / wall);
-    std::printf("  RK4, dt = %.1e s: energy drift over %.1f s %.2e\n", dt, horizon, drift);
-    reached = reached || drift <= 1e-6;
+    std::fprintf(csv.get(), "%s,%.1e,%.1f,%.3e,%.0f\n", mk::to_string(integrator), dt, horizon, drift / largest_kinetic,
+                 steps / wall);
+    std::printf("  %s, dt = %.1e s: energy drift over %.1f s %.2e of the largest kinetic energy (%.3g J)\n",
+                mk::to_string(integrator), dt, horizon, drift / largest_kinetic, largest_kinetic);
+    reached = reached || (integrator == mk::Integrator::implicit_midpoint && drift <= 1e-3 * largest_kinetic);
   }
   return reached;
 }

@@ -294,9 +294,10 @@ void print_dynamics_case(const char* kind, const char* model, const mk::ArmDynam
   print_vector("q", q);
   std::printf("\"status\": \"%s\"},\n \"rollouts\": [", mk::to_string(statics));
   // RK4 where its step resolves the stiffest mode (the sample arms' limit penalty).
-  const mk::Integrator integrators[] = {mk::Integrator::semi_implicit_euler, mk::Integrator::rk4};
-  const double kDt[] = {1e-3, 2e-5}, kDuration[] = {0.05, 0.002};
-  for (int i = 0; i < 2; ++i) {
+  const mk::Integrator integrators[] = {mk::Integrator::semi_implicit_euler, mk::Integrator::rk4,
+                                        mk::Integrator::implicit_midpoint};
+  const double kDt[] = {1e-3, 2e-5, 1e-3}, kDuration[] = {0.05, 0.002, 0.05};
+  for (int i = 0; i < 3; ++i) {
     const typename A::Joints q0 = mk::test::straight_joints(dyn);
     const typename A::Joints force = 0.01 * dyn.upper_limits().cwiseAbs();  // a small constant push
     const auto run = mk::simulate(

@@ -27,7 +27,8 @@ void expect_dynamics_allocation_free(const Arm& arm) {
   EXPECT_EQ(mk::test::count_allocations([&] { mk::try_forward_dynamics(dyn, ws, q, v, tau, a); }), 0) << "forward";
   EXPECT_EQ(mk::test::count_allocations([&] { mk::try_coriolis_matrix(dyn, ws, q, v, C); }), 0) << "coriolis";
   EXPECT_EQ(mk::test::count_allocations([&] { mk::try_energies(dyn, ws, q, v, e); }), 0) << "energies";
-  for (const auto integrator : {mk::Integrator::semi_implicit_euler, mk::Integrator::rk4}) {
+  for (const auto integrator :
+       {mk::Integrator::semi_implicit_euler, mk::Integrator::rk4, mk::Integrator::implicit_midpoint}) {
     EXPECT_EQ(mk::test::count_allocations([&] { mk::try_step(dyn, ws, x, xd, tau, 1e-3, integrator); }), 0)
         << to_string(integrator);
   }

@@ -27,8 +27,8 @@ constexpr int recorded_states(int steps, int record_every) noexcept {
 }
 
 struct RolloutReport {
-  // ok; beyond_limits if some step was (the rollout went on); invalid_input or diverged if a step
-  // was, where the rollout stopped with (q, v) its last finite state.
+  // ok; beyond_limits if some step was (the rollout went on); invalid_input, diverged or not_converged
+  // if a step was, where the rollout stopped with (q, v) its last finite state.
   StepStatus status = StepStatus::ok;
   int failed_step = -1;  // the step that gave the status, -1 for ok
   int steps_taken = 0;
@@ -77,7 +77,7 @@ RolloutReport try_rollout(const ArmDynamics<A>& dyn, DynamicsWorkspace<A>& ws, t
     if (detail::apply_force(force, i, i * dt, q, v, tau)) {
       s = try_step(dyn, ws, q, v, tau, typename A::Scalar(dt), integrator);
     }
-    const bool stops = s == StepStatus::invalid_input || s == StepStatus::diverged;
+    const bool stops = s == StepStatus::invalid_input || s == StepStatus::diverged || s == StepStatus::not_converged;
     if (stops || (s == StepStatus::beyond_limits && report.status == StepStatus::ok)) {
       report.status = s;
       report.failed_step = i;
@@ -100,7 +100,7 @@ struct Trajectory {
 };
 
 // From (q0, v0) at t = 0 for `duration` s in steps of dt; records every `record_every`-th state (the
-// first and the last always). Stops at invalid_input or diverged.
+// first and the last always). Stops at invalid_input, diverged or not_converged.
 template <class A, class Force>
 Trajectory<A> simulate(const ArmDynamics<A>& dyn, const typename A::Joints& q0, const typename A::Joints& v0,
                        double duration, double dt, Force&& force,
@@ -120,8 +120,7 @@ Trajectory<A> simulate(const ArmDynamics<A>& dyn, const typename A::Joints& q0, 
   const RolloutReport report = try_rollout(dyn, ws, q, v, tau, steps, dt, force, record, integrator, record_every);
   out.status = report.status;
   out.failed_step = report.failed_step;
-  if (report.failed_step >= 0 &&
-      (report.status == StepStatus::invalid_input || report.status == StepStatus::diverged) &&
+  if (report.failed_step >= 0 && report.status != StepStatus::beyond_limits &&
       out.t.back() != report.failed_step * dt) {
     out.t.push_back(report.failed_step * dt);  // the last finite state
     out.q.push_back(q);

@@ -777,13 +777,17 @@ void bind_dynamics(nb::module_& m) {
   nb::enum_<Integrator>(m, "Integrator", "The time step of step() and simulate() (docs/dynamics.md, \"Integration\").")
       .value("semi_implicit_euler", Integrator::semi_implicit_euler,
              "symplectic Euler with the stiff forces implicit to first order: stable at 1 ms (default)")
-      .value("rk4", Integrator::rk4, "classical Runge-Kutta, fourth order: where the step resolves the fastest mode");
+      .value("rk4", Integrator::rk4, "classical Runge-Kutta, fourth order: where the step resolves the fastest mode")
+      .value("implicit_midpoint", Integrator::implicit_midpoint,
+             "the implicit midpoint rule, second order: no numerical damping, a mode keeps its energy at any dt");
   nb::enum_<StepStatus>(m, "StepStatus", "How a step (or a rollout) ended.")
       .value("ok", StepStatus::ok, "the state advanced")
       .value("invalid_input", StepStatus::invalid_input, "a non-finite state or force: the state is untouched")
       .value("diverged", StepStatus::diverged, "the step gave a non-finite state: the state is untouched")
       .value("beyond_limits", StepStatus::beyond_limits,
-             "the state advanced, past a joint limit by more than its tolerance");
+             "the state advanced, past a joint limit by more than its tolerance")
+      .value("not_converged", StepStatus::not_converged,
+             "an implicit step's iteration missed its tolerance (try a smaller dt): the state is untouched");
   nb::enum_<StaticsStatus>(m, "StaticsStatus", "How equilibrium() ended.")
       .value("converged", StaticsStatus::converged, "the forces balance within the tolerance")
       .value("invalid_input", StaticsStatus::invalid_input, "non-finite inputs")
