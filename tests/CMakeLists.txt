@@ -66,6 +66,10 @@ if(MODALKIN_REFERENCE_TESTS)  # CMakeLists.txt says why the sanitizers' build le
   modalkin_test(test_section_kinds LABEL kinds)
   modalkin_test(test_dynamics LABEL dynamics)
   modalkin_test(test_dynamics_derivatives LABEL dynamics)
+  modalkin_test(test_dynamics_outside LABEL dynamics)
+  if(MODALKIN_WITH_NLOPT)
+    modalkin_test(test_statics modalkin::nlopt LABEL dynamics)
+  endif()
 endif()
 # The batch kernels again, compiled for this CPU (its widest registers: AVX2, AVX-512), whatever the
 # preset targets; the portable test_batch runs every lane width on baseline registers.

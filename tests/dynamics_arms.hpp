@@ -110,16 +110,21 @@ ArmDynamics<A> sample_dynamics(const A& arm, std::mt19937_64& rng, bool gravity_
   return ArmDynamics<A>(arm, physics, tips, g);
 }
 
-// A feasible state: random joints in the limits (projected for a kind whose set is not a box).
+// A feasible state: random joints in each section's feasible set.
 template <class A>
 typename A::Joints random_joints(const ArmDynamics<A>& dyn, std::mt19937_64& rng) {
+  // Uniform in each section's feasible set: drawn in its box until inside (a disk of bending rejects
+  // a fifth of the box), never on its boundary, where the limit penalty's stiffness jumps.
   std::uniform_real_distribution<double> u(0.0, 1.0);
   typename A::Joints q(dyn.num_joints());
-  for (int j = 0; j < q.size(); ++j)
-    q[j] = dyn.lower_limits()[j] + u(rng) * (dyn.upper_limits()[j] - dyn.lower_limits()[j]);
   for (int k = 0; k < dyn.num_sections(); ++k) {
-    typename A::SectionJoints qk = q.template segment<A::kDof>(A::kDof * k);
-    A::Kind::project(dyn.arm().section(k), qk);
+    typename A::SectionJoints qk;
+    do {
+      for (int m = 0; m < A::kDof; ++m) {
+        const int j = A::kDof * k + m;
+        qk[m] = dyn.lower_limits()[j] + u(rng) * (dyn.upper_limits()[j] - dyn.lower_limits()[j]);
+      }
+    } while (!A::Kind::feasible(dyn.arm().section(k), qk));
     q.template segment<A::kDof>(A::kDof * k) = qk;
   }
   return q;

@@ -5,6 +5,8 @@
 // library's pose; M by polarisation of that energy (exact for a quadratic form); h by seven-point
 // central differences of the Lagrangian. What the recursive dynamics is tested against.
 
+#include <algorithm>
+#include <cmath>
 #include <vector>
 
 #include <Eigen/Core>
@@ -78,8 +80,16 @@ class BruteForceLagrangian {
       V += 0.5 * p.bending_stiffness * b2 / s + 0.5 * p.axial_stiffness * (s - s0) * (s - s0);
       typename A::SectionJoints lo, hi;
       A::Kind::limits(dyn_.arm().section(k), lo, hi);
+      // The penalty on the distance to the feasible set: a box, or for the bending kinds the disk
+      // |b| <= max_bend (the box's first two corners) times the box of what follows.
+      const int first_boxed = A::Kind::kBoxLimits ? 0 : 2;
+      if (!A::Kind::kBoxLimits) {
+        const double over = std::max(0.0, std::hypot(qk[0], qk[1]) - hi[0]);
+        V += 0.5 * p.limit_stiffness * over * over;
+      }
       for (int m = 0; m < A::kDof; ++m) {
         V += 0.5 * p.joint_stiffness[m] * qk[m] * qk[m];
+        if (m < first_boxed) continue;
         const double over = qk[m] > hi[m] ? qk[m] - hi[m] : (qk[m] < lo[m] ? qk[m] - lo[m] : 0.0);
         V += 0.5 * p.limit_stiffness * over * over;
       }

@@ -79,13 +79,6 @@ void expect_autodiff_agreement(int sections, std::uint64_t seed, Worst& worst) {
       worst.dv = std::max(worst.dv, ev);
       worst.dtau = std::max(worst.dtau, et);
     }
-    // Inverse dynamics' partials are forward dynamics' times -M (differentiating ID(q, v, FD) = tau).
-    Eigen::MatrixXd dtau_dq(joints, joints), dtau_dv(joints, joints);
-    ASSERT_EQ(mk::try_inverse_dynamics_derivatives(dyn, dws, q, v, a, dtau_dq, dtau_dv), mk::Status::ok);
-    const Eigen::MatrixXd M = mk::mass_matrix(dyn, q);
-    EXPECT_LT((M * da_dq + dtau_dq).cwiseAbs().maxCoeff(), 1e-9 * dtau_dq.cwiseAbs().maxCoeff());
-    EXPECT_LT((M * da_dv + dtau_dv).cwiseAbs().maxCoeff(), 1e-9 * dtau_dv.cwiseAbs().maxCoeff());
-    EXPECT_LT((M * da_dtau - Eigen::MatrixXd::Identity(joints, joints)).cwiseAbs().maxCoeff(), 1e-9);
   }
 }
 

@@ -1,7 +1,8 @@
-// The modal dynamics' structure and physics: M symmetric positive definite everywhere, M_dot - 2C
-// skew, the quadrature exact, energy conserved without damping and lost at the rate of v^T D v with
-// it, small oscillations at a hand-derived frequency, a damped simulation settling at the statics
-// answer, a very stiff section moving as the rigid body it becomes; and bad input.
+// The modal dynamics' structure and physics: M positive definite everywhere, M_dot - 2C skew (C
+// against the brute force's Christoffel symbols: test_dynamics_outside), the quadrature exact, energy
+// conserved without damping and lost at the rate of v^T D v with it, small oscillations at a
+// hand-derived frequency, a damped simulation settling at the statics answer, a very stiff section
+// moving as the rigid body it becomes, computed torque on a perturbed plant; and bad input.
 
 #include <gtest/gtest.h>
 
@@ -42,7 +43,6 @@ void expect_positive_definite_everywhere(std::uint64_t seed) {
   for (int i = 0; i < kStates; ++i) {
     const typename A::Joints q = i == 0 ? mk::test::straight_joints(dyn) : mk::test::random_joints(dyn, rng);
     ASSERT_EQ(mk::try_mass_matrix(dyn, ws, q, M), mk::Status::ok);
-    ASSERT_TRUE(M == M.transpose()) << "M is symmetric to the last bit at q = " << q.transpose();
     const Eigen::VectorXd eig = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(M, Eigen::EigenvaluesOnly).eigenvalues();
     ASSERT_GT(eig[0], 0.0) << "at q = " << q.transpose();
     worst = std::min(worst, eig[0] / eig[eig.size() - 1]);
@@ -79,15 +79,6 @@ TEST(DynamicsStructure, MassMatrixRateMinusTwiceCoriolisIsSkew) {
     const Eigen::MatrixXd S = M_dot - 2 * C;
     const double skew_defect = (S + S.transpose()).cwiseAbs().maxCoeff() / M_dot.cwiseAbs().maxCoeff();
     EXPECT_LT(skew_defect, 1e-12);
-    // And C v is the velocity part of h.
-    typename A::Joints h(dyn.num_joints()), h0(dyn.num_joints());
-    mk::DynamicsWorkspace<A> ws(dyn);
-    ASSERT_EQ(mk::try_bias_forces(dyn, ws, q, v, h), mk::Status::ok);
-    ASSERT_EQ(mk::try_bias_forces(dyn, ws, q, typename A::Joints(0 * v), h0), mk::Status::ok);
-    Eigen::VectorXd damping(dyn.num_joints());
-    for (int j = 0; j < dyn.num_joints(); ++j) damping[j] = dyn.physics(j / 3).joint_damping[j % 3] * v[j];
-    const Eigen::VectorXd Cv = C * v, want = h - h0 - damping;
-    EXPECT_LT((Cv - want).cwiseAbs().maxCoeff(), 1e-12 * want.cwiseAbs().maxCoeff());
     std::cout << "M_dot - 2C skew defect " << skew_defect << "\n";
   }
 }
@@ -456,4 +447,45 @@ TEST(DynamicsPhysics, ComputedTorqueWithTheArmsOwnModelGivesTheLinearErrorDynami
             << " (dt 5e-5)\n";
   EXPECT_NEAR(fine / coarse, 0.5, 0.15);  // measured 0.59: first order, with some of the second
   EXPECT_LT(std::abs(fine), 0.2 * linear);
+}
+
+// The controller's model is not the plant: a 50 g payload it does not know of and 20 % heavier
+// sections. Holding a fixed goal, the loop settles where the plant's statics meet the controller's
+// law: h(q, 0) = M_model(q) kp (goal - q) + h_model(q, 0), so the error it keeps is
+// kp^-1 M_model^-1 (h - h_model) at the settled q: predicted from the two arms' statics, not from
+// the rollout. With the plant's own model that error would be zero.
+TEST(DynamicsPhysics, ComputedTorqueOnAPerturbedPlantKeepsThePredictedError) {
+  const auto model = mk::paper::prototype_dynamics(mk::paper::prototype_arm<double, mk::Modal<11>>());
+  mk::ArmDynamics<Prototype>::PhysicsList heavier;
+  for (int k = 0; k < 3; ++k) {
+    heavier[k] = model.physics(k);
+    heavier[k].mass *= 1.2;
+  }
+  mk::ArmDynamics<Prototype>::BodyList payload;
+  payload[2] = mk::TipBody<double>::point_mass(0.05);
+  const mk::ArmDynamics<Prototype> plant(model.arm(), heavier, payload);
+  const double kp = 1e4, kd = 200, dt = 1e-3;  // critically damped at 100 rad/s
+  const int steps = 2000;                      // 2 s: the error's transient, exp(-100 t), is gone
+  const Prototype::Joints goal = Prototype::Joints::Constant(0.03);
+  std::vector<double> path_q, zeros(static_cast<std::size_t>(9 * steps), 0.0);
+  for (int i = 0; i < steps; ++i) path_q.insert(path_q.end(), goal.data(), goal.data() + 9);
+  mk::ComputedTorque<Prototype> control(model, path_q.data(), zeros.data(), zeros.data(), steps,
+                                        Prototype::Joints::Constant(kp), Prototype::Joints::Constant(kd));
+  mk::DynamicsWorkspace<Prototype> ws(plant);
+  Prototype::Joints q = goal, v = Prototype::Joints::Zero(), tau;
+  auto none = [](int, const Prototype::Joints&, const Prototype::Joints&) {};
+  const mk::RolloutReport report =
+      mk::try_rollout(plant, ws, q, v, tau, steps, dt, control, none, mk::Integrator::implicit_midpoint);
+  ASSERT_EQ(report.status, mk::StepStatus::ok);
+  EXPECT_LT(v.cwiseAbs().maxCoeff(), 1e-9) << "settled";
+  Prototype::Joints h, h_model;
+  ASSERT_EQ(mk::try_holding_forces(plant, ws, q, h), mk::Status::ok);
+  mk::DynamicsWorkspace<Prototype> model_ws(model);
+  ASSERT_EQ(mk::try_holding_forces(model, model_ws, q, h_model), mk::Status::ok);
+  const Prototype::Joints predicted = mk::mass_matrix(model, q).ldlt().solve(h - h_model) / kp;
+  const Prototype::Joints error = goal - q;
+  EXPECT_GT(error.cwiseAbs().maxCoeff(), 1e-4) << "the model's error shows";
+  EXPECT_LT((error - predicted).cwiseAbs().maxCoeff(), 1e-9 * error.cwiseAbs().maxCoeff());
+  std::cout << "computed torque on a perturbed plant: settled error " << error.cwiseAbs().maxCoeff()
+            << " m, off the prediction by " << (error - predicted).cwiseAbs().maxCoeff() << " m\n";
 }

@@ -8,9 +8,12 @@
 #include <algorithm>
 #include <cmath>
 #include <iostream>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "modalkin/dynamics/dynamics.hpp"
+#include "modalkin/kinds/extensible_bending.hpp"
 #include "modalkin/kinds/inextensible_bending.hpp"
 #include "modalkin/kinematics/pose.hpp"
 #include "modalkin/models/exact.hpp"
@@ -255,4 +258,80 @@ TEST(Integrators, ThePrototypesStepResponseAtOneMillisecondMatchesTheReference) 
     EXPECT_NEAR(r.settling_time, reference.settling_time, 0.01 * reference.settling_time + 1e-3);
 #endif
   }
+}
+
+namespace {
+
+// One bending section of either kind, gravity off, thrown diagonally (45 degrees) at the edge of its
+// disk of bending |b| <= 1 rad, where the disk's bounding box would not stop it before |b| = 1.41 rad.
+template <class Kind>
+struct DiagonalThrow {
+  using A = mk::Arm<double, 1, mk::Exact, Kind>;
+  static A make_arm() {
+    if constexpr (std::is_same_v<Kind, mk::InextensibleBending>) {
+      return A({mk::InextensibleBendingParametersd{}.with_length(0.2).with_max_bend(1.0)});
+    } else {
+      return A({mk::ExtensibleBendingParametersd{}.with_max_bend(1.0).with_length_range(0.15, 0.25)});
+    }
+  }
+  struct Run {
+    double beyond = -1;    // the largest |b| - 1 over 0.5 s at 1 ms
+    bool flagged = false;  // some step said beyond_limits
+    double kept = 0;       // the energy at the end over the energy at the start
+  };
+  static Run run(double limit_stiffness, mk::Integrator integrator) {
+    const A arm = make_arm();
+    typename mk::ArmDynamics<A>::PhysicsList physics;
+    physics[0] = mk::SectionPhysics<double, Kind::kDof>{}
+                     .with_mass(0.1)
+                     .with_disc_inertia(0.01)
+                     .with_bending_stiffness(0.01)
+                     .with_axial_stiffness(100.0)
+                     .with_limit_stiffness(limit_stiffness);
+    const mk::ArmDynamics<A> dyn(arm, physics, {}, Eigen::Vector3d::Zero());
+    mk::DynamicsWorkspace<A> ws(dyn);
+    typename A::Joints q = A::Joints::Zero(), v = A::Joints::Zero(), tau = A::Joints::Zero();
+    if constexpr (Kind::kDof == 3) q[2] = 0.2;  // the extensible section at mid-length
+    v[0] = v[1] = 20.0;  // rad/s along the diagonal: unstopped, the swing would reach |b| = 1.8 rad
+    mk::Energies<double> e;
+    EXPECT_EQ(mk::try_energies(dyn, ws, q, v, e), mk::Status::ok);
+    const double e0 = e.total();
+    Run r;
+    for (int i = 0; i < 500; ++i) {
+      const mk::StepStatus s = mk::try_step(dyn, ws, q, v, tau, 1e-3, integrator);
+      EXPECT_TRUE(s == mk::StepStatus::ok || s == mk::StepStatus::beyond_limits) << mk::to_string(s);
+      r.flagged = r.flagged || s == mk::StepStatus::beyond_limits;
+      r.beyond = std::max(r.beyond, std::hypot(q[0], q[1]) - 1.0);
+    }
+    EXPECT_EQ(mk::try_energies(dyn, ws, q, v, e), mk::Status::ok);
+    r.kept = e.total() / e0;
+    return r;
+  }
+};
+
+}  // namespace
+
+// With the penalty (1e4 N m/rad here) the bend stays within the tolerance of the disk (5 % of its
+// range, 0.1 rad) and no step is flagged; without it the section sails past the disk and the steps
+// say beyond_limits. Undamped, the midpoint rule's bounces off the penalty are elastic: the energy
+// is kept to 1 %, where semi-implicit Euler's take it.
+TEST(Integrators, TheBendingKindsDiskLimitHoldsAndIsFlaggedWhenItDoesNot) {
+  auto check = [](auto kind_tag, const char* name) {
+    using Throw = DiagonalThrow<decltype(kind_tag)>;
+    for (const auto integrator : {mk::Integrator::semi_implicit_euler, mk::Integrator::implicit_midpoint}) {
+      const auto held = Throw::run(1e4, integrator), free = Throw::run(0.0, integrator);
+      EXPECT_LT(held.beyond, 0.1) << name << ", " << mk::to_string(integrator);
+      EXPECT_GT(held.beyond, -0.01) << name << ": it reached the disk's edge";
+      EXPECT_FALSE(held.flagged) << name;
+      EXPECT_GT(free.beyond, 0.1) << name << ": without the penalty it passes the disk";
+      EXPECT_TRUE(free.flagged) << name << ": and the step says so";
+      if (integrator == mk::Integrator::implicit_midpoint) {
+        EXPECT_GT(held.kept, 0.99) << name;
+      }
+      std::cout << name << ", " << mk::to_string(integrator) << ": beyond the disk by at most " << held.beyond
+                << " rad with the penalty (energy kept " << held.kept << "), " << free.beyond << " rad without\n";
+    }
+  };
+  check(mk::InextensibleBending{}, "inextensible bending");
+  check(mk::ExtensibleBending{}, "extensible bending");
 }

@@ -34,6 +34,9 @@ void expect_dynamics_allocation_free(const Arm& arm) {
   }
   typename Arm::Joints settled = q;
   EXPECT_EQ(mk::test::count_allocations([&] { mk::try_equilibrium(dyn, ws, tau, settled); }), 0) << "statics";
+  mk::StaticStability stability;
+  EXPECT_EQ(mk::test::count_allocations([&] { mk::try_static_stability(dyn, ws, settled, stability); }), 0)
+      << "stability";
   // A rollout with each controller (built at set-up, which allocates).
   const typename Arm::Joints gains = Arm::Joints::Constant(arm.num_joints(), 100.0);
   const mk::JointPD<Arm> pd(dyn, q, gains, gains / 100);

@@ -230,6 +230,60 @@ def test_equilibrium_balances_the_force_asked(prototype):
     assert status == mk.StaticsStatus.converged and np.max(np.abs(q0)) < 1e-12
 
 
+def test_one_section_moves_as_its_hand_derived_model_says():
+    # One inextensible section with a disc inertia and a tip mass, gravity off: at the straight pose
+    # M = m L^2 / 20 + m r^2 / 12 + m_b L^2 / 4 per bending direction (each slice's sideways motion and
+    # tilt, and the tip's), the elastic energy EI |b|^2 / (2 L) at any b, so small oscillations have
+    # the period 2 pi sqrt(M L / EI). A numpy model of the arm, against the binding.
+    length, mass, radius, stiffness, tip = 0.2, 0.1, 0.01, 0.01, 0.05
+    arm = mk.Arm([mk.InextensibleBendingParameters(length=length, max_bend=3.0)], model="exact")
+    physics = [mk.SectionPhysics(mass, disc_radius=radius, bending_stiffness=stiffness)]
+    dyn = mk.Dynamics(arm, physics, tips=[mk.TipBody(tip)], gravity=[0, 0, 0])
+    inertia = mass * length**2 / 20 + mass * radius**2 / 12 + tip * length**2 / 4
+    np.testing.assert_allclose(dyn.mass_matrix(np.zeros(2)), inertia * np.eye(2), rtol=0, atol=1e-13 * inertia)
+    b = np.array([0.3, -0.4])
+    assert abs(dyn.energies(b).elastic - stiffness * b @ b / (2 * length)) < 1e-14
+    assert abs(dyn.energies(np.zeros(2), np.array([0.5, 0.2])).kinetic - inertia * 0.29 / 2) < 1e-14 * inertia
+    run = mk.simulate(dyn, np.array([1e-3, 0.0]), forces=np.zeros(2), duration=3.0, dt=1e-3,
+                      integrator=mk.Integrator.implicit_midpoint)
+    assert run.status == mk.StepStatus.ok
+    x = run.q[:, 0]
+    up = np.nonzero((x[:-1] < 0) & (x[1:] >= 0))[0]
+    crossings = run.t[up] + (run.t[up + 1] - run.t[up]) * (-x[up] / (x[up + 1] - x[up]))
+    period = np.mean(np.diff(crossings))
+    want = 2 * math.pi * math.sqrt(inertia * length / stiffness)
+    assert len(crossings) >= 3 and abs(period / want - 1) < 1e-4, (period, want)
+
+
+def test_an_upright_section_buckles_where_its_hand_derived_curvature_says():
+    # Heights L sin(b xi) / b along the arc: V = EI b^2 / (2 L) + m g L (1 - cos b) / b^2
+    # + m_b g L sin(b) / b, whose curvature at b = 0 is EI / L - g L (m / 12 + m_b / 3).
+    length, mass, tip, g = 0.2, 0.1, 0.05, 9.81
+    arm = mk.Arm([mk.InextensibleBendingParameters(length=length, max_bend=3.0)], model="exact")
+    for stiffness in (0.02, 0.005):
+        physics = [mk.SectionPhysics(mass, disc_radius=0.01, bending_stiffness=stiffness)]
+        dyn = mk.Dynamics(arm, physics, tips=[mk.TipBody(tip)], gravity=[0, 0, -g])
+        want = stiffness / length - g * length * (mass / 12 + tip / 3)
+        curvature, stable = dyn.static_stability(np.zeros(2))
+        assert abs(curvature - want) < 1e-7 * stiffness / length and stable == (want > 0)
+        # The same by numpy: second differences of the energies the binding reports.
+        h = 1e-4
+
+        def static_energy(q):
+            e = dyn.energies(np.asarray(q, dtype=float))
+            return e.gravity + e.elastic
+
+        second = (static_energy([h, 0]) - 2 * static_energy([0, 0]) + static_energy([-h, 0])) / h**2
+        assert abs(second - want) < 1e-5 * stiffness / length
+        q, status, _, _ = dyn.equilibrium(None, np.zeros(2))
+        assert status == (mk.StaticsStatus.converged if want > 0 else mk.StaticsStatus.unstable)
+        q, status, _, _ = dyn.equilibrium(None, np.array([0.01, 0.0]))
+        assert status == mk.StaticsStatus.converged and dyn.static_stability(q)[1]
+        assert (np.linalg.norm(q) > 0.1) == (want < 0)
+    with pytest.raises(ValueError, match="q"):
+        dyn.static_stability(np.array([np.nan, 0.0]))
+
+
 def test_a_callable_force_is_called_per_step_and_its_errors_raise(prototype):
     calls = []
 

@@ -4,9 +4,11 @@
 // a time, and for arms of its arm's size.
 
 #include <array>
+#include <type_traits>
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
+#include <Eigen/Eigenvalues>
 
 #include "modalkin/dynamics/arm_dynamics.hpp"
 
@@ -45,6 +47,11 @@ class DynamicsWorkspace {
   MassMatrix M, K, D, S;  // mass, elastic stiffness, damping; S the semi-implicit step's matrix
   Eigen::LLT<MassMatrix> cholesky;
   Eigen::LDLT<MassMatrix> implicit;
+  // The static energy's Hessian's eigenvalues (statics' stability), for a real scalar: Eigen's solver
+  // has no dual-number or AutoDiff form, and the derivatives' workspaces need none.
+  struct NoEigenvalues {};
+  std::conditional_t<std::is_floating_point_v<Scalar>, Eigen::SelfAdjointEigenSolver<MassMatrix>, NoEigenvalues>
+      curvatures;
   Joints h, rhs, q1, v1, a1, q2, v2;  // bias forces and the integrators' stages
   Joints k1q, k1v, k2q, k2v, k3q, k3v;
 
@@ -64,6 +71,7 @@ class DynamicsWorkspace {
     S.setIdentity(joints, joints);
     cholesky.compute(S);
     implicit.compute(S);
+    if constexpr (std::is_floating_point_v<Scalar>) curvatures.compute(S, Eigen::EigenvaluesOnly);
     for (auto* v : {&h, &rhs, &q1, &v1, &a1, &q2, &v2, &k1q, &k1v, &k2q, &k2v, &k3q, &k3v}) v->setZero(joints);
   }
 };

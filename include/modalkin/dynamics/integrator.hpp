@@ -36,13 +36,18 @@ constexpr const char* to_string(Integrator i) {
 }
 
 namespace detail {
-// Whether some joint is past its limit by more than its section's tolerance times the joint's range.
+// Whether some joint is further from its section's feasible set (q_k - P(q_k), per joint) than the
+// section's tolerance times the joint's range.
 template <class A>
 bool beyond_tolerance(const ArmDynamics<A>& dyn, const typename A::Joints& q) noexcept {
-  for (int j = 0; j < dyn.num_joints(); ++j) {
-    const auto lo = dyn.lower_limits()[j], hi = dyn.upper_limits()[j];
-    const auto slack = dyn.physics(j / A::kDof).limit_tolerance * (hi - lo);
-    if (q[j] > hi + slack || q[j] < lo - slack) return true;
+  for (int k = 0; k < dyn.num_sections(); ++k) {
+    const typename A::SectionJoints beyond =
+        beyond_feasible_set(dyn, k, typename A::SectionJoints(q.template segment<A::kDof>(A::kDof * k)));
+    for (int m = 0; m < A::kDof; ++m) {
+      const int j = A::kDof * k + m;
+      const auto slack = dyn.physics(k).limit_tolerance * (dyn.upper_limits()[j] - dyn.lower_limits()[j]);
+      if (beyond[m] > slack || beyond[m] < -slack) return true;
+    }
   }
   return false;
 }

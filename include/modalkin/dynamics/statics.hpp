@@ -6,6 +6,8 @@
 //   try_equilibrium(dyn, ws, tau, q, options)  forward statics: from q (the start), the q where
 //                                              h(q, 0) = tau, the minimum of V(q) - tau . q nearest it,
 //                                              by Newton with a line search on that energy
+//   try_static_stability(dyn, ws, q, out)      whether an equilibrium under constant forces is stable:
+//                                              the smallest eigenvalue of the Hessian of V at q
 //
 // The least tendon tensions >= 0 that give a tau are TendonDrive's (dynamics/tendon_drive.hpp).
 //
@@ -27,6 +29,7 @@ enum class StaticsStatus : std::uint8_t {
   invalid_input,  // wrong sizes or non-finite inputs: q untouched
   not_converged,  // the iteration limit came first: q is the best found (lowest energy)
   beyond_limits,  // converged, past a joint limit by more than its tolerance
+  unstable,       // converged to a saddle or a maximum of V - tau . q: the arm would not stay there
 };
 
 constexpr const char* to_string(StaticsStatus s) {
@@ -35,6 +38,7 @@ constexpr const char* to_string(StaticsStatus s) {
     case StaticsStatus::invalid_input: return "invalid_input";
     case StaticsStatus::not_converged: return "not_converged";
     case StaticsStatus::beyond_limits: return "beyond_limits";
+    case StaticsStatus::unstable: return "unstable";
   }
   return "?";
 }
@@ -46,8 +50,52 @@ struct StaticsOptions {
 
 struct StaticsReport {
   int iterations = 0;
-  double residual = 0;  // max |h(q, 0) - tau| at the answer, in the joints' force units
+  double residual = 0;            // max |h(q, 0) - tau| at the answer, in the joints' force units
+  double smallest_curvature = 0;  // the smallest eigenvalue of the Hessian of V at the answer
 };
+
+// The curvature of the static energy V(q) - tau . q at q (tau constant: the Hessian of V, gravity and
+// elasticity with the limit penalty). Negative somewhere: no force that is constant in q holds the arm
+// at q against a small push (a tendon's tension is such a force: its pull is linear in q).
+struct StaticStability {
+  double smallest_curvature = 0;  // the Hessian's smallest eigenvalue, in force units per joint unit
+  double largest_curvature = 0;   // its largest in magnitude: the scale of the rounding
+  bool stable = false;            // no eigenvalue below -1e-7 of the largest
+};
+
+namespace detail {
+
+// The Hessian of V at q into ws.K: central differences of the exact static forces, symmetrised
+// (their error is about 1e-12 of the stiffness). ws.q2, k2q and k2v are its scratch.
+template <class A>
+bool static_hessian(const ArmDynamics<A>& dyn, DynamicsWorkspace<A>& ws, const typename A::Joints& q) noexcept {
+  using Scalar = typename A::Scalar;
+  for (int j = 0; j < dyn.num_joints(); ++j) {
+    const Scalar step = Scalar(1e-6) * (dyn.upper_limits()[j] - dyn.lower_limits()[j]);
+    ws.q2 = q;
+    ws.q2[j] += step;
+    if (try_holding_forces(dyn, ws, ws.q2, ws.k2q) != Status::ok) return false;
+    ws.q2[j] -= Scalar(2) * step;
+    if (try_holding_forces(dyn, ws, ws.q2, ws.k2v) != Status::ok) return false;
+    ws.S.col(j) = (ws.k2q - ws.k2v) / (Scalar(2) * step);
+  }
+  ws.K = (ws.S + ws.S.transpose()) / Scalar(2);
+  return true;
+}
+
+template <class A>
+StaticStability stability_of_hessian(DynamicsWorkspace<A>& ws) noexcept {
+  ws.curvatures.compute(ws.K, Eigen::EigenvaluesOnly);
+  StaticStability out;
+  if (ws.curvatures.info() != Eigen::Success) return out;
+  const auto& eigenvalues = ws.curvatures.eigenvalues();  // ascending
+  out.smallest_curvature = double(eigenvalues[0]);
+  out.largest_curvature = double(eigenvalues.cwiseAbs().maxCoeff());
+  out.stable = out.smallest_curvature >= -1e-7 * out.largest_curvature;
+  return out;
+}
+
+}  // namespace detail
 
 template <class A>
 Status try_holding_forces(const ArmDynamics<A>& dyn, DynamicsWorkspace<A>& ws, const typename A::Joints& q,
@@ -91,17 +139,8 @@ StaticsStatus try_equilibrium(const ArmDynamics<A>& dyn, DynamicsWorkspace<A>& w
       status = StaticsStatus::converged;
       break;
     }
-    // Newton's matrix: central differences of the static forces (gravity and elasticity).
-    for (int j = 0; j < n; ++j) {
-      const Scalar step = Scalar(1e-6) * range[j];
-      ws.q2 = q;
-      ws.q2[j] += step;
-      if (!residual(ws.q2, ws.k2q)) return StaticsStatus::invalid_input;
-      ws.q2[j] -= Scalar(2) * step;
-      if (!residual(ws.q2, ws.k2v)) return StaticsStatus::invalid_input;
-      ws.S.col(j) = (ws.k2q - ws.k2v) / (Scalar(2) * step);
-    }
-    ws.K = (ws.S + ws.S.transpose()) / Scalar(2);  // the Hessian of an energy
+    // Newton's matrix: the Hessian of the energy (gravity and elasticity).
+    if (!detail::static_hessian(dyn, ws, q)) return StaticsStatus::invalid_input;
     ws.implicit.compute(ws.K);
     Scalar shift = 0;  // Levenberg: away from a minimum the Hessian may not be positive definite
     while (ws.implicit.info() != Eigen::Success || !ws.implicit.isPositive() ||
@@ -147,13 +186,32 @@ StaticsStatus try_equilibrium(const ArmDynamics<A>& dyn, DynamicsWorkspace<A>& w
     e = trial_energy;
     if (!residual(q, r)) return StaticsStatus::invalid_input;
   }
+  // A start at a saddle (the upright arm under gravity) has no descent to follow: say so.
+  StaticStability stability;
+  if (status == StaticsStatus::converged) {
+    if (!detail::static_hessian(dyn, ws, q)) return StaticsStatus::invalid_input;
+    stability = detail::stability_of_hessian(ws);
+  }
   if (report != nullptr) {
     report->iterations = iteration;
     residual(q, r);
     report->residual = double((r - tau).cwiseAbs().maxCoeff());
+    report->smallest_curvature = stability.smallest_curvature;
   }
   if (status == StaticsStatus::converged && detail::beyond_tolerance(dyn, q)) return StaticsStatus::beyond_limits;
+  if (status == StaticsStatus::converged && !stability.stable) return StaticsStatus::unstable;
   return status;
+}
+
+// Inverse statics' other half: is q, held by the constant forces try_holding_forces gives, a minimum
+// of the static energy (stable) or a saddle? Allocation-free, like the rest.
+template <class A>
+Status try_static_stability(const ArmDynamics<A>& dyn, DynamicsWorkspace<A>& ws, const typename A::Joints& q,
+                            StaticStability& out) noexcept {
+  if (!ws.fits(dyn) || !detail::valid_joint_vector(dyn, q)) return Status::invalid_input;
+  if (!detail::static_hessian(dyn, ws, q)) return Status::invalid_input;
+  out = detail::stability_of_hessian(ws);
+  return Status::ok;
 }
 
 }  // namespace modalkin

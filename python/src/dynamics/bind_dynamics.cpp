@@ -481,6 +481,15 @@ nb::tuple equilibrium(const PyDynamics& self, nb::handle tau, nb::handle q0, int
   return nb::make_tuple(from_vector(q), s, report.iterations, report.residual);
 }
 
+nb::tuple static_stability(const PyDynamics& self, nb::handle q) {
+  const AnyDynamics& dyn = *self.impl;
+  Eigen::VectorXd& Q = dyn.scratch(0);
+  joints_into(dyn, q, "q", "static_stability", Q);
+  StaticStability out;
+  if (dyn.static_stability(Q, out) != Status::ok) failed("static_stability");
+  return nb::make_tuple(out.smallest_curvature, out.stable);
+}
+
 nb::tuple step(const PyDynamics& self, nb::handle q, nb::handle v, nb::handle tau, double dt, Integrator integrator) {
   const AnyDynamics& dyn = *self.impl;
   Eigen::VectorXd Q = joints_of(dyn, q, "q", "step"), V = joints_of(dyn, v, "v", "step");
@@ -792,7 +801,9 @@ void bind_dynamics(nb::module_& m) {
       .value("converged", StaticsStatus::converged, "the forces balance within the tolerance")
       .value("invalid_input", StaticsStatus::invalid_input, "non-finite inputs")
       .value("not_converged", StaticsStatus::not_converged, "the iteration limit came first: q is the best found")
-      .value("beyond_limits", StaticsStatus::beyond_limits, "balanced, past a joint limit by more than its tolerance");
+      .value("beyond_limits", StaticsStatus::beyond_limits, "balanced, past a joint limit by more than its tolerance")
+      .value("unstable", StaticsStatus::unstable,
+             "balanced at a saddle or a maximum of the static energy: the arm would not stay there");
   nb::enum_<TensionStatus>(m, "TensionStatus", "How least_tensions() ended.")
       .value("ok", TensionStatus::ok, "tensions within max_tension")
       .value("invalid_input", TensionStatus::invalid_input, "non-finite or negative inputs")
@@ -952,7 +963,11 @@ void bind_dynamics(nb::module_& m) {
                        .c_str()),
            "Forward statics: from q0 (None: the feasible joints nearest 0), the q where h(q, 0) = tau (None:\n"
            "0), by Newton on the energy. Returns (q, status, iterations, residual): residual the largest\n"
-           "force imbalance at q, in the joints' force units.")
+           "force imbalance at q, in the joints' force units; status unstable where q is a saddle.")
+      .def("static_stability", &static_stability, "q"_a,
+           nb::sig(("def static_stability(self, q: " + array_like + ") -> tuple[float, bool]").c_str()),
+           "Whether q, held by constant forces (holding_forces, or tendon tensions), is stable: (smallest\n"
+           "eigenvalue of the static energy's Hessian at q, stable), a saddle where it is negative.")
       .def("step", &step, "q"_a, "v"_a, "tau"_a.none() = nb::none(), "dt"_a = 1e-3,
            "integrator"_a = Integrator::semi_implicit_euler,
            nb::sig(("def step(self, q: " + array_like + ", v: " + array_like + ", tau: " + array_like +

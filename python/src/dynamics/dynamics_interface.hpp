@@ -81,6 +81,7 @@ class AnyDynamics {
   virtual Status holding_forces(const Eigen::VectorXd& q, double* tau) const noexcept = 0;
   virtual StaticsStatus equilibrium(const Eigen::VectorXd& tau, Eigen::VectorXd& q, const StaticsOptions& options,
                                     StaticsReport& report) const noexcept = 0;
+  virtual Status static_stability(const Eigen::VectorXd& q, StaticStability& out) const noexcept = 0;
   virtual StepStatus step(Eigen::VectorXd& q, Eigen::VectorXd& v, const Eigen::VectorXd& tau, double dt,
                           Integrator integrator) const noexcept = 0;
   // Tendon pairs only (empty otherwise): why least_tensions cannot be had, or "".

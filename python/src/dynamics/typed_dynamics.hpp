@@ -92,6 +92,9 @@ class TypedDynamics final : public AnyDynamics {
                             StaticsReport& report) const noexcept override {
     return try_equilibrium(dyn_, ws_, tau, q, options, &report);
   }
+  Status static_stability(const Eigen::VectorXd& q, StaticStability& out) const noexcept override {
+    return try_static_stability(dyn_, ws_, q, out);
+  }
   StepStatus step(Eigen::VectorXd& q, Eigen::VectorXd& v, const Eigen::VectorXd& tau, double dt,
                   Integrator integrator) const noexcept override {
     return try_step(dyn_, ws_, q, v, tau, dt, integrator);

@@ -4,6 +4,8 @@
 // damping. Written once for a double and for a dual number, so that the stiffness dF/dq along a
 // direction is exact.
 
+#include <type_traits>
+
 #include <Eigen/Core>
 
 #include "modalkin/core/configuration.hpp"
@@ -11,12 +13,38 @@
 
 namespace modalkin::detail {
 
-// Beyond the box [lower, upper] by how much (0 inside).
-template <class S, class Bound>
-S beyond_limit(const S& q, const Bound& lower, const Bound& upper) noexcept {
-  if (q > S(upper)) return q - S(upper);
-  if (q < S(lower)) return q - S(lower);
-  return S(0);
+// x's value: x itself for the dynamics' own scalar, its value part for a dual number over it.
+template <class Scalar, class S>
+Scalar value_of(const S& x) noexcept {
+  if constexpr (std::is_same_v<S, Scalar>) {
+    return x;
+  } else {
+    return x.v;
+  }
+}
+
+// q_k - P(q_k), P the projection onto section k's feasible set by its kind (a box of limits, a disk
+// of bending: never the disk's bounding box): 0 inside. P is linearised about q_k's value, so that a
+// dual q_k carries dP/dq along its direction.
+template <class A, class S>
+Eigen::Matrix<S, A::kDof, 1> beyond_feasible_set(const ArmDynamics<A>& dyn, int k,
+                                                 const Eigen::Matrix<S, A::kDof, 1>& qk) noexcept {
+  using Scalar = typename A::Scalar;
+  constexpr int kDof = A::kDof;
+  typename A::SectionJoints value, projected;
+  for (int i = 0; i < kDof; ++i) value[i] = value_of<Scalar>(qk[i]);
+  projected = value;
+  Eigen::Matrix<Scalar, kDof, kDof> dP;
+  A::Kind::project(dyn.arm().section(k), projected, &dP);
+  Eigen::Matrix<S, kDof, 1> along;  // qk's derivative part: qk - value
+  for (int i = 0; i < kDof; ++i) along[i] = qk[i] - S(value[i]);
+  Eigen::Matrix<S, kDof, 1> beyond;
+  for (int i = 0; i < kDof; ++i) {
+    S moved = S(projected[i]);
+    for (int j = 0; j < kDof; ++j) moved += S(dP(i, j)) * along[j];
+    beyond[i] = qk[i] - moved;
+  }
+  return beyond;
 }
 
 // Section k's elastic energy and, when grad is given, dV/dq_k; q in S (double or Dual), map the kind's
@@ -37,12 +65,14 @@ S section_elastic(const ArmDynamics<A>& dyn, int k, const Map& map, const Eigen:
     dc_energy << EI * c.bx / s, EI * c.by / s, along, along;
     *grad = Kind::configuration_jacobian(map, qk).transpose() * dc_energy;
   }
+  // The limit penalty kl |q_k - P(q_k)|^2 / 2 (docs/dynamics.md, "Potential energy"), its gradient
+  // kl (q_k - P(q_k)) for a convex set.
+  const Eigen::Matrix<S, kDof, 1> beyond =
+      p.limit_stiffness == 0 ? Eigen::Matrix<S, kDof, 1>::Constant(S(0)) : beyond_feasible_set(dyn, k, qk);
   for (int m = 0; m < kDof; ++m) {
-    const int j = kDof * k + m;
     const S spring(p.joint_stiffness[m]), kl(p.limit_stiffness);
-    const S dist = beyond_limit(qk[m], dyn.lower_limits()[j], dyn.upper_limits()[j]);
-    energy += S(0.5) * spring * qk[m] * qk[m] + S(0.5) * kl * dist * dist;
-    if (grad != nullptr) (*grad)[m] += spring * qk[m] + kl * dist;
+    energy += S(0.5) * spring * qk[m] * qk[m] + S(0.5) * kl * beyond[m] * beyond[m];
+    if (grad != nullptr) (*grad)[m] += spring * qk[m] + kl * beyond[m];
   }
   return energy;
 }
