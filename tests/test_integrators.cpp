@@ -27,11 +27,12 @@ namespace {
 
 #ifdef MODALKIN_SANITIZED
 constexpr double kPeriods = 20;  // the sanitizers' run: the same cases, shorter
-constexpr double kPrototypeTime = 1;
 #else
 constexpr double kPeriods = 1000;
-constexpr double kPrototypeTime = 10;
 #endif
+// The released prototype's run, the sanitizers' too: a trend is a trend only over many periods of its
+// motion (over 1 s, about one, the least-squares slope is the oscillation's).
+constexpr double kPrototypeTime = 10;
 
 // One inextensible section, gravity off, no damping, a point mass at its tip: for small b the two
 // bending directions are one mode each, M = m L^2 / 20 + I_t / 3 + m_b L^2 / 4 and K = EI / L
