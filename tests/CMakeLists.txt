@@ -119,6 +119,7 @@ if(MODALKIN_WITH_NLOPT)
   modalkin_test(test_property modalkin::nlopt LABEL kinematics)
   modalkin_test(test_kind_ik modalkin::nlopt LABEL ik)
   modalkin_test(test_least_effort modalkin::nlopt LABEL ik)
+  modalkin_test(test_routed_limits modalkin::nlopt LABEL ik)
   if(MODALKIN_BUILD_EXAMPLES)  # with the examples, which the sanitizers' preset leaves out
     # The C++ fragments of docs/, compiled and run (test_docs_fragments.cpp gives them the names their
     # pages' prose defines); a fragment's #include lines are the test file's.

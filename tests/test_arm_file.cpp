@@ -113,6 +113,16 @@ TEST(ArmFile, RoutedTendonArmsKeepTheirRouting) {
   const Routed again = io::make_arm<Routed>(d);
   expect_same_poses(routed, again, rng);
   EXPECT_THROW(io::make_arm<Chain>(d), std::invalid_argument);  // a routed file is not a plain chain
+  EXPECT_EQ(again.limits(), mk::RoutedLimits::motor_travel);    // a file without "limits"
+  EXPECT_EQ(io::arm_description_json(d).find("\"limits\""), std::string::npos);
+
+  // Section pulls as the limits: written, read back, and the arm made with them.
+  const Routed bench(routed.chain(), mk::RoutedLimits::section_pulls);
+  const std::string text = io::arm_description_json(io::describe(bench));
+  EXPECT_NE(text.find("\"limits\": \"section_pulls\""), std::string::npos) << text;
+  const Routed read = io::make_arm<Routed>(io::parse_arm_description(text));
+  EXPECT_EQ(read.limits(), mk::RoutedLimits::section_pulls);
+  expect_same_poses(bench, read, rng);
 }
 
 // The file in arms/ is the paper's prototype: the arm of paper/prototype.hpp and the physics of
@@ -335,6 +345,12 @@ TEST(ArmFile, EveryMistakeNamesTheFieldAndItsLine) {
        "/sections/0/physics", 5, "mass"},
       {"routing on extensors", head + "\"routed\": true,\n\"sections\": [" + ok_section + "]}", "/routed", 4,
        "routing is for tendon_pairs"},
+      {"limits on a chain", head + "\"limits\": \"section_pulls\",\n\"sections\": [" + ok_section + "]}", "/limits", 4,
+       "this one is not routed"},
+      {"unknown limits",
+       "{\n\"modalkin_arm\": 1,\n\"kind\": \"tendon_pairs\",\n\"routed\": true,\n\"limits\": \"sections\",\n"
+       "\"sections\": [{\"length\": 0.12, \"radius\": 0.008, \"max_pull\": 0.012}]}",
+       "/limits", 5, "unknown limits 'sections': expected motor_travel or section_pulls"},
       {"a syntax error", head + "\"sections\": [\n" + ok_section + ",,\n]}", "", 5, "not valid JSON"},
   };
   for (const BadFile& c : cases) {

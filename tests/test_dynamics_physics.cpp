@@ -14,6 +14,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "dynamics_arms.hpp"
+#include "dynamics_brute_force.hpp"
 #include "modalkin/dynamics/dynamics.hpp"
 #include "modalkin/dynamics/statics.hpp"
 #include "modalkin/paper/prototype.hpp"
@@ -155,23 +156,41 @@ double total_energy(const mk::ArmDynamics<Prototype>& dyn, mk::DynamicsWorkspace
 
 }  // namespace
 
-// Undamped and unforced under gravity, released from a bent pose: the total energy is the model's
-// invariant, so what drifts is the integrator's error (fourth order in dt for RK4).
-TEST(DynamicsPhysics, EnergyIsConservedWithoutDamping) {
-  const auto dyn = prototype(0.0);
+// Undamped and unforced under gravity, released from a bent pose with the limit penalty on (the motion
+// stays inside the limits): the total energy is the model's invariant, so what drifts is RK4's error.
+// Judged against the largest kinetic energy, the energy in motion (|E0| is mostly the springs' and
+// the holding force's potential), and by its order: doubling dt multiplies it by 2^4 to 2^5.
+TEST(DynamicsPhysics, EnergyIsConservedWithoutDampingToRK4sOrder) {
+  const auto dyn = prototype(0.0, true);
   mk::DynamicsWorkspace<Prototype> ws(dyn);
-  Prototype::Joints q = bent_pose(), v = Prototype::Joints::Zero();
-  const Prototype::Joints tau = kHoldingForce;
-  const double e0 = total_energy(dyn, ws, q, v), dt = 1e-4;
-  double drift = 0;
-  for (int i = 1; i <= static_cast<int>(kEnergyHorizon / dt); ++i) {
-    ASSERT_EQ(mk::try_step(dyn, ws, q, v, tau, dt, mk::Integrator::rk4), mk::StepStatus::ok)
-        << "at t = " << i * dt << ", q = " << q.transpose();
-    if (i % 100 == 0) drift = std::max(drift, std::abs(total_energy(dyn, ws, q, v) - e0) / std::abs(e0));
-  }
-  EXPECT_LT(drift, 1e-6);
-  EXPECT_GT(v.norm(), 0.01);  // it moved
-  std::cout << "energy drift over " << kEnergyHorizon << " s at dt = " << dt << ": " << drift << "\n";
+  struct Run {
+    double drift = 0, most_kinetic = 0;
+    bool inside = true;
+  };
+  auto run = [&](double dt) {
+    Prototype::Joints q = bent_pose(), v = Prototype::Joints::Zero();
+    const double e0 = total_energy(dyn, ws, q, v);
+    Run r;
+    for (int i = 1; i <= static_cast<int>(kEnergyHorizon / dt + 0.5); ++i) {
+      EXPECT_EQ(mk::try_step(dyn, ws, q, v, kHoldingForce, dt, mk::Integrator::rk4), mk::StepStatus::ok);
+      mk::Energies<double> e;
+      EXPECT_EQ(mk::try_energies(dyn, ws, q, v, e), mk::Status::ok);
+      r.most_kinetic = std::max(r.most_kinetic, e.kinetic);
+      r.drift = std::max(r.drift, std::abs(total_energy(dyn, ws, q, v) - e0));
+      r.inside = r.inside && mk::within_limits(dyn.arm(), q);
+    }
+    r.drift /= r.most_kinetic;
+    return r;
+  };
+  const Run fine = run(1e-4), coarse = run(2e-4);
+  EXPECT_TRUE(fine.inside && coarse.inside);
+  EXPECT_GT(fine.most_kinetic, 1e-3);  // J: it moved
+  EXPECT_LT(fine.drift, 1e-7);
+  EXPECT_GT(coarse.drift / fine.drift, 12.0);
+  EXPECT_LT(coarse.drift / fine.drift, 40.0);
+  std::cout << "RK4 energy drift over " << kEnergyHorizon << " s, of the largest kinetic energy " << fine.most_kinetic
+            << " J: " << fine.drift << " at dt = 1e-4, " << coarse.drift << " at 2e-4 (ratio "
+            << coarse.drift / fine.drift << ")\n";
 }
 
 // With damping, E(T) - E(0) = -integral of v^T D v dt (Simpson's rule over the steps).
@@ -390,35 +409,60 @@ TEST(DynamicsPhysics, SimulateIsTheStepLoopWithItsForceCallback) {
   EXPECT_TRUE(bad.q.back().allFinite());
 }
 
-// JointPD with the holding force settles exactly on its target (its equilibrium is the target's,
-// whatever the gains); a force that returns false stops the rollout with invalid_input.
-TEST(DynamicsPhysics, JointPDSettlesOnItsTargetAndAFailingForceStopsTheRollout) {
-  const auto dyn = mk::paper::prototype_dynamics(mk::paper::prototype_arm<double, mk::Modal<11>>());
+// JointPD on a hung plant 30 % heavier than the model it was built on: its holding force is the model's
+// gravity and springs at the target, the gradient of a brute-force potential (tests/
+// dynamics_brute_force.hpp, summed over 400 slices), and the closed loop settles off the target where
+// its spring balances the plant's own potential (the plant's brute-force gradient): the mass error's
+// offset, not the target. A force that returns false stops the rollout with invalid_input.
+TEST(DynamicsPhysics, JointPDSettlesWhereItsSpringBalancesThePlantsPotential) {
+  const auto arm = mk::paper::prototype_arm<double, mk::Modal<11>>();
+  auto section = [](double mass) {
+    auto p = mk::paper::prototype_section_physics<double>().with_mass(mass).with_disc_inertia(0.0125);
+    p.with_joint_damping(100);  // heavier than the default 15 N s/m: the hung arm's swing settles in seconds
+    return p.with_axial_stiffness(0.0, 0.15);  // the rest arc length the brute force's potential needs
+  };
+  mk::ArmDynamics<Prototype>::PhysicsList plant_physics, model_physics;
+  plant_physics.fill(section(1.3 * mk::paper::kPrototypeSectionMass));
+  model_physics.fill(section(mk::paper::kPrototypeSectionMass));
+  const Eigen::Vector3d hung(0, 0, 9.81);  // from a ceiling: stable, where the upright arm buckles
+  const mk::ArmDynamics<Prototype> plant(arm, plant_physics, {}, hung), model(arm, model_physics, {}, hung);
+  const mk::test::BruteForceLagrangian<Prototype> plant_energy(plant), model_energy(model);
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(9), step = Eigen::VectorXd::Constant(9, 1e-4);
   Prototype::Joints target;
   target << 0.02, 0.03, 0.04, 0.03, 0.03, 0.02, 0.01, 0.02, 0.03;
   const Prototype::Joints gains = Prototype::Joints::Constant(300), damping = Prototype::Joints::Constant(1);
-  const mk::JointPD<Prototype> pd(dyn, target, gains, damping);
-  EXPECT_TRUE(pd.holding_force().isApprox(mk::bias_forces(dyn, target, Prototype::Joints::Zero().eval()), 1e-15));
-  mk::DynamicsWorkspace<Prototype> ws(dyn);
+  const mk::JointPD<Prototype> pd(model, target, gains, damping);
+  const Eigen::VectorXd model_gradient = model_energy.bias_forces(target, zero, step);
+  const double holding_error = (pd.holding_force() - model_gradient).norm() / model_gradient.norm();
+  EXPECT_LT(holding_error, 1e-9);
+  mk::DynamicsWorkspace<Prototype> ws(plant);
   Prototype::Joints q = target + Prototype::Joints::Constant(0.002), v = Prototype::Joints::Zero(), tau;
   int recorded = 0;
   auto count = [&](int, const Prototype::Joints&, const Prototype::Joints&) { ++recorded; };
-  // 10 s: the slowest bending mode decays in about 1.4 s (measured 1.2e-6 of the 2e-3 start left).
   const mk::RolloutReport report =
-      mk::try_rollout(dyn, ws, q, v, tau, 10000, 1e-3, pd, count, mk::Integrator::semi_implicit_euler, 7);
+      mk::try_rollout(plant, ws, q, v, tau, 20000, 1e-3, pd, count, mk::Integrator::semi_implicit_euler, 7);
   EXPECT_EQ(report.status, mk::StepStatus::ok);
-  EXPECT_EQ(recorded, mk::recorded_states(10000, 7));
-  EXPECT_LT((q - target).cwiseAbs().maxCoeff(), 2e-6) << (q - target).transpose();
+  EXPECT_EQ(recorded, mk::recorded_states(20000, 7));
+  const Eigen::VectorXd spring = gains.cwiseProduct(target - q) + pd.holding_force(),
+                        plant_gradient = plant_energy.bias_forces(q, zero, step);
+  const double offset = (q - target).cwiseAbs().maxCoeff(), imbalance = (spring - plant_gradient).norm();
+  EXPECT_GT(offset, 1e-4) << "the heavier plant sags off the target";
+  EXPECT_LT(imbalance, 1e-9 * plant_gradient.norm()) << (q - target).transpose();
+  EXPECT_LT(v.norm(), 1e-6);
+  std::cout << "JointPD on a 30 % heavier plant: settled " << offset << " m off the target, spring and potential "
+            << "balance to " << imbalance << " N (holding force " << plant_gradient.norm()
+            << " N); its holding force is "
+            << "the model's potential gradient to " << holding_error << "\n";
   auto failing = [](int step, double, const Prototype::Joints&, const Prototype::Joints&, Prototype::Joints& t) {
     t.setZero();
     return step < 7;
   };
-  const mk::RolloutReport stopped = mk::try_rollout(dyn, ws, q, v, tau, 100, 1e-3, failing, count);
+  const mk::RolloutReport stopped = mk::try_rollout(plant, ws, q, v, tau, 100, 1e-3, failing, count);
   EXPECT_EQ(stopped.status, mk::StepStatus::invalid_input);
   EXPECT_EQ(stopped.failed_step, 7);
   EXPECT_EQ(stopped.steps_taken, 7);
   EXPECT_EQ(mk::recorded_states(10, 3), 5);  // 0, 3, 6, 9 and the last, 10
-  EXPECT_THROW(mk::JointPD<Prototype>(dyn, target, gains, Prototype::Joints::Constant(NAN)), std::invalid_argument);
+  EXPECT_THROW(mk::JointPD<Prototype>(model, target, gains, Prototype::Joints::Constant(NAN)), std::invalid_argument);
 }
 
 // ComputedTorque with the simulated arm's own model turns the arm into e'' + kd e' + kp e = 0: from

@@ -12,6 +12,7 @@
 #include <utility>
 #include <vector>
 
+#include "modalkin/dynamics/adaptive.hpp"
 #include "modalkin/dynamics/dynamics.hpp"
 #include "modalkin/kinds/extensible_bending.hpp"
 #include "modalkin/kinds/inextensible_bending.hpp"
@@ -192,7 +193,9 @@ struct StepResponse {
 // spring) and the arm swings over to its new rest. The response is
 // the tip's displacement along the line from the old rest to the new (both from statics, not from
 // any integrator): its overshoot (a share of the step), peak time and 2 % settling time.
-StepResponse step_response(mk::Integrator integrator, double dt, double duration) {
+// run(dyn, q, v, tau, on_state) moves the arm and calls on_state(t, q) after every step.
+template <class Run>
+StepResponse step_response(Run&& run) {
   mk::ArmDynamics<Prototype>::PhysicsList physics;
   physics.fill(mk::paper::prototype_section_physics<double>());
   const mk::ArmDynamics<Prototype> dyn(mk::paper::prototype_arm<double, mk::Modal<11>>(), physics, {},
@@ -209,21 +212,31 @@ StepResponse step_response(mk::Integrator integrator, double dt, double duration
   const Eigen::Vector3d along = (final - start) / step;
   StepResponse r;
   double peak = 0, last_outside = 0;
-  const long steps = std::lround(duration / dt);
-  for (long i = 1; i <= steps; ++i) {
-    const mk::StepStatus s = mk::try_step(dyn, ws, q, v, tau, dt, integrator);
-    if (s != mk::StepStatus::ok) {
-      ADD_FAILURE() << mk::to_string(integrator) << ": " << mk::to_string(s) << " at step " << i;
-      break;
-    }
-    const Eigen::Vector3d tip = mk::pose(dyn.arm(), q, 1.0).translation();
+  run(dyn, q, v, tau, [&](double t, const Prototype::Joints& qt) {
+    const Eigen::Vector3d tip = mk::pose(dyn.arm(), qt, 1.0).translation();
     const double x = (tip - start).dot(along) / step;  // 0 at the old rest, 1 at the new
-    if (x > peak) peak = x, r.peak_time = i * dt;
-    if (std::abs(x - 1) > 0.02 || (tip - final).norm() > 0.02 * step) last_outside = i * dt;
-  }
+    if (x > peak) peak = x, r.peak_time = t;
+    if (std::abs(x - 1) > 0.02 || (tip - final).norm() > 0.02 * step) last_outside = t;
+  });
   r.overshoot = peak - 1;
   r.settling_time = last_outside;
   return r;
+}
+
+StepResponse step_response(mk::Integrator integrator, double dt, double duration) {
+  return step_response([&](const mk::ArmDynamics<Prototype>& dyn, Prototype::Joints& q, Prototype::Joints& v,
+                           const Prototype::Joints& tau, auto&& on_state) {
+    mk::DynamicsWorkspace<Prototype> ws(dyn);
+    const long steps = std::lround(duration / dt);
+    for (long i = 1; i <= steps; ++i) {
+      const mk::StepStatus s = mk::try_step(dyn, ws, q, v, tau, dt, integrator);
+      if (s != mk::StepStatus::ok) {
+        ADD_FAILURE() << mk::to_string(integrator) << ": " << mk::to_string(s) << " at step " << i;
+        break;
+      }
+      on_state(i * dt, q);
+    }
+  });
 }
 
 }  // namespace
@@ -335,4 +348,143 @@ TEST(Integrators, TheBendingKindsDiskLimitHoldsAndIsFlaggedWhenItDoesNot) {
   };
   check(mk::InextensibleBending{}, "inextensible bending");
   check(mk::ExtensibleBending{}, "extensible bending");
+}
+
+namespace {
+
+// OneMode with joint damping d: per axis M b'' + d b' + K b = 0, so from (b0, 0) at rest
+//   b(t) = b0 e^(-s t) (cos(w t) + s / w sin(w t)),  s = d / (2 M),  w = sqrt(K / M - s^2).
+// The largest error of the adaptive run against it over 20 periods, as a share of b0, and its steps.
+struct AdaptiveRun {
+  double error = 0;
+  int steps = 0, rejected = 0;
+};
+
+AdaptiveRun damped_mode(double tolerance, bool absolute = true) {
+  using A = OneMode::A;
+  const double d = 0.1 * 2 * std::sqrt(OneMode::K * OneMode::M);  // 10 % of critical damping
+  mk::ArmDynamics<A>::PhysicsList physics;
+  physics[0] = mk::SectionPhysics<double, 2>{}
+                   .with_mass(OneMode::m)
+                   .with_disc_inertia(OneMode::r)
+                   .with_bending_stiffness(OneMode::EI)
+                   .with_joint_damping(d);
+  mk::ArmDynamics<A>::BodyList tips;
+  tips[0] = mk::TipBody<double>::point_mass(OneMode::mb);
+  const mk::ArmDynamics<A> dyn(OneMode{}.arm, physics, tips, Eigen::Vector3d::Zero());
+  const double b0 = 1e-5;  // small: the hand-derived linear mode is the model's to (b0)^2
+  const double s = d / (2 * OneMode::M), w = std::sqrt(OneMode::K / OneMode::M - s * s);
+  mk::AdaptiveOptions options;
+  options.relative_tolerance = tolerance;
+  options.absolute_tolerance = absolute ? tolerance * b0 : 0.0;
+  mk::AdaptiveWorkspace<A> ws(dyn);
+  A::Joints q(b0, 0.0), v = A::Joints::Zero();
+  AdaptiveRun run;
+  auto none = [](double, const A::Joints&, const A::Joints&, A::Joints& tau) { tau.setZero(); };
+  auto record = [&](double t, const A::Joints& qt, const A::Joints&, double) {
+    const double exact = b0 * std::exp(-s * t) * (std::cos(w * t) + s / w * std::sin(w * t));
+    run.error = std::max({run.error, std::abs(qt[0] - exact) / b0, std::abs(qt[1]) / b0});
+  };
+  const mk::AdaptiveReport report = mk::try_adaptive_rollout(dyn, ws, q, v, 20 * 2 * M_PI / w, none, record, options);
+  EXPECT_EQ(report.status, mk::StepStatus::ok);
+  run.steps = report.steps_taken;
+  run.rejected = report.rejected_steps;
+  return run;
+}
+
+}  // namespace
+
+// Adaptive stepping meets its tolerance on a damped mode of known motion: the error over 20 periods
+// within a few times the tolerance and falling with it, the step count growing as the fifth root of
+// 1 / tolerance (the pair's order).
+TEST(Integrators, AdaptiveSteppingMeetsItsToleranceOnADampedModeOfKnownMotion) {
+  const AdaptiveRun loose = damped_mode(1e-5), middle = damped_mode(1e-7), tight = damped_mode(1e-9);
+  for (const auto& [run, tolerance] : {std::pair(loose, 1e-5), std::pair(middle, 1e-7), std::pair(tight, 1e-9)}) {
+    EXPECT_LT(run.error, 20 * tolerance) << "at tolerance " << tolerance;
+    std::cout << "adaptive, tolerance " << tolerance << ": largest error " << run.error << " of b0, " << run.steps
+              << " steps (" << run.rejected << " rejected)\n";
+  }
+  EXPECT_LT(tight.error, loose.error / 1000);
+  // A relative tolerance alone: the other bend, exactly zero throughout, meets it (no 0 / 0).
+  const AdaptiveRun relative = damped_mode(1e-7, false);
+  EXPECT_LT(relative.error, 20 * 1e-7);
+  const double growth = double(tight.steps) / loose.steps;  // 1e4^(1/5) = 6.3
+  EXPECT_GT(growth, 4.0);
+  EXPECT_LT(growth, 10.0);
+}
+
+// The prototype's step response by adaptive steps (at most 1 ms, so that the response is sampled as
+// the fixed-step runs sample it) against RK4 at 1e-4 s over the first peak (which the test above holds
+// to RK4 at 1e-5 s).
+TEST(Integrators, AdaptiveSteppingMatchesTheReferenceStepResponse) {
+  const StepResponse reference = step_response(mk::Integrator::rk4, 1e-4, 1.0);
+  mk::AdaptiveReport report;
+  const StepResponse r = step_response([&](const mk::ArmDynamics<Prototype>& dyn, Prototype::Joints& q,
+                                           Prototype::Joints& v, const Prototype::Joints& tau, auto&& on_state) {
+    mk::AdaptiveWorkspace<Prototype> ws(dyn);
+    mk::AdaptiveOptions options;
+    options.relative_tolerance = 1e-8;
+    options.absolute_tolerance = 1e-11;
+    options.max_step = 1e-3;
+    auto hold = [&](double, const Prototype::Joints&, const Prototype::Joints&, Prototype::Joints& f) { f = tau; };
+    auto record = [&](double t, const Prototype::Joints& qt, const Prototype::Joints&, double) { on_state(t, qt); };
+    report = mk::try_adaptive_rollout(dyn, ws, q, v, 1.0, hold, record, options);
+  });
+  EXPECT_EQ(report.status, mk::StepStatus::ok);
+  EXPECT_NEAR(r.overshoot, reference.overshoot, 1e-4);
+  EXPECT_NEAR(r.peak_time, reference.peak_time, 1e-3);
+  std::cout << "adaptive step response: overshoot " << r.overshoot << " (reference " << reference.overshoot
+            << "), peak time " << r.peak_time << " s (" << reference.peak_time << "), " << report.steps_taken
+            << " steps of " << report.shortest_step << " to " << report.longest_step << " s, " << report.rejected_steps
+            << " rejected\n";
+}
+
+// Thrown at its limits (every actuator at 1 m/s, 5 mm below the upper limit, the default 1e6 N/m
+// penalty, no damping, gravity off): the steps shorten to resolve each bounce off the penalty (its
+// contact lasts about pi sqrt(m / k_lim), under a millisecond) and lengthen again between them, and
+// the energy, which the penalty keeps, is kept (against the largest kinetic energy, the energy in
+// motion: the springs' potential is most of the total).
+TEST(Integrators, AdaptiveSteppingResolvesImpactsOnTheLimitPenalty) {
+  auto physics = mk::paper::prototype_section_physics<double>();
+  physics.with_joint_damping(0.0);
+  mk::ArmDynamics<Prototype>::PhysicsList list;
+  list.fill(physics);
+  const mk::ArmDynamics<Prototype> dyn(mk::paper::prototype_arm<double, mk::Modal<11>>(), list, {},
+                                       Eigen::Vector3d::Zero());
+  const Prototype::Joints q0 = Prototype::Joints::Constant(0.055), v0 = Prototype::Joints::Constant(1.0);
+  mk::AdaptiveOptions options;
+  options.relative_tolerance = 1e-9;
+  options.absolute_tolerance = 1e-12;
+  auto none = [](double, const Prototype::Joints&, const Prototype::Joints&, Prototype::Joints& tau) { tau.setZero(); };
+  const mk::AdaptiveTrajectory<Prototype> run = mk::simulate_adaptive(dyn, q0, v0, 0.2, none, options);
+  ASSERT_TRUE(run.report.status == mk::StepStatus::ok || run.report.status == mk::StepStatus::beyond_limits)
+      << mk::to_string(run.report.status);
+  ASSERT_EQ(run.t.size(), run.dt.size());
+  EXPECT_DOUBLE_EQ(run.t.back(), 0.2);
+  mk::DynamicsWorkspace<Prototype> ws(dyn);
+  mk::Energies<double> e;
+  double e0 = 0, drift = 0, most_kinetic = 0, deepest = 0, shortest_inside = INFINITY, shortest_beyond = INFINITY;
+  for (std::size_t i = 0; i < run.t.size(); ++i) {
+    ASSERT_EQ(mk::try_energies(dyn, ws, run.q[i], run.v[i], e), mk::Status::ok);
+    if (i == 0) e0 = e.total();
+    most_kinetic = std::max(most_kinetic, e.kinetic);
+    drift = std::max(drift, std::abs(e.total() - e0));
+    const double beyond = (run.q[i] - dyn.upper_limits()).maxCoeff();
+    deepest = std::max(deepest, beyond);
+    double& shortest = beyond > 0 ? shortest_beyond : shortest_inside;
+    if (i > 0) shortest = std::min(shortest, run.dt[i]);
+  }
+  double longest = 0;
+  for (std::size_t i = 1; i + 1 < run.dt.size(); ++i) longest = std::max(longest, run.dt[i]);
+  EXPECT_GT(deepest, 0.0) << "it reached the penalty";
+  EXPECT_LT(shortest_beyond, longest / 20);
+  EXPECT_LT(drift, 1e-4 * most_kinetic);
+  EXPECT_THROW(mk::simulate_adaptive(dyn, q0, v0, -1.0, none, options), std::invalid_argument);
+  mk::AdaptiveOptions bad = options;
+  bad.min_step = 0;
+  EXPECT_THROW(mk::simulate_adaptive(dyn, q0, v0, 0.1, none, bad), std::invalid_argument);
+  std::cout << "adaptive impacts: " << run.report.steps_taken << " steps (" << run.report.rejected_steps
+            << " rejected), in the penalty as short as " << shortest_beyond << " s, outside " << shortest_inside
+            << " to " << longest << " s; deepest " << deepest << " m; energy drift " << drift / most_kinetic
+            << " of the largest kinetic energy " << most_kinetic << " J\n";
 }

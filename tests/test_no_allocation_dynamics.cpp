@@ -1,5 +1,5 @@
 // Zero heap allocations in the dynamics' hot path given a DynamicsWorkspace (test_no_allocation.cpp
-// says how they are counted): equations of motion, energies, time steps, statics and the tendon drive.
+// says how they are counted): equations of motion, energies, time steps (fixed and adaptive), statics and the tendon drive.
 #include <gtest/gtest.h>
 
 #include "allocation_counter.hpp"  // first: it configures Eigen
@@ -47,6 +47,17 @@ void expect_dynamics_allocation_free(const Arm& arm) {
       << "rollout with JointPD";
   EXPECT_EQ(mk::test::count_allocations([&] { mk::try_rollout(dyn, ws, x, xd, tau, 10, 1e-3, computed, none); }), 0)
       << "rollout with ComputedTorque";
+  // Adaptive steps given an AdaptiveWorkspace, the force a function of the state (the PD).
+  mk::AdaptiveWorkspace<Arm> aws(dyn);
+  auto record = [](double, const typename Arm::Joints&, const typename Arm::Joints&, double) {};
+  EXPECT_EQ(mk::test::count_allocations([&] {
+              double t = 0, dt = 1e-4, taken = 0;
+              int rejected = 0;
+              mk::try_adaptive_step(dyn, aws, t, x, xd, dt, 1.0, pd, mk::AdaptiveOptions{}, rejected, taken);
+              mk::try_adaptive_rollout(dyn, aws, x, xd, 0.01, pd, record);
+            }),
+            0)
+      << "adaptive steps";
   mk::DerivativeWorkspace<Arm> dws(dyn);
   typename mk::DynamicsWorkspace<Arm>::MassMatrix dq = M, dv = M, dtau = M;
   EXPECT_EQ(mk::test::count_allocations([&] {

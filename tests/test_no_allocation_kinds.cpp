@@ -142,6 +142,8 @@ TEST(NoAllocation, RuntimeSectionCountGivenAWorkspace) {
   expect_runtime_allocation_free(Inext(Inext::SectionList{i, i}));
   expect_runtime_allocation_free(Seg(Seg::SectionList{g, g}));
   expect_runtime_allocation_free(mk::RoutedArm<Pairs>(Pairs(Pairs::SectionList{t, t, t})));
+  expect_runtime_allocation_free(
+      mk::RoutedArm<Pairs>(Pairs(Pairs::SectionList{t, t, t}), mk::RoutedLimits::section_pulls));
 }
 
 }  // namespace

@@ -37,6 +37,7 @@ from pathlib import Path as _Path
 
 from ._modalkin import (
     ActuatorFit,
+    AdaptiveTrajectory,
     ActuatorLayout,
     Arm,
     ArmFileError,
@@ -84,6 +85,7 @@ from ._modalkin import (
     section_configuration,
     select_order,
     simulate,
+    simulate_adaptive,
     solve_aim,
     solve_orientation,
     solve_pose,
@@ -101,6 +103,7 @@ TENDON_ARM_FILE = _Path(__file__).with_name("arms") / "ceiling_tendon_arm.json"
 
 __all__ = [
     "ActuatorFit",
+    "AdaptiveTrajectory",
     "ActuatorLayout",
     "Arm",
     "ArmFileError",
@@ -148,6 +151,7 @@ __all__ = [
     "section_configuration",
     "select_order",
     "simulate",
+    "simulate_adaptive",
     "solve_aim",
     "solve_orientation",
     "solve_pose",

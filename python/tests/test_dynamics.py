@@ -255,6 +255,49 @@ def test_one_section_moves_as_its_hand_derived_model_says():
     assert len(crossings) >= 3 and abs(period / want - 1) < 1e-4, (period, want)
 
 
+def test_adaptive_steps_follow_a_damped_mode_to_their_tolerance():
+    """The section above with joint damping d, from (b0, 0) at rest: b(t) = b0 e^(-s t) (cos w t +
+    s / w sin w t), s = d / 2M, w = sqrt(K / M - s^2), K = EI / L. The adaptive run meets it to its
+    tolerance's order, and a callable force (a step in the other bend) is evaluated at each stage."""
+    length, mass, radius, stiffness, tip = 0.2, 0.1, 0.01, 0.01, 0.05
+    inertia = mass * length**2 / 20 + mass * radius**2 / 12 + tip * length**2 / 4
+    K = stiffness / length
+    d = 0.2 * math.sqrt(K * inertia)  # 10 % of critical
+    arm = mk.Arm([mk.InextensibleBendingParameters(length=length, max_bend=3.0)], model="exact")
+    physics = [mk.SectionPhysics(mass, disc_radius=radius, bending_stiffness=stiffness, joint_damping=d)]
+    dyn = mk.Dynamics(arm, physics, tips=[mk.TipBody(tip)], gravity=[0, 0, 0])
+    s = d / (2 * inertia)
+    w = math.sqrt(K / inertia - s * s)
+    b0 = 1e-5
+    errors = []
+    for tolerance in (1e-6, 1e-9):
+        run = dyn.simulate_adaptive([b0, 0.0], duration=10 * 2 * math.pi / w, relative_tolerance=tolerance,
+                                    absolute_tolerance=tolerance * b0)
+        assert run.ok and run.t[-1] == 10 * 2 * math.pi / w and run.q.shape == (len(run.t), 2)
+        np.testing.assert_allclose(np.cumsum(run.dt), run.t, rtol=0, atol=1e-12)
+        exact = b0 * np.exp(-s * run.t) * (np.cos(w * run.t) + s / w * np.sin(w * run.t))
+        errors.append(np.abs(run.q[:, 0] - exact).max() / b0)
+        assert errors[-1] < 20 * tolerance, (tolerance, errors[-1])
+    assert errors[1] < errors[0] / 100
+    # A force switched on at t = 1 s in the other bend: after it the run settles at b = tau / K.
+    calls = []
+
+    def force(t, q, v):
+        calls.append(t)
+        return np.array([0.0, 1e-4 if t >= 1.0 else 0.0])
+
+    run = mk.simulate_adaptive(dyn, [0.0, 0.0], forces=force, duration=30.0, relative_tolerance=1e-8,
+                               absolute_tolerance=1e-12)
+    assert run.ok and len(calls) >= 6 * run.steps
+    assert abs(run.q[-1, 1] - 1e-4 / K) < 1e-3 * 1e-4 / K and abs(run.q[-1, 0]) < 1e-15
+    with pytest.raises(ValueError, match="min_step"):
+        dyn.simulate_adaptive([0.0, 0.0], min_step=0)
+    with pytest.raises(ValueError, match="per step"):
+        dyn.simulate_adaptive([0.0, 0.0], forces=np.zeros((5, 2)))
+    with pytest.raises(ValueError, match="q0"):
+        dyn.simulate_adaptive([0.0, np.nan])
+
+
 def test_an_upright_section_buckles_where_its_hand_derived_curvature_says():
     # Heights L sin(b xi) / b along the arc: V = EI b^2 / (2 L) + m g L (1 - cos b) / b^2
     # + m_b g L sin(b) / b, whose curvature at b = 0 is EI / L - g L (m / 12 + m_b / 3).

@@ -3,6 +3,8 @@ three routed tendon-pair sections hung 500 mm up, base turned 180 degrees about 
 one set of coordinates per Dynamics, the tendons' forces and tensions against the tendons' own
 geometry, poses outside the limits flagged, and statics, tensions and a simulation end to end."""
 
+import json
+import pickle
 import pydoc
 import warnings
 
@@ -165,3 +167,74 @@ def test_a_section_split_into_short_pieces_is_the_same_arc():
 def test_help_on_a_bound_method_shows_its_documentation(dyn):
     text = pydoc.render_doc(dyn.holding_forces)
     assert "Inverse statics" in text and "holding_forces(self, q" in text
+
+
+def measured_pulls(arm, motors, pieces=8):
+    """Each section's largest tendon-pair pull, from the turns between frames along it (a
+    constant-curvature section turns by theta about an axis in its base plane, a piece of it by
+    theta / pieces, so bends past pi are measured too; its pairs shorten by r theta times the axis's
+    components), never from the motor map."""
+    pulls = []
+    for k, section in enumerate(arm.sections):
+        theta, axis = 0.0, None
+        for i in range(pieces):
+            turn = arm.pose(motors, k + i / pieces)[:3, :3].T @ arm.pose(motors, k + (i + 1) / pieces)[:3, :3]
+            theta += np.arccos(np.clip((np.trace(turn) - 1) / 2, -1, 1))
+            if axis is None:
+                axis = np.array([turn[2, 1] - turn[1, 2], turn[0, 2] - turn[2, 0], turn[1, 0] - turn[0, 1]])
+                axis = axis / np.linalg.norm(axis) if np.linalg.norm(axis) > 0 else axis
+        pulls.append(section.radius * theta * np.abs(axis[:2]).max())
+    return np.array(pulls)
+
+
+def test_section_pulls_bound_each_sections_own_bend(dyn, tmp_path):
+    """limits='section_pulls': max_pull bounds each section's own pulls (its bend), not its motors'
+    travel; the file, the arm, pickling, calibration and the least-effort IK keep it, and the frames
+    agree."""
+    travel = dyn.routed_arm
+    assert travel.limits == "motor_travel" and travel.box_limits and dyn.arm.limits is None
+    pulls = mk.Arm(travel.sections, travel.joint_offsets, travel.base, model=travel.model, routed=True,
+                   limits="section_pulls")
+    assert pulls.limits == "section_pulls" and not pulls.box_limits and "limits='section_pulls'" in repr(pulls)
+    max_pull = travel.sections[0].max_pull
+    # In the motors' box a distal section bends past its own max_pull.
+    rng = np.random.default_rng(8)
+    in_box = rng.uniform(travel.lower_limits, travel.upper_limits, (300, 6))
+    assert travel.within_limits(in_box).all()
+    assert sum(measured_pulls(travel, m)[2] > 1.05 * max_pull for m in in_box) > 30
+    # Section pulls: within_limits is what the frames measure, and projection lands in the set.
+    motors = rng.uniform(pulls.lower_limits, pulls.upper_limits, (600, 6))
+    inside = pulls.within_limits(motors)
+    for m, ok in zip(motors, inside):
+        most = measured_pulls(pulls, m).max()
+        if abs(most - max_pull) > 1e-9:
+            assert ok == (most < max_pull)
+    assert 20 < inside.sum() < 580
+    projected = pulls.project_to_limits(motors)
+    assert pulls.within_limits(projected).all()
+    assert max(measured_pulls(pulls, m).max() for m in projected) < max_pull + 1e-12
+    np.testing.assert_array_equal(projected[inside], motors[inside])
+    # Kept by pickling, to_dict and the arm file; refused where it means nothing.
+    assert pickle.loads(pickle.dumps(pulls)).limits == "section_pulls"
+    assert mk.Arm.from_dict(pulls.to_dict()).limits == "section_pulls"
+    pulls.save(tmp_path / "pulls.json")
+    assert mk.Arm.load(tmp_path / "pulls.json").limits == "section_pulls"
+    commands = pulls.project_to_limits(rng.uniform(pulls.lower_limits, pulls.upper_limits, (40, 6)))
+    frames = np.array([[pulls.pose(m, float(k + 1), mk.JointFrame.before_offset) for k in range(3)] for m in commands])
+    assert pulls.calibrate(commands, frames, check="none").arm.limits == "section_pulls"
+    with pytest.raises(ValueError, match="routed"):
+        mk.Arm(travel.sections, model=travel.model, limits="section_pulls")
+    with pytest.raises(ValueError, match="motor_travel"):
+        mk.Arm(travel.sections, model=travel.model, routed=True, limits="bends")
+    # The file's own arm with section pulls: its Dynamics' least-effort IK answers inside them.
+    description = json.loads(mk.TENDON_ARM_FILE.read_text())
+    description["limits"] = "section_pulls"
+    (tmp_path / "ceiling.json").write_text(json.dumps(description))
+    within = mk.Dynamics.load(tmp_path / "ceiling.json")
+    assert within.routed_arm.limits == "section_pulls"
+    for _ in range(5):
+        target = pulls.tip_pose(pulls.project_to_limits(rng.uniform(pulls.lower_limits, pulls.upper_limits)))[:3, 3]
+        best = mk.solve_position_least_effort(within, target)
+        assert best.ok and pulls.within_limits(best.q)
+        assert measured_pulls(pulls, best.q).max() < max_pull + 1e-12
+        assert np.linalg.norm(pulls.tip_pose(best.q)[:3, 3] - target) <= 1e-9

@@ -53,6 +53,7 @@ std::vector<std::vector<Configuration<double>>> feasible_configurations(const A&
   const auto& chain = chain_of(arm);
   std::vector<std::vector<Configuration<double>>> out(static_cast<std::size_t>(arm.num_sections()));
   if constexpr (kMapsJoints<A>) {
+    if (!arm.box_limits()) return feasible_configurations(chain, grid);  // each section's pull in its box
     const typename A::Joints lower = lower_limits(arm), upper = upper_limits(arm);
     typename A::Joints q(arm.num_joints());
     for_each_box_point(lower, upper, points_per_axis(grid, arm.num_joints()), [&](const typename A::Joints& mu) {

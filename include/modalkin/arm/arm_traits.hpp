@@ -10,7 +10,8 @@
 // A joint-mapped arm (RoutedArm, arm/routed_arm.hpp) has the same types and sizes, and instead of the
 // data a chain with other joint variables, related linearly, q_chain = A q:
 //   Chain, chain(), chain_joints(q, q_chain), chain_joint_map() (A; derivatives are right-multiplied
-//   by it), and its feasible set is its chain kind's on its own joints (a box of motor travel).
+//   by it), and its own feasible set: box_limits(), motor_limits(k, lo, hi) (section k's bounding
+//   box), feasible(q) and project(q) (arm/feasible_set.hpp reaches the set through these).
 // The algorithms are written once for both (the mapped case reduces to the chain through A), so a
 // mapped arm writes only what differs.
 

@@ -1,17 +1,31 @@
 #pragma once
 // The feasible set of any arm: the product of its sections' sets, each by its kind (a box of actuator
-// limits, a disk of bending, ...); for a joint-mapped arm its chain kind's set on its own joints (a
-// box of motor travel). lower_limits and upper_limits bound it by a box (the set itself when
-// Arm::kBoxLimits).
+// limits, a disk of bending, ...); for a joint-mapped arm its own (a RoutedArm's RoutedLimits: the box
+// of motor travel, or the sections' pulls in their boxes). lower_limits and upper_limits bound it by a
+// box (the set itself when box_limits(arm)).
 
 #include "modalkin/arm/arm_traits.hpp"
 
 namespace modalkin {
 
-// Section k's box, without allocating.
+// Section k's box (of its joints, a mapped arm's motors), without allocating.
 template <class A>
 void section_limits(const A& arm, int k, typename A::SectionJoints& lower, typename A::SectionJoints& upper) noexcept {
-  A::Kind::limits(chain_of(arm).sections()[static_cast<std::size_t>(k)], lower, upper);
+  if constexpr (kMapsJoints<A>) {
+    arm.motor_limits(k, lower, upper);
+  } else {
+    A::Kind::limits(arm.sections()[static_cast<std::size_t>(k)], lower, upper);
+  }
+}
+
+// Whether the feasible set is the box [lower_limits, upper_limits].
+template <class A>
+bool box_limits(const A& arm) noexcept {
+  if constexpr (kMapsJoints<A>) {
+    return arm.box_limits();
+  } else {
+    return A::kBoxLimits;
+  }
 }
 
 namespace detail {
@@ -42,6 +56,7 @@ typename A::Joints upper_limits(const A& arm) {
 template <class A>
 bool within_limits(const A& arm, const typename A::Joints& q) noexcept {
   if (q.size() != arm.num_joints() || !q.allFinite()) return false;
+  if constexpr (kMapsJoints<A>) return arm.feasible(q);
   const auto& sections = chain_of(arm).sections();
   for (int k = 0; k < arm.num_sections(); ++k) {
     const typename A::SectionJoints qk = q.template segment<A::kDof>(A::kDof * k);
@@ -51,9 +66,13 @@ bool within_limits(const A& arm, const typename A::Joints& q) noexcept {
 }
 
 // q moved to the nearest feasible point of each section, in place (q must have the arm's size); for a
-// box of limits, projecting is clamping.
+// box of limits, projecting is clamping. A mapped arm's own projection (RoutedArm::project).
 template <class A>
 void project_to_limits(const A& arm, typename A::Joints& q) noexcept {
+  if constexpr (kMapsJoints<A>) {
+    arm.project(q);
+    return;
+  }
   const auto& sections = chain_of(arm).sections();
   for (int k = 0; k < arm.num_sections(); ++k) {
     typename A::SectionJoints qk = q.template segment<A::kDof>(A::kDof * k);

@@ -11,8 +11,8 @@
 // d_j = r_j b_j as joint variables, motors mu = M q where M is block lower-triangular with identity
 // blocks on the diagonal: always invertible, and mu of sections beyond xi does not move the frame at
 // xi. RoutedArm<Arm> is a joint-mapped arm (arm/arm_traits.hpp) with motors for joints: every
-// algorithm (pose, Jacobian dT/dmu = (dT/dq) M^-1, backbone, the solvers) works in motor space. The
-// feasible set is the box of motor travel |mu| <= max_pull of the motor's section.
+// algorithm (pose, Jacobian dT/dmu = (dT/dq) M^-1, backbone, the solvers) works in motor space. Its
+// feasible set is one of RoutedLimits: the box of motor travel, or each section's own pull in its box.
 
 #include <cmath>
 #include <sstream>
@@ -29,6 +29,12 @@
 
 namespace modalkin {
 
+// What bounds a routed arm's motors mu. motor_travel: each motor's travel, |mu_i| <= max_pull of its
+// section (a box). section_pulls: each section's own pull, |q_i| <= max_pull with q = M^-1 mu (the
+// section's bend, as a bench arm's backbone limits it, whatever the proximal sections pull on its
+// tendons): a parallelotope in motor space, the box of the chain's joints.
+enum class RoutedLimits { motor_travel, section_pulls };
+
 template <class Arm_>
 class RoutedArm {
   static_assert(std::is_same_v<typename Arm_::Kind, TendonPairs>, "RoutedArm: sections of kind TendonPairs");
@@ -40,7 +46,7 @@ class RoutedArm {
   using Kind = typename Chain::Kind;
   static constexpr int kSections = Chain::kSections;
   static constexpr int kDof = Chain::kDof;
-  static constexpr bool kBoxLimits = true;  // the motors' travel
+  static constexpr bool kBoxLimits = false;  // a box for motor_travel only: box_limits() says at run time
   static constexpr int kJoints = Chain::kJoints;
   using Joints = typename Chain::Joints;  // motor pulls, m: two per section
   using SectionJoints = typename Chain::SectionJoints;
@@ -57,7 +63,11 @@ class RoutedArm {
 
   // Throws std::invalid_argument when a joint offset between sections tilts the backbone (not a
   // rotation about z): a tendon routed through it is not modelled.
-  explicit RoutedArm(Chain arm) : arm_(std::move(arm)) {
+  explicit RoutedArm(Chain arm, RoutedLimits limits = RoutedLimits::motor_travel)
+      : arm_(std::move(arm)), limits_(limits) {
+    if (limits != RoutedLimits::motor_travel && limits != RoutedLimits::section_pulls) {
+      throw std::invalid_argument("modalkin: RoutedArm: limits must be motor_travel or section_pulls");
+    }
     const int n = arm_.num_joints();
     M_ = MotorMap::Identity(n, n);
     for (int k = 1; k < arm_.num_sections(); ++k) {
@@ -102,6 +112,72 @@ class RoutedArm {
   Joints section_joints(const Joints& mu) const noexcept { return M_inverse_.lazyProduct(mu); }
   Joints motors(const Joints& q) const noexcept { return M_.lazyProduct(q); }
 
+  RoutedLimits limits() const noexcept { return limits_; }
+  bool box_limits() const noexcept { return limits_ == RoutedLimits::motor_travel; }
+
+  // The box of section k's motors: their travel, or the bounds of the parallelotope of section pulls.
+  void motor_limits(int k, SectionJoints& lower, SectionJoints& upper) const noexcept {
+    Kind::limits(section(k), lower, upper);
+    if (box_limits()) return;
+    SectionJoints lo, hi;
+    for (int m = 0; m < kDof; ++m) {
+      const int i = kDof * k + m;
+      lower[m] = upper[m] = Scalar(0);
+      for (int s = 0; s <= k; ++s) {
+        Kind::limits(section(s), lo, hi);
+        for (int c = 0; c < kDof; ++c) {
+          const Scalar a = M_(i, kDof * s + c) * lo[c], b = M_(i, kDof * s + c) * hi[c];
+          lower[m] += a < b ? a : b;
+          upper[m] += a < b ? b : a;
+        }
+      }
+    }
+  }
+
+  // Section k's own pulls at motors mu, by rows of M^-1 (no storage for the whole q).
+  SectionJoints section_pulls(const Joints& mu, int k) const noexcept {
+    SectionJoints qk;
+    for (int m = 0; m < kDof; ++m) {
+      const int i = kDof * k + m;
+      qk[m] = M_inverse_.row(i).head(i + 1).dot(mu.head(i + 1));
+    }
+    return qk;
+  }
+
+  // Whether motors mu (of the arm's size, finite) are within the limits.
+  bool feasible(const Joints& mu) const noexcept {
+    SectionJoints qk;
+    for (int k = 0; k < num_sections(); ++k) {
+      if (box_limits()) {
+        qk = mu.template segment<kDof>(kDof * k);
+      } else {  // to the rounding of M^-1 M (the box holds 0): project's own answers are feasible
+        qk = section_pulls(mu, k) * (Scalar(1) - Scalar(16) * Eigen::NumTraits<Scalar>::epsilon());
+      }
+      if (!Kind::feasible(section(k), qk)) return false;
+    }
+    return true;
+  }
+
+  // Motors mu moved into the limits, in place: the nearest travel in the box; for section pulls, each
+  // section's pull moved to the nearest in its box, the motors following (nearest in the sections'
+  // coordinates, not in the motors').
+  void project(Joints& mu) const noexcept {
+    const int n = num_joints();
+    if (!box_limits()) {  // feasible motors stay as they are, to the bit
+      if (feasible(mu)) return;
+      // q = M^-1 mu by forward substitution, in place (M is unit lower-triangular)
+      for (int i = 0; i < n; ++i) mu[i] -= M_.row(i).head(i).dot(mu.head(i));
+    }
+    for (int k = 0; k < num_sections(); ++k) {
+      SectionJoints qk = mu.template segment<kDof>(kDof * k);
+      Kind::project(section(k), qk);
+      mu.template segment<kDof>(kDof * k) = qk;
+    }
+    if (!box_limits()) {  // mu = M q, in place from the last row up
+      for (int i = n - 1; i >= 0; --i) mu[i] += M_.row(i).head(i).dot(mu.head(i));
+    }
+  }
+
  private:
   // The angle of a joint offset that rotates about z (and may translate along it).
   static Scalar z_rotation(const Transform& T, int j) {
@@ -118,7 +194,10 @@ class RoutedArm {
     return atan2(R(1, 0), R(0, 0));
   }
 
+  const typename Chain::Section& section(int k) const noexcept { return arm_.sections()[static_cast<std::size_t>(k)]; }
+
   Chain arm_;
+  RoutedLimits limits_;
   MotorMap M_;
   MotorMap M_inverse_;
 };

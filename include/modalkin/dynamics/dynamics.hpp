@@ -3,6 +3,7 @@
 // the equations of motion, energies, time stepping and statics.
 
 #include "modalkin/dynamics/arm_dynamics.hpp"
+#include "modalkin/dynamics/adaptive.hpp"
 #include "modalkin/dynamics/controllers.hpp"
 #include "modalkin/dynamics/derivatives.hpp"
 #include "modalkin/dynamics/dynamics_workspace.hpp"

@@ -11,8 +11,9 @@
 // tensions. Each local minimisation is NLopt's SLSQP from a reaching start (the position IK's answer
 // from q0, then from spread Halton points), with dE/dx = (df/dx)^T f, df/dx by central differences of
 // the holding forces, and the position Jacobian for the constraint; its end is polished onto the
-// target by the position IK, and the least effort of those that reach is kept. Box-limited kinds
-// (a bending disk is refused). noexcept; allocates (NLopt's workspace). Link modalkin::nlopt.
+// target by the position IK, and the least effort of those that reach is kept. Box-limited kinds (a
+// bending disk is refused); a RoutedArm's section pulls are its chain's box, searched in the chain's
+// joints. noexcept; allocates (NLopt's workspace). Link modalkin::nlopt.
 
 #include <algorithm>
 #include <chrono>
@@ -26,10 +27,9 @@
 
 #include "modalkin/arm/arm_traits.hpp"
 #include "modalkin/arm/feasible_set.hpp"
-#include "modalkin/dynamics/statics.hpp"
+#include "modalkin/effort/detail/least_effort_problem.hpp"
 #include "modalkin/ik/position.hpp"
 #include "modalkin/ik/start_points.hpp"
-#include "modalkin/kinematics/jacobian.hpp"
 
 namespace modalkin {
 
@@ -38,107 +38,6 @@ struct LeastEffortOptions {
   int starts = 8;             // local minimisations: from the position IK's answer from q0, then Halton points
   int max_evaluations = 400;  // per local minimisation
 };
-
-namespace detail {
-
-template <class Arm, class Chain>
-class LeastEffortProblem {
- public:
-  using Joints = typename Arm::Joints;
-  LeastEffortProblem(const ArmDynamics<Chain>& dyn, const Arm& arm, const Eigen::Vector3d& target, double xi,
-                     JointFrame frame)
-      : dyn_(dyn), arm_(arm), dws_(dyn), kws_(arm), target_(target), xi_(xi), frame_(frame) {
-    const int n = arm.num_joints();
-    for (Joints* v : {&q_, &h_, &f_, &x_, &plus_, &minus_}) v->setZero(n);
-    Jf_.setZero(n, n);
-    Jp_.setZero(3, n);
-    lower_ = lower_limits(arm);
-    range_ = upper_limits(arm) - lower_;
-  }
-
-  // SLSQP's first step is the gradient itself: its variables are the joints scaled onto [0, 1], and
-  // the objective is E over `scale` (its value at the start), so that step is of the box's size.
-  void set_scale(double scale) noexcept { scale_ = scale; }
-  void to_joints(const double* z, Joints& x) const noexcept {
-    for (int j = 0; j < x.size(); ++j) x[j] = lower_[j] + range_[j] * z[j];
-  }
-  void to_unit(const Joints& x, double* z) const noexcept {
-    for (int j = 0; j < x.size(); ++j) z[j] = (x[j] - lower_[j]) / range_[j];
-  }
-
-  // f(x): false where the model gives none.
-  bool forces(const Joints& x, Joints& f) {
-    if constexpr (kMapsJoints<Arm>) {
-      arm_.chain_joints(x, q_);
-    } else {
-      q_ = x;
-    }
-    if (try_holding_forces(dyn_, dws_, q_, h_) != Status::ok) return false;
-    if constexpr (kMapsJoints<Arm>) {
-      f.noalias() = arm_.chain_joint_map().transpose() * h_;
-    } else {
-      f = h_;
-    }
-    return f.allFinite();
-  }
-
-  // E / scale at the scaled joints z, and its gradient in z.
-  static double objective(unsigned n, const double* z, double* grad, void* data) noexcept {
-    auto& p = *static_cast<LeastEffortProblem*>(data);
-    p.to_joints(z, p.x_);
-    if (!p.forces(p.x_, p.f_)) return std::numeric_limits<double>::infinity();
-    if (grad != nullptr) {
-      for (unsigned j = 0; j < n; ++j) {
-        const double centre = p.x_[j], step = 1e-7 * p.range_[j];
-        p.x_[j] = centre + step;
-        const bool up = p.forces(p.x_, p.plus_);
-        p.x_[j] = centre - step;
-        const bool down = p.forces(p.x_, p.minus_);
-        p.x_[j] = centre;
-        if (!up || !down) return std::numeric_limits<double>::infinity();
-        p.Jf_.col(j) = (p.plus_ - p.minus_) / (2 * step);
-      }
-      p.forces(p.x_, p.f_);
-      const Joints g = p.Jf_.transpose() * p.f_;
-      for (unsigned j = 0; j < n; ++j) grad[j] = g[j] * p.range_[j] / p.scale_;
-    }
-    return 0.5 * p.f_.squaredNorm() / p.scale_;
-  }
-
-  // p(x) - p* (m) at the scaled joints z, and its Jacobian in z row by row.
-  static void reach(unsigned, double* result, unsigned n, const double* z, double* grad, void* data) noexcept {
-    auto& p = *static_cast<LeastEffortProblem*>(data);
-    p.to_joints(z, p.x_);
-    typename Arm::Transform T;
-    if (try_position_jacobian(p.arm_, p.kws_, p.x_, p.xi_, p.Jp_, &T, p.frame_) != Status::ok) {
-      for (int i = 0; i < 3; ++i) result[i] = std::numeric_limits<double>::infinity();
-      return;
-    }
-    for (int i = 0; i < 3; ++i) {
-      result[i] = T.translation()[i] - p.target_[i];
-      if (grad != nullptr) {
-        for (unsigned j = 0; j < n; ++j) grad[i * n + j] = p.Jp_(i, j) * p.range_[j];
-      }
-    }
-  }
-
-  double effort(const Joints& x) { return forces(x, f_) ? f_.norm() : std::numeric_limits<double>::infinity(); }
-
- private:
-  const ArmDynamics<Chain>& dyn_;
-  const Arm& arm_;
-  DynamicsWorkspace<Chain> dws_;
-  Workspace<Arm> kws_;
-  Eigen::Vector3d target_;
-  double xi_;
-  JointFrame frame_;
-  Joints q_, h_, f_, x_, plus_, minus_, lower_, range_;
-  double scale_ = 1;
-  Eigen::Matrix<double, Arm::kJoints, Arm::kJoints> Jf_;
-  typename Arm::PositionJacobian Jp_;
-};
-
-}  // namespace detail
 
 // |f(x)| (N, or the joints' force units) at the arm's joints x; +infinity where the model gives none.
 template <class Arm, class Chain>
@@ -166,7 +65,7 @@ SolveResult<typename Arm::Joints, double> solve_position_least_effort(const ArmD
   try {
     best.q = arm.zero_joints();
     const char* invalid = nullptr;
-    if constexpr (!Arm::kBoxLimits) {
+    if constexpr (!kMapsJoints<Arm> && !Arm::kBoxLimits) {
       invalid = "least-effort IK: box-limited kinds only (a bending disk is not a box)";
     } else if (q0.size() != arm.num_joints() || !q0.allFinite()) {
       invalid = "q0 must be finite with the arm's joint count";
@@ -222,7 +121,7 @@ SolveResult<typename Arm::Joints, double> solve_position_least_effort(const ArmD
       nlopt_optimize(opt, z.data(), &minimum);  // any code: the end is checked below
       nlopt_destroy(opt);
       problem.to_joints(z.data(), x);
-      x = x.cwiseMax(lower).cwiseMin(upper);
+      project_to_limits(arm, x);
       Result polished = solve_position(arm, target, x.allFinite() ? x : reached.q, polish);
       if (!polished.ok()) polished = reached;  // SLSQP wandered: the reaching start stands
       const double effort = problem.effort(polished.q);

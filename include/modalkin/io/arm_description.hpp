@@ -117,6 +117,7 @@ struct ArmDescription {
   std::vector<Eigen::Isometry3d> joint_offsets;  // one per section, after it
   Eigen::Isometry3d base = Eigen::Isometry3d::Identity();
   bool routed = false;  // tendon_pairs only: tendons routed through the proximal sections (RoutedArm)
+  RoutedLimits routed_limits = RoutedLimits::motor_travel;  // a routed arm's: what max_pull bounds
   bool has_physics = false;
   PhysicsDescription physics;  // when has_physics
 
@@ -135,7 +136,7 @@ A make_arm(const ArmDescription& d) {
     detail::mismatch(d.routed ? "is routed, the arm type a chain (use RoutedArm)" : "is not routed, the arm type is");
   }
   if constexpr (kMapsJoints<A>) {
-    return A(detail::make_chain<typename A::Chain>(d));
+    return A(detail::make_chain<typename A::Chain>(d), d.routed_limits);
   } else {
     return detail::make_chain<A>(d);
   }
@@ -147,6 +148,7 @@ ArmDescription describe(const A& arm) {
   if constexpr (kMapsJoints<A>) {
     ArmDescription d = describe(arm.chain());
     d.routed = true;
+    d.routed_limits = arm.limits();
     return d;
   } else {
     static_assert(std::is_same_v<typename A::Scalar, double>, "describe: an arm of doubles");
@@ -180,9 +182,10 @@ ArmDescription describe(const ArmDynamics<Chain>& dynamics) {
 // A routed arm's dynamics (its chain's: make_dynamics) described with the routing, as the arm's file
 // has it; describe(dynamics) alone describes the chain, whose joints are the sections' own pulls.
 template <class Chain>
-ArmDescription describe(const RoutedArm<Chain>& /*the routing*/, const ArmDynamics<Chain>& dynamics) {
+ArmDescription describe(const RoutedArm<Chain>& routed, const ArmDynamics<Chain>& dynamics) {
   ArmDescription d = describe(dynamics);
   d.routed = true;
+  d.routed_limits = routed.limits();
   return d;
 }
 

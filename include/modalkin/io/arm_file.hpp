@@ -56,6 +56,7 @@ inline std::string arm_description_json(const ArmDescription& d) {
   out["kind"] = d.kind();
   out["model"] = d.model;
   if (d.routed) out["routed"] = true;
+  if (d.routed && d.routed_limits == RoutedLimits::section_pulls) out["limits"] = "section_pulls";
   if (!detail::arm_file::is_identity(d.base)) out["base"] = detail::arm_file::transform_json(d.base);
   Json sections = Json::array();
   std::visit(

@@ -14,6 +14,7 @@
 
 #include <Eigen/Geometry>
 
+#include "modalkin/arm/routed_arm.hpp"
 #include "modalkin/batch/batch.hpp"
 #include "modalkin/batch/pose_solves.hpp"
 #include "modalkin/ik/pose.hpp"
@@ -100,6 +101,7 @@ class AnyArm {
 struct ArmSpec {
   std::vector<Eigen::Isometry3d> joint_offsets;  // one per section, after it
   Eigen::Isometry3d base = Eigen::Isometry3d::Identity();
+  RoutedLimits routed_limits = RoutedLimits::motor_travel;  // a routed arm's: what max_pull bounds
 };
 
 // Factories, one per kind (each in a file of its own: arm/kinds/<kind>.cpp). `model` is a name from

@@ -18,6 +18,7 @@ struct PyArm {
   std::shared_ptr<const AnyArm> impl;
   SectionsOfAnyKind sections;
   bool routed = false;
+  RoutedLimits routed_limits = RoutedLimits::motor_travel;  // a routed arm's
   std::string name;  // an arm file's "name" ("" for none): what save, to_dict and pickling keep
   // A truncated model's worst element error over the feasible set (analysis/model_accuracy.hpp), in
   // percent, and the section where it is; negative for the exact closed forms, which need none.

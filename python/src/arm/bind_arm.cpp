@@ -268,6 +268,12 @@ bool is_truncated_model(const std::string& model) {
 PyArm make_arm_object(SectionsOfAnyKind sections, const ArmSpec& spec, const std::string& model, bool routed) {
   PyArm made;
   made.routed = routed;
+  made.routed_limits = spec.routed_limits;
+  if (!routed && spec.routed_limits != RoutedLimits::motor_travel) {
+    throw std::invalid_argument(
+        "modalkin: limits='section_pulls' is for a routed arm (routed=True): a chain's "
+        "joints are the sections' own pulls already");
+  }
   if (routed && !std::holds_alternative<std::vector<TendonPairsParameters<double>>>(sections)) {
     throw std::invalid_argument("modalkin: routing through proximal sections is for tendon_pairs sections");
   }
@@ -311,11 +317,22 @@ void check_model_accuracy(PyArm& arm) {
 
 namespace {
 
+RoutedLimits routed_limits_of(const std::string& limits) {
+  if (limits == "motor_travel") return RoutedLimits::motor_travel;
+  if (limits == "section_pulls") return RoutedLimits::section_pulls;
+  throw nb::value_error(("limits='" + limits + "': expected 'motor_travel' or 'section_pulls'").c_str());
+}
+
+const char* limits_name(RoutedLimits limits) {
+  return limits == RoutedLimits::section_pulls ? "section_pulls" : "motor_travel";
+}
+
 void construct(PyArm* self, nb::sequence sections, nb::handle joint_offsets, nb::handle base, const std::string& model,
-               bool routed, const std::string& name) {
+               bool routed, const std::string& name, const std::string& limits) {
   const std::size_t count = nb::len(sections);
   if (count == 0) throw nb::value_error("sections: an arm needs at least one section");
-  const ArmSpec spec = spec_of(count, joint_offsets, base);
+  ArmSpec spec = spec_of(count, joint_offsets, base);
+  spec.routed_limits = routed_limits_of(limits);
   nb::handle first = sections[0];
   if (routed && !nb::isinstance<TendonPairsParameters<double>>(first)) {
     throw nb::value_error("routed=True: routing through proximal sections is for TendonPairsParameters sections");
@@ -344,8 +361,9 @@ void construct(PyArm* self, nb::sequence sections, nb::handle joint_offsets, nb:
 std::string repr(const PyArm& self) {
   const AnyArm& arm = *self.impl;
   std::ostringstream s;
-  s << "modalkin.Arm(kind='" << arm.kind() << "'" << (self.routed ? ", routed" : "") << ", model='" << arm.model()
-    << "'";
+  const bool section_pulls = self.routed_limits == RoutedLimits::section_pulls;
+  s << "modalkin.Arm(kind='" << arm.kind() << "'" << (self.routed ? ", routed" : "")
+    << (section_pulls ? ", limits='section_pulls'" : "") << ", model='" << arm.model() << "'";
   if (self.worst_element_error_percent >= 0) {
     s << " (worst element error " << std::setprecision(3) << self.worst_element_error_percent << " % over the limits"
       << (self.worst_element_error_percent > kAccurateElementErrorPercent ? ": beyond its accuracy" : "") << ")";
@@ -389,12 +407,13 @@ void bind_arm(nb::module_& m) {
                     "radians, poses as 4 x 4 homogeneous transforms in the base frame (the world, with a base mount).\n"
                     "xi in [0, num_sections] is the point along the arm (the paper's Table 2): None is the tip.")
       .def("__init__", &construct, "sections"_a, "joint_offsets"_a.none() = nb::none(), "base"_a.none() = nb::none(),
-           "model"_a = "exact", "routed"_a = false, "name"_a = "",
+           "model"_a = "exact", "routed"_a = false, "name"_a = "", "limits"_a = "motor_travel",
            nb::sig(("def __init__(self, sections: Sequence[SectionParameters | ExtensibleBendingParameters | "
                     "InextensibleBendingParameters | TendonPairsParameters | SegmentedSectionParameters], "
                     "joint_offsets: " +
                     array_like + " | None = None, base: " + array_like +
-                    " | None = None, model: str = 'exact', routed: bool = False, name: str = '') -> None")
+                    " | None = None, model: str = 'exact', routed: bool = False, name: str = '', "
+                    "limits: str = 'motor_travel') -> None")
                        .c_str()),
            "sections: one parameter object per section, all of one kind (the kind of the arm).\n"
            "joint_offsets: (N, 4, 4) rigid transforms, offset k after section k (None: identities).\n"
@@ -406,6 +425,9 @@ void bind_arm(nb::module_& m) {
            "routed: TendonPairs sections only: tendons routed through the proximal sections, the joint\n"
            "variables being motor pulls (m).\n"
            "name: what the arm is called, free text (an arm file's \"name\"); save, to_dict and pickling keep it.\n"
+           "limits: a routed arm's, what each section's max_pull bounds: 'motor_travel' (each of its motors'\n"
+           "travel, a box), or 'section_pulls' (the section's own pulls, its bend, whatever the proximal\n"
+           "sections draw on its tendons; a parallelotope in motor space, solved in the sections' pulls).\n"
            "Raises ValueError naming the section and field of an invalid parameter, or an offset that is\n"
            "not a rigid transform; TypeError for sections of mixed kinds.")
       .def("pose", &pose, "q"_a, "xi"_a.none() = nb::none(), "frame"_a = JointFrame::after_offset, nb::kw_only(),
@@ -512,7 +534,8 @@ void bind_arm(nb::module_& m) {
            "True when q (n,) is finite and within every section's feasible set; a bool array for (M, n).")
       .def("project_to_limits", &project_to_limits, "q"_a,
            nb::sig(("def project_to_limits(self, q: " + array_like + ") -> " + ndarray).c_str()),
-           "q moved to the nearest feasible point of each section (a new array of q's shape).")
+           "q moved to the nearest feasible point of each section (a new array of q's shape); with\n"
+           "limits='section_pulls', each section's own pulls clamped and the motors following.")
       .def(
           "zero_joints", [](const PyArm& self) { return from_vector(Eigen::VectorXd::Zero(self.impl->num_joints())); },
           nb::sig(("def zero_joints(self) -> " + ndarray).c_str()), "q = 0, shape (n,).")
@@ -523,6 +546,13 @@ void bind_arm(nb::module_& m) {
       .def_prop_ro(
           "routed", [](const PyArm& self) { return self.routed; },
           "True for tendon-pair sections commanded by motors routed through the proximal sections.")
+      .def_prop_ro(
+          "limits",
+          [](const PyArm& self) {
+            return self.routed ? nb::object(nb::str(limits_name(self.routed_limits))) : nb::none();
+          },
+          nb::sig("def limits(self) -> str | None"),
+          "A routed arm's limits, 'motor_travel' or 'section_pulls' (Arm's `limits`); None for a chain.")
       .def_prop_ro(
           "motor_map", [](const PyArm& self) { return from_matrix(self.impl->motor_map()); },
           nb::sig(("def motor_map(self) -> " + ndarray).c_str()),
@@ -552,8 +582,8 @@ void bind_arm(nb::module_& m) {
           "dof", [](const PyArm& self) { return self.impl->dof(); }, "Joint variables per section.")
       .def_prop_ro(
           "box_limits", [](const PyArm& self) { return self.impl->box_limits(); },
-          "True when the feasible set is the box [lower_limits, upper_limits] (else a disk of bending\n"
-          "inside it).")
+          "True when the feasible set is the box [lower_limits, upper_limits] (else a disk of bending, or\n"
+          "a routed arm's section pulls, inside it).")
       .def_prop_ro(
           "joint_names",
           [](const PyArm& self) {
@@ -604,9 +634,10 @@ void bind_arm(nb::module_& m) {
       .def("__reduce__",
            [](const PyArm& self) {  // pickle (multiprocessing): rebuilt from its description
              const nb::object arm = nb::cast(self, nb::rv_policy::reference);
-             return nb::make_tuple(nb::type<PyArm>(),
-                                   nb::make_tuple(sections_list(self), arm.attr("joint_offsets"), arm.attr("base"),
-                                                  self.impl->model(), self.routed, self.name));
+             return nb::make_tuple(
+                 nb::type<PyArm>(),
+                 nb::make_tuple(sections_list(self), arm.attr("joint_offsets"), arm.attr("base"), self.impl->model(),
+                                self.routed, self.name, limits_name(self.routed_limits)));
            })
       .def(
           "model_accuracy", [](const PyArm& self, int grid) { return self.impl->model_accuracy(check_grid(grid)); },

@@ -45,7 +45,7 @@ class TypedArm final : public AnyArm {
   int num_sections() const noexcept override { return arm_.num_sections(); }
   int num_joints() const noexcept override { return arm_.num_joints(); }
   int dof() const noexcept override { return ArmType::kDof; }
-  bool box_limits() const noexcept override { return ArmType::kBoxLimits; }
+  bool box_limits() const noexcept override { return modalkin::box_limits(arm_); }
   std::string joint_name(int j) const override {
     const std::string section = "section " + std::to_string(j / ArmType::kDof + 1);
     if constexpr (IsRouted<ArmType>::value) {
@@ -210,7 +210,7 @@ std::unique_ptr<AnyArm> make_arm(const char* kind, const std::string& model, con
     typename Plain::OffsetList offsets(spec.joint_offsets.begin(), spec.joint_offsets.end());
     Plain arm(sections, offsets, spec.base);
     if constexpr (Routed) {
-      made = std::make_unique<TypedArm<RoutedArm<Plain>>>(RoutedArm<Plain>(std::move(arm)), kind);
+      made = std::make_unique<TypedArm<RoutedArm<Plain>>>(RoutedArm<Plain>(std::move(arm), spec.routed_limits), kind);
     } else {
       made = std::make_unique<TypedArm<Plain>>(std::move(arm), kind);
     }

@@ -1,5 +1,6 @@
 // modalkin.Dynamics: an arm's physical parameters and its equations of motion, statics, steps and
 // rollouts (single and batch, on threads without the GIL), from the C++ library (dynamics/).
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -388,6 +389,7 @@ nb::object dynamics_arm(PyDynamics& self) {
   if (!self.chain.is_valid()) {
     io::ArmDescription chain = description_of_arm(given);
     chain.routed = false;
+    chain.routed_limits = RoutedLimits::motor_travel;
     self.chain = arm_object(chain);
   }
   return self.chain;
@@ -770,6 +772,65 @@ PyTrajectory simulate(nb::handle dynamics, nb::handle q0, nb::handle v0, nb::han
   return trajectory;
 }
 
+PyAdaptiveTrajectory simulate_adaptive(nb::handle dynamics, nb::handle q0, nb::handle v0, nb::handle forces,
+                                       double duration, double relative_tolerance, double absolute_tolerance,
+                                       double initial_step, double min_step, double max_step) {
+  const PyDynamics& d = dynamics_of(dynamics, "simulate_adaptive: dynamics");
+  const AnyDynamics& dyn = *d.impl;
+  const long n = dyn.num_joints();
+  AdaptiveOptions options;
+  options.relative_tolerance = relative_tolerance;
+  options.absolute_tolerance = absolute_tolerance;
+  options.initial_step = initial_step;
+  options.min_step = min_step;
+  options.max_step = max_step;
+  if (!options.valid()) {
+    throw nb::value_error(
+        "simulate_adaptive: tolerances finite and >= 0 (not both 0), initial_step finite and > 0, 0 < min_step <= "
+        "max_step (s)");
+  }
+  if (!(duration >= 0) || !std::isfinite(duration)) {
+    throw nb::value_error("simulate_adaptive: duration must be finite and >= 0 (s)");
+  }
+  const Eigen::VectorXd q_start = joints_of(dyn, q0, "q0", "simulate_adaptive");
+  const Eigen::VectorXd v_start =
+      v0.is_none() ? Eigen::VectorXd::Zero(n) : joints_of(dyn, v0, "v0", "simulate_adaptive");
+  PyComputedTorque* ct = nullptr;
+  if (nb::try_cast(forces, ct) && ct != nullptr) {
+    throw nb::value_error("simulate_adaptive: a ComputedTorque path is given per fixed step; use simulate()");
+  }
+  if (!forces.is_none() && !PyCallable_Check(forces.ptr()) && !nb::isinstance<PyPD>(forces) &&
+      as_float64(forces, "forces").ndim() != 1) {
+    throw nb::value_error(
+        "simulate_adaptive: forces is None, a constant (n,), a PD or a callable f(t, q, v) -> tau: forces per step "
+        "have no steps to follow here");
+  }
+  ForceArgument force;
+  force_argument(force, forces, dyn, 1, 1, false);
+  std::vector<double> t, dt, q, v;
+  const AdaptiveReport report = dyn.simulate_adaptive(q_start, v_start, duration, force.spec, options, t, dt, q, v);
+  if (force.python_error) throw nb::python_error(*force.python_error);
+  if (!force.error.empty()) throw nb::value_error(force.error.c_str());
+  PyAdaptiveTrajectory out;
+  const std::size_t frames = t.size(), un = static_cast<std::size_t>(n);
+  OutArray ta = new_array({frames}), dta = new_array({frames}), qa = new_array({frames, un}),
+           va = new_array({frames, un});
+  std::copy(t.begin(), t.end(), ta.data());
+  std::copy(dt.begin(), dt.end(), dta.data());
+  std::copy(q.begin(), q.end(), qa.data());
+  std::copy(v.begin(), v.end(), va.data());
+  out.t = ta.object();
+  out.dt = dta.object();
+  out.q = qa.object();
+  out.v = va.object();
+  out.status = report.status;
+  out.steps = report.steps_taken;
+  out.rejected_steps = report.rejected_steps;
+  out.shortest_step = report.steps_taken > 0 ? report.shortest_step : 0.0;
+  out.longest_step = report.longest_step;
+  return out;
+}
+
 std::string dynamics_repr(const PyDynamics& self) {
   const AnyDynamics& d = *self.impl;
   std::ostringstream s;
@@ -999,6 +1060,21 @@ void bind_dynamics(nb::module_& m) {
                    "int = 1) -> Trajectory")
                       .c_str()),
           "simulate(self, ...): see modalkin.simulate.")
+      .def(
+          "simulate_adaptive",
+          [](nb::handle self, nb::handle q0, nb::handle v0, nb::handle forces, double duration, double rtol,
+             double atol, double initial_step, double min_step, double max_step) {
+            return simulate_adaptive(self, q0, v0, forces, duration, rtol, atol, initial_step, min_step, max_step);
+          },
+          "q0"_a, "v0"_a.none() = nb::none(), "forces"_a.none() = nb::none(), nb::kw_only(), "duration"_a = 1.0,
+          "relative_tolerance"_a = 1e-6, "absolute_tolerance"_a = 1e-9, "initial_step"_a = 1e-4, "min_step"_a = 1e-12,
+          "max_step"_a = std::numeric_limits<double>::infinity(),
+          nb::sig(("def simulate_adaptive(self, q0: " + array_like + ", v0: " + array_like +
+                   " | None = None, forces: object = None, *, duration: float = 1.0, relative_tolerance: float = "
+                   "1e-06, absolute_tolerance: float = 1e-09, initial_step: float = 0.0001, min_step: float = "
+                   "1e-12, max_step: float = float('inf')) -> AdaptiveTrajectory")
+                      .c_str()),
+          "simulate_adaptive(self, ...): see modalkin.simulate_adaptive.")
       .def_prop_ro("arm", &dynamics_arm,
                    "The modalkin.Arm whose joints are this dynamics' q: the arm given, or for a routed arm its\n"
                    "chain (the sections' own pulls, routed=False), so that dyn.arm.pose(q) is the pose of the\n"
@@ -1107,6 +1183,47 @@ void bind_dynamics(nb::module_& m) {
         "(n,), called per step with the GIL: the slow path, which runs a batch's rollouts one after another.\n"
         "A rollout that diverges stops with its status; the others are unaffected. Raises ValueError for\n"
         "non-finite or misshapen inputs and for a callable's wrong result, and re-raises its exception.");
+
+  nb::class_<PyAdaptiveTrajectory>(
+      m, "AdaptiveTrajectory",
+      "simulate_adaptive()'s record, every accepted step. t: (T,) s, dt: (T,) the step that\n"
+      "ended at t (0 for the start): the step-size history. q, v: (T, n). status: a\n"
+      "StepStatus (not_converged: the tolerance needed a step under min_step); steps and\n"
+      "rejected_steps: the accepted and refused attempts; shortest_step, longest_step (s).")
+      .def_ro("t", &PyAdaptiveTrajectory::t)
+      .def_ro("dt", &PyAdaptiveTrajectory::dt)
+      .def_ro("q", &PyAdaptiveTrajectory::q)
+      .def_ro("v", &PyAdaptiveTrajectory::v)
+      .def_ro("status", &PyAdaptiveTrajectory::status)
+      .def_ro("steps", &PyAdaptiveTrajectory::steps)
+      .def_ro("rejected_steps", &PyAdaptiveTrajectory::rejected_steps)
+      .def_ro("shortest_step", &PyAdaptiveTrajectory::shortest_step)
+      .def_ro("longest_step", &PyAdaptiveTrajectory::longest_step)
+      .def_prop_ro(
+          "ok", [](const PyAdaptiveTrajectory& t) { return t.status == StepStatus::ok; }, "status == ok.")
+      .def("__repr__", [](const PyAdaptiveTrajectory& t) {
+        std::ostringstream s;
+        s << "modalkin.AdaptiveTrajectory(status=" << to_string(t.status) << ", steps=" << t.steps
+          << ", rejected_steps=" << t.rejected_steps << ")";
+        return s.str();
+      });
+
+  const AdaptiveOptions ao;
+  m.def("simulate_adaptive", &simulate_adaptive, "dynamics"_a, "q0"_a, "v0"_a.none() = nb::none(),
+        "forces"_a.none() = nb::none(), nb::kw_only(), "duration"_a = 1.0,
+        "relative_tolerance"_a = ao.relative_tolerance, "absolute_tolerance"_a = ao.absolute_tolerance,
+        "initial_step"_a = ao.initial_step, "min_step"_a = ao.min_step, "max_step"_a = ao.max_step,
+        nb::sig(("def simulate_adaptive(dynamics: Dynamics, q0: " + array_like + ", v0: " + array_like +
+                 " | None = None, forces: object = None, *, duration: float = 1.0, relative_tolerance: float = "
+                 "1e-06, absolute_tolerance: float = 1e-09, initial_step: float = 0.0001, min_step: float = 1e-12, "
+                 "max_step: float = float('inf')) -> AdaptiveTrajectory")
+                    .c_str()),
+        "Error-controlled time stepping for studies (the C++ library's try_adaptive_rollout, the\n"
+        "Dormand-Prince 5(4) pair, docs/dynamics.md \"Adaptive stepping\"): each step as long as its error\n"
+        "estimate allows, |e_i| <= absolute_tolerance + relative_tolerance |y_i| in every component of q\n"
+        "and v; every accepted step recorded with its length. q0, v0: (n,) (v0 None: at rest). forces:\n"
+        "None (zero), a constant (n,), a PD, or a callable f(t, q, v) -> tau evaluated at every stage.\n"
+        "For real-time loops and batches, fixed steps: simulate(). Raises ValueError for bad input.");
 
   m.def(
       "prototype_dynamics",

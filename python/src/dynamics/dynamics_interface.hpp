@@ -13,7 +13,9 @@
 
 #include <Eigen/Core>
 
+#include "modalkin/arm/routed_arm.hpp"
 #include "modalkin/core/status.hpp"
+#include "modalkin/dynamics/adaptive.hpp"
 #include "modalkin/dynamics/energy.hpp"
 #include "modalkin/dynamics/physical_parameters.hpp"
 #include "modalkin/dynamics/simulate.hpp"
@@ -95,17 +97,26 @@ class AnyDynamics {
                           double* t) const = 0;
 
   // Position IK with the least holding effort (effort/least_effort.hpp) over this chain, or over its
-  // RoutedArm (`routed`: q0 and the answer in motor pulls), in the chain's model.
+  // RoutedArm (`routed`: q0 and the answer in motor pulls, within `limits`), in the chain's model.
   virtual SolveResult<Eigen::VectorXd, double> solve_position_least_effort(const Eigen::Vector3d& target,
                                                                            const Eigen::VectorXd& q0,
                                                                            const LeastEffortOptions& options,
-                                                                           bool routed) const noexcept = 0;
+                                                                           bool routed,
+                                                                           RoutedLimits limits) const noexcept = 0;
 
   // M rollouts from rows of q0 and v0; models: M dynamics of this one's type (domain randomisation),
   // or null for this one. A callback force runs them one after another on this thread.
   virtual void rollouts(Workers* workers, std::size_t M, const AnyDynamics* const* models, BatchArray<const double> q0,
                         BatchArray<const double> v0, const ForceSpec& force, int steps, double dt,
                         Integrator integrator, int record_every, const RolloutOutputs& out) const noexcept = 0;
+
+  // An adaptive run (dynamics/adaptive.hpp) from q0, v0 for `duration` under a zero, constant, PD or
+  // callback force: every accepted state appended to t, dt (the step that ended there) and, a row
+  // each, q and v. Throws std::bad_alloc where the record could not grow.
+  virtual AdaptiveReport simulate_adaptive(const Eigen::VectorXd& q0, const Eigen::VectorXd& v0, double duration,
+                                           const ForceSpec& force, const AdaptiveOptions& options,
+                                           std::vector<double>& t, std::vector<double>& dt, std::vector<double>& q,
+                                           std::vector<double>& v) const = 0;
 };
 
 }  // namespace modalkin::python

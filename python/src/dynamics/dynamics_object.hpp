@@ -34,4 +34,12 @@ struct PyTrajectory {
   bool batch = false;
 };
 
+// simulate_adaptive()'s record: every accepted step, and what the run did.
+struct PyAdaptiveTrajectory {
+  nanobind::object t, q, v, dt;
+  StepStatus status = StepStatus::ok;
+  int steps = 0, rejected_steps = 0;
+  double shortest_step = 0, longest_step = 0;
+};
+
 }  // namespace modalkin::python

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <limits>
 #include <memory>
+#include <new>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -140,17 +141,26 @@ class TypedDynamics final : public AnyDynamics {
 
   SolveResult<Eigen::VectorXd, double> solve_position_least_effort(const Eigen::Vector3d& target,
                                                                    const Eigen::VectorXd& q0,
-                                                                   const LeastEffortOptions& options,
-                                                                   bool routed) const noexcept override {
+                                                                   const LeastEffortOptions& options, bool routed,
+                                                                   RoutedLimits limits) const noexcept override {
     if constexpr (kTendons) {
       if (routed) {
+        SolveResult<Eigen::VectorXd, double> refused;
+        refused.q = q0;
         if (!drive_) {
-          SolveResult<Eigen::VectorXd, double> refused;
-          refused.q = q0;
           refused.detail = "least-effort IK: a routing through offsets that tilt the backbone is not modelled";
           return refused;
         }
-        return modalkin::solve_position_least_effort(dyn_, drive_->routing(), target, q0, options);
+        if (limits == RoutedLimits::motor_travel) {
+          return modalkin::solve_position_least_effort(dyn_, drive_->routing(), target, q0, options);
+        }
+        try {
+          const RoutedArm<Chain> within_section_pulls(dyn_.arm(), limits);
+          return modalkin::solve_position_least_effort(dyn_, within_section_pulls, target, q0, options);
+        } catch (...) {  // out of memory copying the chain
+          refused.detail = "least-effort IK: out of memory";
+          return refused;
+        }
       }
     }
     return modalkin::solve_position_least_effort(dyn_, dyn_.arm(), target, q0, options);
@@ -170,6 +180,47 @@ class TypedDynamics final : public AnyDynamics {
     } else {
       task(0, M);
     }
+  }
+
+  AdaptiveReport simulate_adaptive(const Eigen::VectorXd& q0, const Eigen::VectorXd& v0, double duration,
+                                   const ForceSpec& force, const AdaptiveOptions& options, std::vector<double>& t,
+                                   std::vector<double>& dt, std::vector<double>& q,
+                                   std::vector<double>& v) const override {
+    const int n = dyn_.num_joints();
+    AdaptiveWorkspace<Chain> ws(dyn_);
+    Joints qs = q0, vs = v0;
+    bool out_of_memory = false;
+    auto record = [&](double at, const Joints& qj, const Joints& vj, double step) noexcept {
+      try {
+        t.push_back(at);
+        dt.push_back(step);
+        q.insert(q.end(), qj.data(), qj.data() + n);
+        v.insert(v.end(), vj.data(), vj.data() + n);
+      } catch (...) {
+        out_of_memory = true;
+      }
+    };
+    auto from_array = [&](double, const Joints&, const Joints&, Joints& tau) noexcept {
+      for (int j = 0; j < n; ++j) tau[j] = force.data[static_cast<std::ptrdiff_t>(j) * force.joint_stride];
+    };
+    auto from_callback = [&](double at, const Joints& qj, const Joints& vj, Joints& tau) {
+      return force.callback(static_cast<int>(t.size()) - 1, at, qj, vj, tau);
+    };
+    AdaptiveReport report;
+    auto run = [&](auto&& f) { report = try_adaptive_rollout(dyn_, ws, qs, vs, duration, f, record, options); };
+    switch (force.type) {
+      case ForceSpec::Type::constant: run(from_array); break;
+      case ForceSpec::Type::pd: {
+        Joints target(n);
+        for (int j = 0; j < n; ++j) target[j] = force.data[static_cast<std::ptrdiff_t>(j) * force.joint_stride];
+        run(JointPD<Chain>(dyn_, target, force.kp, force.kd, force.hold_against_gravity));
+        break;
+      }
+      case ForceSpec::Type::callback: run(from_callback); break;
+      default: run([](double, const Joints&, const Joints&, Joints& tau) noexcept { tau.setZero(); }); break;
+    }
+    if (out_of_memory) throw std::bad_alloc();
+    return report;
   }
 
  private:

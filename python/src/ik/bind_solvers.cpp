@@ -201,7 +201,7 @@ PySolveResult solve_position_least_effort(const PyDynamics& dyn, nb::handle targ
   if (options.starts < 1) throw nb::value_error("starts must be >= 1");
   if (options.max_evaluations < 1) throw nb::value_error("max_evaluations must be >= 1");
   if (options.position.xi > arm.num_sections()) throw nb::value_error("xi must be <= the section count");
-  if (!arm.box_limits()) {
+  if (!arm.box_limits() && !given.routed) {  // a routed arm's section pulls are its chain's box
     throw nb::value_error(("solve_position_least_effort: box-limited kinds only, not " + std::string(arm.kind()) +
                            " (a bending disk is not a box)")
                               .c_str());
@@ -214,7 +214,7 @@ PySolveResult solve_position_least_effort(const PyDynamics& dyn, nb::handle targ
   SolveResult<Eigen::VectorXd, double> r;
   {
     nb::gil_scoped_release released;
-    r = dyn.impl->solve_position_least_effort(p, x0, options, given.routed);
+    r = dyn.impl->solve_position_least_effort(p, x0, options, given.routed, given.routed_limits);
   }
   return to_python(r);
 }
@@ -410,7 +410,7 @@ void bind_solvers(nb::module_& m) {
                  "int = 8, xi: float | None = None) -> SolveResult")
                     .c_str()),
         "Position IK with the least holding effort: of the joints of the arm the Dynamics was built from\n"
-        "(for a routed arm its motors, in their box) that put the tip (or xi) at target, those held\n"
+        "(for a routed arm its motors, within its limits) that put the tip (or xi) at target, those held\n"
         "against gravity and elasticity with the least actuator force |f| (a routed tendon arm's: the norm\n"
         "of the least tendon tensions). SLSQP from `starts` reaching starts (solve_position's answers\n"
         "from q0, then Halton points), polished onto the target (tolerance, m). q0 and result.q are in\n"

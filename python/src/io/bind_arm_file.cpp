@@ -54,6 +54,7 @@ io::ArmDescription description_of_arm(const PyArm& arm) {
   d.sections = arm.sections;
   d.model = arm.impl->model();
   d.routed = arm.routed;
+  d.routed_limits = arm.routed_limits;
   for (int k = 0; k < arm.impl->num_sections(); ++k) d.joint_offsets.push_back(arm.impl->joint_offset(k));
   d.base = arm.impl->base();
   return d;
@@ -63,6 +64,7 @@ nb::object arm_object(const io::ArmDescription& d) {
   ArmSpec spec;
   spec.joint_offsets = d.joint_offsets;
   spec.base = d.base;
+  spec.routed_limits = d.routed_limits;
   PyArm made = make_arm_object(d.sections, spec, d.model, d.routed);
   made.name = d.name;
   return nb::cast(std::move(made));

@@ -140,7 +140,7 @@ struct ParameterSet {
     for (std::size_t k = 0; k < offsets.size(); ++k) offsets[k] = offsets[k] * correction(twists[k]);
     ChainS chain_s(sections, offsets, base);
     if constexpr (kMapsJoints<A>) {
-      return RebindScalar_t<A, S>(std::move(chain_s));
+      return RebindScalar_t<A, S>(std::move(chain_s), nominal_arm.limits());
     } else {
       return chain_s;
     }

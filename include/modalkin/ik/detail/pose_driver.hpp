@@ -142,7 +142,7 @@ SolveResult<typename Arm::Joints, typename Arm::Scalar> solve_pose_task(
     // away a restart does better than polishing a local minimum. Where the feasible set is not NLopt's
     // box (a bending disk), L-BFGS stalls against the projection near the solution, and the polish,
     // which keeps to the set by its active set, finishes from farther (f below 1e-2; docs/ik.md).
-    const double polish_below = Arm::kBoxLimits ? 1e-6 : 1e-2;
+    const double polish_below = box_limits(arm) ? 1e-6 : 1e-2;
     if (!within_tolerance(dp, dtheta) && problem.best_f < polish_below) {
       problem.polish(problem.best_q, stop, 30);
       residuals(problem.best_q, dp, dtheta);

@@ -125,6 +125,7 @@ struct PoseProblem {
     Residual r;
     ResidualJacobian Jr(6, arm.num_joints());
     if (!residual(q, r, &Jr)) return false;
+    detail::to_solver_columns(arm, Jr);
     Scalar size2(0);  // |dr/dq|_F, by a plain loop (Eigen's packet reduction trips GCC 12 under AVX-512)
     for (int j = 0; j < arm.num_joints(); ++j) {
       for (int i = 0; i < 6; ++i) size2 += Jr(i, j) * Jr(i, j);
@@ -190,6 +191,7 @@ struct PoseProblem {
     using Square = Eigen::Matrix<Scalar, Arm::kJoints, Arm::kJoints>;
     for (int it = 0; it < max_iterations && f > stop; ++it) {
       held = Jr;
+      detail::to_solver_columns(arm, held);
       Joints g = held.transpose().lazyProduct(r);
       detail::hold_at_limits(arm, q, Joints(-g), held);  // held by a limit: out of the step
       g = held.transpose().lazyProduct(r);
@@ -198,6 +200,7 @@ struct PoseProblem {
       A.diagonal().array() += damping;
       Joints dq = -g;
       const bool solved = solve_positive_definite(A, dq);
+      detail::to_arm_step(arm, dq);
       Joints q_try = q + dq;
       project_to_limits(arm, q_try);
       ++evaluations;

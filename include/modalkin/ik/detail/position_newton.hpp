@@ -87,10 +87,11 @@ struct PositionProblem {
       const auto& Jv = J;
       const bool damped = options.method == PositionMethod::damped_least_squares;
       // Active set: a joint on its limit whose descent direction points outward is held there (for
-      // the bending disk: only the tangent is free).
+      // the bending disk: only the tangent is free). In the solvers' coordinates (active_set.hpp).
       Jf = Jv;
+      detail::to_solver_columns(arm, Jf);
       if (damped) {
-        gradient.noalias() = Jv.transpose() * e;
+        gradient.noalias() = Jf.transpose() * e;
         detail::hold_at_limits(arm, q, gradient, Jf);
         // Stationary on the realizable set (projected gradient ~ 0) above tolerance: a local minimum.
         gradient.noalias() = Jf.transpose() * e;
@@ -105,6 +106,7 @@ struct PositionProblem {
         const Scalar size = detail::step_size(arm, dq);
         if (size > Scalar(options.max_step)) dq *= Scalar(options.max_step) / size;
       }
+      detail::to_arm_step(arm, dq);
       if (!dq.allFinite()) break;  // the CP model at its singularity: keep the best point
       q_try = q + dq;
       project_to_limits(arm, q_try);

@@ -161,6 +161,15 @@ inline ArmDescription read_description(const LocatedJson& doc, const std::string
   if (top.has("model")) d.model = top.text("model");
   if (top.has("routed")) d.routed = top.boolean("routed");
   if (d.routed && kind != TendonPairs::name()) top.fail("routed", "routing is for tendon_pairs sections, not " + kind);
+  if (top.has("limits")) {
+    if (!d.routed) top.fail("limits", "limits say what max_pull bounds in a routed arm: this one is not routed");
+    const std::string limits = top.text("limits");
+    if (limits == "section_pulls") {
+      d.routed_limits = RoutedLimits::section_pulls;
+    } else if (limits != "motor_travel") {
+      top.fail("limits", "unknown limits '" + limits + "': expected motor_travel or section_pulls");
+    }
+  }
   if (top.has("base")) d.base = read_transform(top.child("base"), u);
 
   if (!with_kind(kind, [](auto) {})) {
@@ -214,7 +223,7 @@ inline ArmDescription read_description(const LocatedJson& doc, const std::string
     }
     r.done({"gravity", "quadrature_nodes"});
   }
-  top.done({"modalkin_arm", "name", "units", "kind", "model", "routed", "base", "sections", "dynamics"});
+  top.done({"modalkin_arm", "name", "units", "kind", "model", "routed", "limits", "base", "sections", "dynamics"});
   return d;
 }
 
