@@ -222,7 +222,7 @@ TEST(ArmFile, AHandWrittenFileIsTheArmAndDynamicsItDescribes) {
                  "joint_damping": 4, "limit_stiffness": 5000, "limit_tolerance": 0.1}},
     {"rest_length": 0.15, "radius": 0.012, "l_min": 0.0, "l_max": 0.04,
      "physics": {"mass": 0.08, "disc_radius": 0.012, "bending_stiffness": 0.02,
-                 "joint_damping": [1, 2, 3]},
+                 "joint_damping": [1, 2, 3], "limit_restitution": 0.75},
      "tip_body": {"mass": 0.03, "center": [0.004, -0.002, 0.015],
                   "inertia": [2e-5, 3e-7, -4e-7, 3e-7, 2.2e-5, 5e-7, -4e-7, 5e-7, 1.5e-5]}}
   ],
@@ -259,6 +259,7 @@ TEST(ArmFile, AHandWrittenFileIsTheArmAndDynamicsItDescribes) {
   p2.with_mass(0.08).with_disc_inertia(0.012);
   p2.bending_stiffness = 0.02;
   p2.joint_damping = Eigen::Vector3d(1, 2, 3);
+  p2.with_rigid_limits(0.75);
   typename Dyn::Body tip;
   tip.mass = 0.03;
   tip.center = Eigen::Vector3d(0.004, -0.002, 0.015);
@@ -274,7 +275,12 @@ TEST(ArmFile, AHandWrittenFileIsTheArmAndDynamicsItDescribes) {
     EXPECT_EQ(dyn_file.physics(k).joint_stiffness, dyn_code.physics(k).joint_stiffness) << k;
     EXPECT_EQ(dyn_file.physics(k).limit_stiffness, dyn_code.physics(k).limit_stiffness) << k;
     EXPECT_EQ(dyn_file.physics(k).limit_tolerance, dyn_code.physics(k).limit_tolerance) << k;
+    EXPECT_EQ(dyn_file.physics(k).has_rigid_limits(), k == 1) << k;
   }
+  EXPECT_EQ(dyn_file.physics(1).limit_restitution, 0.75);
+  const auto written_and_read = io::make_dynamics(from_file, io::parse_arm_description(io::arm_description_json(d)));
+  EXPECT_FALSE(written_and_read.physics(0).has_rigid_limits());
+  EXPECT_EQ(written_and_read.physics(1).limit_restitution, 0.75);
   std::mt19937_64 rng(30);
   for (int trial = 0; trial < 10; ++trial) {
     const A::Joints q = mk::test::random_joints(dyn_file, rng), v = mk::test::random_velocity(dyn_file, rng);
@@ -343,6 +349,11 @@ TEST(ArmFile, EveryMistakeNamesTheFieldAndItsLine) {
            "\"sections\": [{\"rest_length\": 0.15, \"radius\": 0.0125, \"l_min\": 0, \"l_max\": 0.06,\n\"physics\": "
            "{\n\"mass\": -1, \"disc_radius\": 0.0125}}]}",
        "/sections/0/physics", 5, "mass"},
+      {"a restitution above 1",
+       head +
+           "\"sections\": [{\"rest_length\": 0.15, \"radius\": 0.0125, \"l_min\": 0, \"l_max\": 0.06,\n\"physics\": "
+           "{\n\"mass\": 0.05, \"disc_radius\": 0.0125, \"limit_restitution\": 1.5}}]}",
+       "/sections/0/physics", 5, "limit_restitution must be in [0, 1]"},
       {"routing on extensors", head + "\"routed\": true,\n\"sections\": [" + ok_section + "]}", "/routed", 4,
        "routing is for tendon_pairs"},
       {"limits on a chain", head + "\"limits\": \"section_pulls\",\n\"sections\": [" + ok_section + "]}", "/limits", 4,

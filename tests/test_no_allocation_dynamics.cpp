@@ -58,6 +58,29 @@ void expect_dynamics_allocation_free(const Arm& arm) {
             }),
             0)
       << "adaptive steps";
+  // Rigid limits: steps with an impact in them, fixed and adaptive.
+  typename mk::ArmDynamics<Arm>::PhysicsList rigid{};
+  if constexpr (Arm::kSections == Eigen::Dynamic) rigid.resize(static_cast<std::size_t>(arm.num_sections()));
+  for (int k = 0; k < arm.num_sections(); ++k) {
+    rigid[k] = dyn.physics(k);
+    rigid[k].with_rigid_limits(0.5);
+  }
+  const mk::ArmDynamics<Arm> bouncing(arm, rigid);
+  for (const auto integrator :
+       {mk::Integrator::semi_implicit_euler, mk::Integrator::rk4, mk::Integrator::implicit_midpoint}) {
+    typename Arm::Joints y = bouncing.upper_limits() - Arm::Joints::Constant(arm.num_joints(), 1e-3),
+                         yd = Arm::Joints::Constant(arm.num_joints(), 5.0);
+    EXPECT_EQ(mk::test::count_allocations([&] { mk::try_step(bouncing, ws, y, yd, tau, 1e-3, integrator); }), 0)
+        << "an impact, " << to_string(integrator);
+    EXPECT_LE((y - bouncing.upper_limits()).maxCoeff(), 1e-12) << "held at the limits, " << to_string(integrator);
+  }
+  typename Arm::Joints y = bouncing.upper_limits() - Arm::Joints::Constant(arm.num_joints(), 1e-3),
+                       yd = Arm::Joints::Constant(arm.num_joints(), 5.0);
+  mk::AdaptiveWorkspace<Arm> bouncing_ws(bouncing);
+  EXPECT_EQ(
+      mk::test::count_allocations([&] { mk::try_adaptive_rollout(bouncing, bouncing_ws, y, yd, 0.002, pd, record); }),
+      0)
+      << "adaptive steps with an impact";
   mk::DerivativeWorkspace<Arm> dws(dyn);
   typename mk::DynamicsWorkspace<Arm>::MassMatrix dq = M, dv = M, dtau = M;
   EXPECT_EQ(mk::test::count_allocations([&] {

@@ -198,7 +198,8 @@ def test_rotation_matrices_are_read_by_rows_and_every_physical_field_counts(tmp_
                      "axial_stiffness": 900, "rest_arc_length": 0.205, "joint_stiffness": [10, 20, 30],
                      "joint_damping": 4, "limit_stiffness": 5000, "limit_tolerance": 0.1}},
         {"rest_length": 0.15, "radius": 0.012, "l_min": 0.0, "l_max": 0.04,
-         "physics": {"mass": 0.08, "disc_radius": 0.012, "bending_stiffness": 0.02, "joint_damping": [1, 2, 3]},
+         "physics": {"mass": 0.08, "disc_radius": 0.012, "bending_stiffness": 0.02, "joint_damping": [1, 2, 3],
+                     "limit_restitution": 0.75},
          "tip_body": {"mass": 0.03, "center": [0.004, -0.002, 0.015],
                       "inertia": [2e-5, 3e-7, -4e-7, 3e-7, 2.2e-5, 5e-7, -4e-7, 5e-7, 1.5e-5]}}
       ],
@@ -212,7 +213,9 @@ def test_rotation_matrices_are_read_by_rows_and_every_physical_field_counts(tmp_
     physics = [mk.SectionPhysics(0.12, [2e-4, 2.5e-4, 3e-4], bending_stiffness=0.03, axial_stiffness=900,
                                  rest_arc_length=0.205, joint_stiffness=[10, 20, 30], joint_damping=4,
                                  limit_stiffness=5000, limit_tolerance=0.1),
-               mk.SectionPhysics(0.08, bending_stiffness=0.02, joint_damping=[1, 2, 3], disc_radius=0.012)]
+               mk.SectionPhysics(0.08, bending_stiffness=0.02, joint_damping=[1, 2, 3], disc_radius=0.012,
+                                 limit_restitution=0.75)]
+    assert [p.limit_restitution for p in from_file.physics] == [None, 0.75]
     inertia = np.array([[2e-5, 3e-7, -4e-7], [3e-7, 2.2e-5, 5e-7], [-4e-7, 5e-7, 1.5e-5]])
     tips = [mk.TipBody(), mk.TipBody(0.03, [0.004, -0.002, 0.015], inertia)]
     in_code = mk.Dynamics(arm, physics, tips, [0.5, -0.2, -9.7], 7)

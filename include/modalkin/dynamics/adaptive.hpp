@@ -95,7 +95,8 @@ double scaled_error(const DormandPrinceStages<A>& st, const typename A::Joints& 
 // step as invalid_input); the first stage is the last accepted step's last, so after changing the
 // force call ws.restart(). On failure the state is untouched: invalid_input, not_converged (the
 // tolerance needs a step under min_step), diverged (no finite attempt above min_step); beyond_limits
-// as try_step.
+// as try_step. A step that crosses a rigid limit is taken again up to where its chord leaves the set,
+// and ends with the impact (dynamics/detail/limit_impacts.hpp).
 template <class A, class Force>
 StepStatus try_adaptive_step(const ArmDynamics<A>& dyn, AdaptiveWorkspace<A>& ws, double& t, typename A::Joints& q,
                              typename A::Joints& v, double& dt, double t_end, Force&& force,
@@ -118,7 +119,7 @@ StepStatus try_adaptive_step(const ArmDynamics<A>& dyn, AdaptiveWorkspace<A>& ws
     return try_forward_dynamics(dyn, ws.dynamics, qs, vs, ws.tau, a) == Status::ok;
   };
   double h = std::min({dt, options.max_step, t_end - t});
-  bool was_rejected = false, finite = true;
+  bool was_rejected = false, finite = true, aimed = false;
   for (;;) {
     if (h < options.min_step && h < t_end - t) return finite ? StepStatus::not_converged : StepStatus::diverged;
     finite = detail::dormand_prince_attempt(ws.stages, acceleration, t, q, v, h);
@@ -130,10 +131,23 @@ StepStatus try_adaptive_step(const ArmDynamics<A>& dyn, AdaptiveWorkspace<A>& ws
     double factor = error > 0 ? 0.9 * std::pow(error, -0.2) : 5.0;
     factor = factor >= 0.2 ? std::min(factor, was_rejected ? 1.0 : 5.0) : 0.2;  // NaN shrinks too
     if (error <= 1) {
+      // A rigid limit crossed within the step: the step again, to where its chord leaves the set.
+      if (!aimed && detail::outside_rigid_sets(dyn, ws.stages.q_new)) {
+        const double piece = h * detail::exit_fraction(dyn, ws.dynamics, q, ws.stages.q_new);
+        aimed = true;
+        if (piece >= options.min_step && piece < h) {
+          h = piece;
+          continue;
+        }
+      }
       t = h == t_end - t ? t_end : t + h;
       q = ws.stages.q_new;
       v = ws.stages.v_new;
       detail::dormand_prince_accept(ws.stages, t);
+      if (detail::outside_rigid_sets(dyn, q)) {  // the impact, and a fresh first stage after it
+        detail::resolve_impacts(dyn, ws.dynamics, q, v);
+        ws.restart();
+      }
       taken = h;
       dt = std::min(h * factor, options.max_step);
       return detail::beyond_tolerance(dyn, q) ? StepStatus::beyond_limits : StepStatus::ok;

@@ -54,6 +54,7 @@ class DynamicsWorkspace {
       curvatures;
   Joints h, rhs, q1, v1, a1, q2, v2;  // bias forces and the integrators' stages
   Joints k1q, k1v, k2q, k2v, k3q, k3v;
+  Joints event_q, event_v, event_end_q, event_end_v, normal, impulse;  // a step's limit impacts
 
   void resize(int sections) {
     const int joints = kDof * sections;
@@ -72,7 +73,9 @@ class DynamicsWorkspace {
     cholesky.compute(S);
     implicit.compute(S);
     if constexpr (std::is_floating_point_v<Scalar>) curvatures.compute(S, Eigen::EigenvaluesOnly);
-    for (auto* v : {&h, &rhs, &q1, &v1, &a1, &q2, &v2, &k1q, &k1v, &k2q, &k2v, &k3q, &k3v}) v->setZero(joints);
+    for (auto* v : {&h, &rhs, &q1, &v1, &a1, &q2, &v2, &k1q, &k1v, &k2q, &k2v, &k3q, &k3v, &event_q, &event_v,
+                    &event_end_q, &event_end_v, &normal, &impulse})
+      v->setZero(joints);
   }
 };
 

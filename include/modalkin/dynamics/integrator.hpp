@@ -11,11 +11,13 @@
 //   Integrator::rk4                   classical Runge-Kutta, fourth order, explicit: accurate where the
 //       step resolves the fastest mode (stable for omega dt < 2.83), for accuracy studies.
 //
-// try_step is noexcept and allocation-free given a DynamicsWorkspace. On failure the state is left
-// as it was and the status says why.
+// Sections with rigid limits (SectionPhysics::with_rigid_limits) stop at their feasible sets: the step
+// is split at each impact (detail/limit_impacts.hpp). try_step is noexcept and allocation-free given a
+// DynamicsWorkspace. On failure the state is left as it was and the status says why.
 
 #include <cstdint>
 
+#include "modalkin/dynamics/detail/limit_impacts.hpp"
 #include "modalkin/dynamics/equations_of_motion.hpp"
 #include "modalkin/dynamics/integrators/implicit_midpoint.hpp"
 #include "modalkin/dynamics/integrators/rk4.hpp"
@@ -35,24 +37,6 @@ constexpr const char* to_string(Integrator i) {
   return "?";
 }
 
-namespace detail {
-// Whether some joint is further from its section's feasible set (q_k - P(q_k), per joint) than the
-// section's tolerance times the joint's range.
-template <class A>
-bool beyond_tolerance(const ArmDynamics<A>& dyn, const typename A::Joints& q) noexcept {
-  for (int k = 0; k < dyn.num_sections(); ++k) {
-    const typename A::SectionJoints beyond =
-        beyond_feasible_set(dyn, k, typename A::SectionJoints(q.template segment<A::kDof>(A::kDof * k)));
-    for (int m = 0; m < A::kDof; ++m) {
-      const int j = A::kDof * k + m;
-      const auto slack = dyn.physics(k).limit_tolerance * (dyn.upper_limits()[j] - dyn.lower_limits()[j]);
-      if (beyond[m] > slack || beyond[m] < -slack) return true;
-    }
-  }
-  return false;
-}
-}  // namespace detail
-
 // Advances (q, v) by dt under the generalised force tau (held over the step).
 template <class A>
 StepStatus try_step(const ArmDynamics<A>& dyn, DynamicsWorkspace<A>& ws, typename A::Joints& q, typename A::Joints& v,
@@ -62,12 +46,16 @@ StepStatus try_step(const ArmDynamics<A>& dyn, DynamicsWorkspace<A>& ws, typenam
       !detail::valid_joint_vector(dyn, tau) || !(dt > typename A::Scalar(0)) || !detail::is_finite(dt)) {
     return StepStatus::invalid_input;
   }
-  StepStatus s = StepStatus::invalid_input;
-  switch (integrator) {
-    case Integrator::semi_implicit_euler: s = detail::semi_implicit_euler_step(dyn, ws, q, v, tau, dt); break;
-    case Integrator::rk4: s = detail::rk4_step(dyn, ws, q, v, tau, dt); break;
-    case Integrator::implicit_midpoint: s = detail::implicit_midpoint_step(dyn, ws, q, v, tau, dt); break;
-  }
+  auto integrate = [&](typename A::Joints& qs, typename A::Joints& vs, const typename A::Scalar& h) noexcept {
+    switch (integrator) {
+      case Integrator::semi_implicit_euler: return detail::semi_implicit_euler_step(dyn, ws, qs, vs, tau, h);
+      case Integrator::rk4: return detail::rk4_step(dyn, ws, qs, vs, tau, h);
+      case Integrator::implicit_midpoint: return detail::implicit_midpoint_step(dyn, ws, qs, vs, tau, h);
+    }
+    return StepStatus::invalid_input;
+  };
+  const StepStatus s = detail::has_rigid_limits(dyn) ? detail::step_with_rigid_limits(dyn, ws, q, v, dt, integrate)
+                                                     : integrate(q, v, dt);
   if (s != StepStatus::ok) return s;
   return detail::beyond_tolerance(dyn, q) ? StepStatus::beyond_limits : StepStatus::ok;
 }

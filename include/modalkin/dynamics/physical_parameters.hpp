@@ -40,6 +40,10 @@ struct SectionPhysics {
   // How far beyond a limit, as a fraction of the joint's range, a state may go before a step says
   // beyond_limits (the penalty no longer holds the arm).
   Scalar limit_tolerance = Scalar(0.05);
+  // Rigid limits: a joint reaching its section's feasible set stops there and bounces off with this
+  // coefficient of restitution (1 elastic, 0 plastic) at the instant the step locates. NaN (the
+  // default): the limits are the penalty's alone.
+  Scalar limit_restitution = Scalar(kNaN);
 
   SectionPhysics& with_mass(const Scalar& kg) {
     mass = kg;
@@ -75,6 +79,11 @@ struct SectionPhysics {
     limit_stiffness = k;
     return *this;
   }
+  SectionPhysics& with_rigid_limits(const Scalar& restitution = Scalar(1)) {
+    limit_restitution = restitution;
+    return *this;
+  }
+  bool has_rigid_limits() const noexcept { return limit_restitution == limit_restitution; }
 
   template <class Other>
   SectionPhysics<Other, Dof> cast() const {
@@ -88,6 +97,7 @@ struct SectionPhysics {
     p.joint_damping = joint_damping.template cast<Other>();
     p.limit_stiffness = Other(limit_stiffness);
     p.limit_tolerance = Other(limit_tolerance);
+    p.limit_restitution = Other(limit_restitution);
     return p;
   }
 };
@@ -162,6 +172,9 @@ void validate_physics(const SectionPhysics<Scalar, Dof>& p, int index) {
   require_nonnegative(index, "limit_stiffness", p.limit_stiffness);
   if (!(is_finite(p.limit_tolerance) && p.limit_tolerance > Scalar(0))) {
     reject_physics(index, "limit_tolerance", p.limit_tolerance, "must be finite and > 0");
+  }
+  if (p.has_rigid_limits() && !(p.limit_restitution >= Scalar(0) && p.limit_restitution <= Scalar(1))) {
+    reject_physics(index, "limit_restitution", p.limit_restitution, "must be in [0, 1], or NaN for no rigid limits");
   }
 }
 

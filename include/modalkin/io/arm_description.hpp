@@ -54,6 +54,7 @@ struct SectionPhysicsOfAnyKind {
   double rest_arc_length = std::numeric_limits<double>::quiet_NaN();
   Eigen::VectorXd joint_stiffness = Eigen::VectorXd::Zero(1), joint_damping = Eigen::VectorXd::Zero(1);
   double limit_stiffness = 0, limit_tolerance = 0.05;
+  double limit_restitution = std::numeric_limits<double>::quiet_NaN();  // NaN: no rigid limits
 
   // section: 0-based, for the error naming it.
   template <int Dof>
@@ -66,6 +67,7 @@ struct SectionPhysicsOfAnyKind {
     out.rest_arc_length = rest_arc_length;
     out.limit_stiffness = limit_stiffness;
     out.limit_tolerance = limit_tolerance;
+    out.limit_restitution = limit_restitution;
     per_joint(joint_stiffness, out.joint_stiffness, section, "joint_stiffness");
     per_joint(joint_damping, out.joint_damping, section, "joint_damping");
     return out;
@@ -83,6 +85,7 @@ struct SectionPhysicsOfAnyKind {
     out.joint_damping = p.joint_damping;
     out.limit_stiffness = p.limit_stiffness;
     out.limit_tolerance = p.limit_tolerance;
+    out.limit_restitution = p.limit_restitution;
     return out;
   }
 

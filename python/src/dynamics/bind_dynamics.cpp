@@ -9,6 +9,7 @@
 #include <typeinfo>
 #include <vector>
 
+#include <nanobind/stl/optional.h>
 #include <nanobind/stl/string.h>
 #include <nanobind/stl/vector.h>
 
@@ -110,10 +111,10 @@ Eigen::VectorXd joint_values(nb::handle value, const char* name) {
   return to_vector(a);
 }
 
-void construct_physics(PhysicsSpec* p, double mass, nb::handle slice_inertia, double bending_stiffness,
-                       double axial_stiffness, double rest_arc_length, nb::handle joint_stiffness,
-                       nb::handle joint_damping, double limit_stiffness, double limit_tolerance,
-                       nb::handle disc_radius) {
+PhysicsSpec make_physics(double mass, nb::handle slice_inertia, double bending_stiffness, double axial_stiffness,
+                         double rest_arc_length, nb::handle joint_stiffness, nb::handle joint_damping,
+                         double limit_stiffness, double limit_tolerance, nb::handle disc_radius,
+                         nb::handle limit_restitution) {
   PhysicsSpec s;
   s.mass = mass;
   if (!slice_inertia.is_none() && !disc_radius.is_none()) {
@@ -134,10 +135,25 @@ void construct_physics(PhysicsSpec* p, double mass, nb::handle slice_inertia, do
   s.joint_damping = joint_values(joint_damping, "joint_damping");
   s.limit_stiffness = limit_stiffness;
   s.limit_tolerance = limit_tolerance;
-  new (p) PhysicsSpec(std::move(s));
+  if (!limit_restitution.is_none()) s.limit_restitution = nb::cast<double>(limit_restitution);
+  return s;
+}
+
+void construct_physics(PhysicsSpec* p, double mass, nb::handle slice_inertia, double bending_stiffness,
+                       double axial_stiffness, double rest_arc_length, nb::handle joint_stiffness,
+                       nb::handle joint_damping, double limit_stiffness, double limit_tolerance, nb::handle disc_radius,
+                       nb::handle limit_restitution) {
+  new (p) PhysicsSpec(make_physics(mass, slice_inertia, bending_stiffness, axial_stiffness, rest_arc_length,
+                                   joint_stiffness, joint_damping, limit_stiffness, limit_tolerance, disc_radius,
+                                   limit_restitution));
 }
 
 std::string number(double x) { return nb::cast<std::string>(nb::repr(nb::float_(x))); }
+
+nb::object restitution_object(const PhysicsSpec& p) {
+  if (std::isnan(p.limit_restitution)) return nb::none();
+  return nb::float_(p.limit_restitution);
+}
 
 PhysicsSpec prototype_physics(double radius) {
   const SectionPhysics<double, 3> p = paper::prototype_section_physics<double>(radius);
@@ -171,12 +187,13 @@ void bind_physics(nb::module_& m) {
       .def("__init__", &construct_physics, "mass"_a, "slice_inertia"_a.none() = nb::none(), "bending_stiffness"_a = 0.0,
            "axial_stiffness"_a = 0.0, "rest_arc_length"_a = kNaN, "joint_stiffness"_a = 0.0, "joint_damping"_a = 0.0,
            "limit_stiffness"_a = 0.0, "limit_tolerance"_a = 0.05, nb::kw_only(), "disc_radius"_a.none() = nb::none(),
+           "limit_restitution"_a.none() = nb::none(),
            nb::sig(
                "def __init__(self, mass: float, slice_inertia: numpy.typing.ArrayLike | None = None, "
                "bending_stiffness: float = 0.0, axial_stiffness: float = 0.0, rest_arc_length: float = float('nan'), "
                "joint_stiffness: float | numpy.typing.ArrayLike = 0.0, joint_damping: float | "
                "numpy.typing.ArrayLike = 0.0, limit_stiffness: float = 0.0, limit_tolerance: float = 0.05, *, "
-               "disc_radius: float | None = None) -> None"),
+               "disc_radius: float | None = None, limit_restitution: float | None = None) -> None"),
            "mass: kg, the section's, spread evenly along it (> 0).\n"
            "slice_inertia: kg m^2, (3,): the slices' rotational inertia about their centres, summed over the\n"
            "section, in the slice frame (x, y across, z along the backbone); or disc_radius (m): a thin disc\n"
@@ -186,7 +203,9 @@ void bind_physics(nb::module_& m) {
            "joint_stiffness, joint_damping: per joint in its units (N/m or N m/rad; N s/m or N m s/rad), one\n"
            "number for every joint or one each. limit_stiffness: the penalty beyond a joint limit;\n"
            "limit_tolerance: how far beyond (a fraction of the range) a state may go before a step says\n"
-           "beyond_limits.")
+           "beyond_limits. limit_restitution: rigid limits, 0 (plastic) to 1 (elastic): a step stops each\n"
+           "joint at its section's feasible set and bounces it off with this restitution; None: the\n"
+           "penalty alone.")
       .def_rw("mass", &PhysicsSpec::mass, "kg")
       .def_prop_ro(
           "slice_inertia", [](const PhysicsSpec& p) { return from_vector(p.slice_inertia); },
@@ -202,13 +221,21 @@ void bind_physics(nb::module_& m) {
           "per joint (a number: every joint)")
       .def_rw("limit_stiffness", &PhysicsSpec::limit_stiffness, "beyond a joint limit, in the joint's units")
       .def_rw("limit_tolerance", &PhysicsSpec::limit_tolerance, "a fraction of the joint's range")
+      .def_prop_rw(
+          "limit_restitution",
+          [](const PhysicsSpec& p) -> std::optional<double> {
+            if (std::isnan(p.limit_restitution)) return std::nullopt;
+            return p.limit_restitution;
+          },
+          [](PhysicsSpec& p, std::optional<double> e) { p.limit_restitution = e ? *e : kNaN; },
+          "rigid limits' restitution, 0 to 1 (None: no rigid limits, the penalty alone)")
       .def("__reduce__",
-           [](const PhysicsSpec& p) {
+           [](const PhysicsSpec& p) {  // by _section_physics: its keyword-only arguments in order
              return nb::make_tuple(
-                 nb::type<PhysicsSpec>(),
+                 nb::module_::import_("modalkin._modalkin").attr("_section_physics"),
                  nb::make_tuple(p.mass, from_vector(p.slice_inertia), p.bending_stiffness, p.axial_stiffness,
                                 p.rest_arc_length, values_object(p.joint_stiffness), values_object(p.joint_damping),
-                                p.limit_stiffness, p.limit_tolerance));
+                                p.limit_stiffness, p.limit_tolerance, nb::none(), restitution_object(p)));
            })
       .def("__repr__", [](const PhysicsSpec& p) {
         return "SectionPhysics(mass=" + number(p.mass) + ", slice_inertia=[" + number(p.slice_inertia[0]) + ", " +
@@ -216,8 +243,12 @@ void bind_physics(nb::module_& m) {
             "], bending_stiffness=" + number(p.bending_stiffness) + ", axial_stiffness=" + number(p.axial_stiffness) +
             ", rest_arc_length=" + number(p.rest_arc_length) + ", joint_stiffness=" + values_text(p.joint_stiffness) +
             ", joint_damping=" + values_text(p.joint_damping) + ", limit_stiffness=" + number(p.limit_stiffness) +
-            ", limit_tolerance=" + number(p.limit_tolerance) + ")";
+            ", limit_tolerance=" + number(p.limit_tolerance) +
+            (std::isnan(p.limit_restitution) ? std::string() : ", limit_restitution=" + number(p.limit_restitution)) +
+            ")";
       });
+
+  m.def("_section_physics", &make_physics, "The unpickler of SectionPhysics: every argument in order.");
 
   m.def("prototype_section_physics", &prototype_physics, "radius"_a = paper::prototype_section<double>().radius,
         "The prototype's section physics (docs/dynamics.md): 0.05 kg, a disc of the given radius per slice,\n"

@@ -66,9 +66,11 @@ S section_elastic(const ArmDynamics<A>& dyn, int k, const Map& map, const Eigen:
     *grad = Kind::configuration_jacobian(map, qk).transpose() * dc_energy;
   }
   // The limit penalty kl |q_k - P(q_k)|^2 / 2 (docs/dynamics.md, "Potential energy"), its gradient
-  // kl (q_k - P(q_k)) for a convex set.
+  // kl (q_k - P(q_k)) for a convex set; none where the limits are rigid (a step's stages may look
+  // past them, where no state ends).
+  const bool penalty = p.limit_stiffness != 0 && !p.has_rigid_limits();
   const Eigen::Matrix<S, kDof, 1> beyond =
-      p.limit_stiffness == 0 ? Eigen::Matrix<S, kDof, 1>::Constant(S(0)) : beyond_feasible_set(dyn, k, qk);
+      penalty ? beyond_feasible_set(dyn, k, qk) : Eigen::Matrix<S, kDof, 1>::Constant(S(0));
   for (int m = 0; m < kDof; ++m) {
     const S spring(p.joint_stiffness[m]), kl(p.limit_stiffness);
     energy += S(0.5) * spring * qk[m] * qk[m] + S(0.5) * kl * beyond[m] * beyond[m];

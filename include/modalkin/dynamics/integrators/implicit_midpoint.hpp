@@ -57,17 +57,23 @@ StepStatus implicit_midpoint_piece(const ArmDynamics<A>& dyn, DynamicsWorkspace<
     if (abs(defect) > rounding) ws.rhs += (defect / ws.k1q.squaredNorm()) * ws.k1q;
     elastic_stiffness(dyn, ws.q2, ws.K);
     ws.S = ws.M + half * ws.D + (half * half) * ws.K;
+    // An iteration that fails (a tangent that is not positive definite, a non-finite iterate) is one
+    // that the step's pieces may still converge in: the step says diverged only if all of them fail so.
     ws.implicit.compute(ws.S);
     if (ws.implicit.info() != Eigen::Success) return StepStatus::diverged;
     ws.implicit.solveInPlace(ws.rhs);
     ws.v1.noalias() -= dt * ws.rhs;
     if (!ws.v1.allFinite()) return StepStatus::diverged;
     const Scalar scale = Scalar(1) + ws.v1.cwiseAbs().maxCoeff(), update = dt * ws.rhs.cwiseAbs().maxCoeff();
-    // Converged: an update at the tolerance, or one that stopped shrinking a thousand times above it
-    // (the residual at its rounding).
+    // Converged: an update at the tolerance; or one whose remaining error, rate / (1 - rate) times the
+    // update for the contraction rate the last two updates show (Hairer and Wanner, IV.8), is; or one
+    // that stopped shrinking a thousand times above it (the residual at its rounding).
+    const Scalar rate = update / last_update;
+    const bool contracted =
+        iteration > 0 && rate < Scalar(1) && rate / (Scalar(1) - rate) * update <= tolerance * scale;
     const bool stalled = update <= Scalar(1000) * tolerance * scale && update > Scalar(0.5) * last_update;
     last_update = update;
-    if (update <= tolerance * scale || stalled) {
+    if (update <= tolerance * scale || contracted || stalled) {
       ws.q1 = q + dt * (Scalar(0.5) * (v + ws.v1));
       if (!ws.q1.allFinite()) return StepStatus::diverged;
       q = ws.q1;
@@ -78,11 +84,12 @@ StepStatus implicit_midpoint_piece(const ArmDynamics<A>& dyn, DynamicsWorkspace<
   return StepStatus::not_converged;
 }
 
-// The step, split into 2, 4, ... equal pieces where a piece's iteration does not converge.
+// The step, split into 2, 4, ... equal pieces where a piece's iteration does not converge or fails.
 template <class A>
 StepStatus implicit_midpoint_step(const ArmDynamics<A>& dyn, DynamicsWorkspace<A>& ws, typename A::Joints& q,
                                   typename A::Joints& v, const typename A::Joints& tau,
                                   const typename A::Scalar& dt) noexcept {
+  bool every_split_diverged = true;
   for (int halvings = 0, pieces = 1; halvings <= kMidpointHalvings; ++halvings, pieces *= 2) {
     ws.k3q = q;  // the pieces' state
     ws.k3v = v;
@@ -90,14 +97,14 @@ StepStatus implicit_midpoint_step(const ArmDynamics<A>& dyn, DynamicsWorkspace<A
     for (int piece = 0; piece < pieces && s == StepStatus::ok; ++piece) {
       s = implicit_midpoint_piece(dyn, ws, ws.k3q, ws.k3v, tau, dt / typename A::Scalar(pieces));
     }
-    if (s == StepStatus::diverged) return s;
     if (s == StepStatus::ok) {
       q = ws.k3q;
       v = ws.k3v;
       return s;
     }
+    every_split_diverged = every_split_diverged && s == StepStatus::diverged;
   }
-  return StepStatus::not_converged;
+  return every_split_diverged ? StepStatus::diverged : StepStatus::not_converged;
 }
 
 }  // namespace modalkin::detail

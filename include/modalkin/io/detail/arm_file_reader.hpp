@@ -116,8 +116,9 @@ SectionPhysicsOfAnyKind read_physics(Reader r, std::size_t k) {
   per_joint("joint_damping", p.joint_damping);
   p.limit_stiffness = r.number_or("limit_stiffness", 0, "per joint unit");
   p.limit_tolerance = r.number_or("limit_tolerance", 0.05, "fraction of the range");
+  if (r.has("limit_restitution")) p.limit_restitution = r.number("limit_restitution", "0 to 1");
   r.done({"mass", "slice_inertia", "disc_radius", "bending_stiffness", "axial_stiffness", "rest_arc_length",
-          "joint_stiffness", "joint_damping", "limit_stiffness", "limit_tolerance"});
+          "joint_stiffness", "joint_damping", "limit_stiffness", "limit_tolerance", "limit_restitution"});
   try {
     modalkin::detail::validate_physics(p.for_kind<Dof>(k), static_cast<int>(k));
   } catch (const std::invalid_argument& e) {

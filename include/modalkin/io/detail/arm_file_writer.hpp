@@ -76,6 +76,7 @@ inline Json physics_json(const SectionPhysicsOfAnyKind& p) {
   out["joint_damping"] = per_joint(p.joint_damping);
   out["limit_stiffness"] = p.limit_stiffness;
   out["limit_tolerance"] = p.limit_tolerance;
+  if (!std::isnan(p.limit_restitution)) out["limit_restitution"] = p.limit_restitution;  // NaN: no rigid limits
   return out;
 }
 inline Json tip_body_json(const TipBody<double>& b) {
