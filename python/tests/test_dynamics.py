@@ -427,38 +427,37 @@ def rigid_prototype(restitution):
 
 
 def test_rigid_limits_stop_a_fast_approach_and_bounce_as_newtons_law_says():
-    """13 m/s onto the first actuator's upper limit, undamped: no step ends past a limit, and across the
-    step of the impact the kinetic energy changes as numpy's impulse law says: v+ = v- - (1 + e) u M^-1 n /
-    n^T M^-1 n, with M from the mass matrix and the approach velocity v- of a step that stops short of the
-    limit, its energy then carried over the rest of the step (checked within 1 % of the kinetic energy)."""
+    """The first section's actuators sent together at 13 m/s towards their lower limits, undamped: no
+    step ends past a limit, and across the step of the impact the energy changes as numpy's impulse law
+    says, with M from the mass matrix and the velocity v- of a step that stops short of the limits: the
+    three limits' outward normals N, lambda = (N^T M^-1 N)^-1 (1 + e) N^T v- (all positive: every limit
+    is hit), v+ = v- - M^-1 N lambda; the loss 1/2 (v-^T M v- - v+^T M v+) within 1 % of the kinetic
+    energy (the approach slows a little between v- and the contact)."""
     for e in (1.0, 0.5):
         dyn = rigid_prototype(e)
         lo, hi = dyn.lower_limits, dyn.upper_limits
         q, v = 0.5 * (lo + hi), np.zeros(9)
-        v[0] = 13.0
+        v[:3] = -13.0
         tau = np.zeros(9)
-        gap = hi[0] - q[0]
-        # Steps short of the contact, then the one that reaches it.
         dt = 1e-4
-        while q[0] + 1.5 * v[0] * dt < hi[0]:
+        while q[0] - 1.5 * abs(v[0]) * dt > lo[0]:  # steps short of the contact
             q, v, status = dyn.step(q, v, tau, dt, mk.Integrator.implicit_midpoint)
             assert status == mk.StepStatus.ok
         before = dyn.energies(q, v)
         M = dyn.mass_matrix(q)
-        n = np.zeros(9)
-        n[0] = 1.0
-        w = np.linalg.solve(M, n)
-        u = v[0]
-        v_after = v - (1 + e) * u / (n @ w) * w
+        N = np.zeros((9, 3))
+        N[[0, 1, 2], [0, 1, 2]] = -1.0
+        W = np.linalg.solve(M, N)
+        lam = np.linalg.solve(N.T @ W, (1 + e) * (N.T @ v))
+        assert np.all(lam > 0)
+        v_after = v - W @ lam
         expected_loss = 0.5 * (v @ M @ v - v_after @ M @ v_after)
         q1, v1, status = dyn.step(q, v, tau, 1.5 * dt, mk.Integrator.implicit_midpoint)
         assert status == mk.StepStatus.ok
-        assert v1[0] < 0, "it bounced"
-        assert q1[0] <= hi[0] + 1e-12 * (hi[0] - lo[0])
-        after = dyn.energies(q1, v1)
-        loss = before.total - after.total
+        assert np.all(v1[:3] > 0), "it bounced"
+        assert np.all(q1 >= lo - 1e-12 * (hi - lo)) and np.all(q1 <= hi + 1e-12 * (hi - lo))
+        loss = before.total - dyn.energies(q1, v1).total
         assert abs(loss - expected_loss) < 0.01 * before.kinetic, (e, loss, expected_loss)
-        assert gap > 0
     with pytest.raises(ValueError, match="limit_restitution"):
         rigid_prototype(1.5)
     p = mk.SectionPhysics(0.05, disc_radius=0.01, limit_restitution=0.25)
