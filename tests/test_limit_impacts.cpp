@@ -62,11 +62,10 @@ TEST(RigidLimits, AThirteenMetrePerSecondApproachStopsAtTheExtensorLimit) {
     mk::ArmDynamics<Section>::PhysicsList list;
     list.fill(physics);
     const mk::ArmDynamics<Section> dyn(arm, list);
-    const Section::Joints middle = 0.5 * (dyn.lower_limits() + dyn.upper_limits()), range =
-                                                                                      dyn.upper_limits() -
-                                                                                      dyn.lower_limits();
-    for (const auto integrator : {mk::Integrator::implicit_midpoint, mk::Integrator::rk4,
-                                  mk::Integrator::semi_implicit_euler}) {
+    const Section::Joints middle = 0.5 * (dyn.lower_limits() + dyn.upper_limits()),
+                          range = dyn.upper_limits() - dyn.lower_limits();
+    for (const auto integrator :
+         {mk::Integrator::implicit_midpoint, mk::Integrator::rk4, mk::Integrator::semi_implicit_euler}) {
       const std::string name = std::string(mk::to_string(integrator)) + ", e = " + std::to_string(e);
       mk::DynamicsWorkspace<Section> ws(dyn);
       Section::Joints q = middle, v = Section::Joints::Constant(-13.0);
@@ -92,10 +91,9 @@ TEST(RigidLimits, AThirteenMetrePerSecondApproachStopsAtTheExtensorLimit) {
       if (integrator != mk::Integrator::semi_implicit_euler) {
         EXPECT_LT(std::abs(energy.total() - expected), 0.01 * contact_kinetic) << name;
       }
-      std::cout << name << ": 13 m/s onto rigid limits at 1 ms, deepest " << deepest << " of the range, "
-                << impacts << " impacts, energy "
-                << energy.total() << " J against the impact law's " << expected << " J (kinetic at the contact "
-                << contact_kinetic << " J)\n";
+      std::cout << name << ": 13 m/s onto rigid limits at 1 ms, deepest " << deepest << " of the range, " << impacts
+                << " impacts, energy " << energy.total() << " J against the impact law's " << expected
+                << " J (kinetic at the contact " << contact_kinetic << " J)\n";
     }
   }
 }
@@ -136,7 +134,8 @@ struct BouncingMode {
   mk::ArmDynamics<A> make(double e) const {
     mk::ArmDynamics<A>::PhysicsList physics;
     physics[0] =
-        mk::SectionPhysics<double, 2>{}.with_mass(m).with_disc_inertia(r).with_bending_stiffness(EI).with_rigid_limits(e);
+        mk::SectionPhysics<double, 2>{}.with_mass(m).with_disc_inertia(r).with_bending_stiffness(EI).with_rigid_limits(
+            e);
     mk::ArmDynamics<A>::BodyList tips;
     tips[0] = mk::TipBody<double>::point_mass(mb);
     return mk::ArmDynamics<A>(arm, physics, tips, Eigen::Vector3d::Zero());

@@ -150,11 +150,6 @@ void construct_physics(PhysicsSpec* p, double mass, nb::handle slice_inertia, do
 
 std::string number(double x) { return nb::cast<std::string>(nb::repr(nb::float_(x))); }
 
-nb::object restitution_object(const PhysicsSpec& p) {
-  if (std::isnan(p.limit_restitution)) return nb::none();
-  return nb::float_(p.limit_restitution);
-}
-
 PhysicsSpec prototype_physics(double radius) {
   const SectionPhysics<double, 3> p = paper::prototype_section_physics<double>(radius);
   PhysicsSpec s;
@@ -230,12 +225,17 @@ void bind_physics(nb::module_& m) {
           [](PhysicsSpec& p, std::optional<double> e) { p.limit_restitution = e ? *e : kNaN; },
           "rigid limits' restitution, 0 to 1 (None: no rigid limits, the penalty alone)")
       .def("__reduce__",
-           [](const PhysicsSpec& p) {  // by _section_physics: its keyword-only arguments in order
+           [](const PhysicsSpec& p) {  // the keyword-only restitution through functools.partial
+             nb::object make = nb::type<PhysicsSpec>();
+             if (!std::isnan(p.limit_restitution)) {
+               make =
+                   nb::module_::import_("functools").attr("partial")(make, "limit_restitution"_a = p.limit_restitution);
+             }
              return nb::make_tuple(
-                 nb::module_::import_("modalkin._modalkin").attr("_section_physics"),
+                 make,
                  nb::make_tuple(p.mass, from_vector(p.slice_inertia), p.bending_stiffness, p.axial_stiffness,
                                 p.rest_arc_length, values_object(p.joint_stiffness), values_object(p.joint_damping),
-                                p.limit_stiffness, p.limit_tolerance, nb::none(), restitution_object(p)));
+                                p.limit_stiffness, p.limit_tolerance));
            })
       .def("__repr__", [](const PhysicsSpec& p) {
         return "SectionPhysics(mass=" + number(p.mass) + ", slice_inertia=[" + number(p.slice_inertia[0]) + ", " +
@@ -247,8 +247,6 @@ void bind_physics(nb::module_& m) {
             (std::isnan(p.limit_restitution) ? std::string() : ", limit_restitution=" + number(p.limit_restitution)) +
             ")";
       });
-
-  m.def("_section_physics", &make_physics, "The unpickler of SectionPhysics: every argument in order.");
 
   m.def("prototype_section_physics", &prototype_physics, "radius"_a = paper::prototype_section<double>().radius,
         "The prototype's section physics (docs/dynamics.md): 0.05 kg, a disc of the given radius per slice,\n"

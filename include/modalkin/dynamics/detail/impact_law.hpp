@@ -72,8 +72,8 @@ bool outside_rigid_sets(const ArmDynamics<A>& dyn, const typename A::Joints& q) 
 // (M^-1 N), ws.S and ws.implicit (G on the active set), ws.normal (the targets), ws.impulse (lambda),
 // ws.a1 (the active set), ws.rhs.
 template <class A>
-void resolve_impacts(const ArmDynamics<A>& dyn, DynamicsWorkspace<A>& ws, typename A::Joints& q,
-                     typename A::Joints& v, bool resting = false) noexcept {
+void resolve_impacts(const ArmDynamics<A>& dyn, DynamicsWorkspace<A>& ws, typename A::Joints& q, typename A::Joints& v,
+                     bool resting = false) noexcept {
   using Scalar = typename A::Scalar;
   constexpr int kDof = A::kDof;
   const int n = dyn.num_joints();
@@ -125,8 +125,8 @@ void resolve_impacts(const ArmDynamics<A>& dyn, DynamicsWorkspace<A>& ws, typena
     // lambda on the active set from G_AA lambda_A = N_A^T v- - target_A (the identity elsewhere).
     for (int i = 0; i < n; ++i) {
       for (int j = 0; j < n; ++j) {
-        ws.S(i, j) = ws.a1[i] != Scalar(0) && ws.a1[j] != Scalar(0) ? ws.K.col(i).dot(ws.D.col(j))
-                                                                    : Scalar(i == j ? 1 : 0);
+        ws.S(i, j) =
+            ws.a1[i] != Scalar(0) && ws.a1[j] != Scalar(0) ? ws.K.col(i).dot(ws.D.col(j)) : Scalar(i == j ? 1 : 0);
       }
       ws.rhs[i] = ws.a1[i] != Scalar(0) ? ws.K.col(i).dot(v) - ws.normal[i] : Scalar(0);
     }

@@ -82,7 +82,8 @@ StepStatus step_with_rigid_limits(const ArmDynamics<A>& dyn, DynamicsWorkspace<A
       if (s != StepStatus::ok) return s;
       remaining -= piece;
     } else if (!last && piece < remaining &&
-               outward_speed(dyn, ws.event_end_q, ws.event_v) > Scalar(0.5) * outward_speed(dyn, ws.event_end_q, ws.event_end_v)) {
+               outward_speed(dyn, ws.event_end_q, ws.event_v) >
+                   Scalar(0.5) * outward_speed(dyn, ws.event_end_q, ws.event_end_v)) {
       // At the contact already (a piece ended just short of it) and moving into it: the impact here.
       ws.event_end_q = ws.event_q + fraction * (ws.event_end_q - ws.event_q);
       ws.event_end_v = ws.event_v;
