@@ -226,7 +226,7 @@ void bind_physics(nb::module_& m) {
           "rigid limits' restitution, 0 to 1 (None: no rigid limits, the penalty alone)")
       .def("__reduce__",
            [](const PhysicsSpec& p) {  // the keyword-only restitution through functools.partial
-             nb::object make = nb::type<PhysicsSpec>();
+             nb::object make = nb::borrow(nb::type<PhysicsSpec>());
              if (!std::isnan(p.limit_restitution)) {
                make =
                    nb::module_::import_("functools").attr("partial")(make, "limit_restitution"_a = p.limit_restitution);
