@@ -77,10 +77,14 @@ void expect_dynamics_allocation_free(const Arm& arm) {
   typename Arm::Joints y = bouncing.upper_limits() - Arm::Joints::Constant(arm.num_joints(), 1e-3),
                        yd = Arm::Joints::Constant(arm.num_joints(), 5.0);
   mk::AdaptiveWorkspace<Arm> bouncing_ws(bouncing);
-  EXPECT_EQ(
-      mk::test::count_allocations([&] { mk::try_adaptive_rollout(bouncing, bouncing_ws, y, yd, 0.002, pd, record); }),
-      0)
-      << "adaptive steps with an impact";
+  EXPECT_EQ(mk::test::count_allocations([&] {
+              double t = 0, dt = 1e-3, taken = 0;
+              int rejected = 0;
+              mk::try_adaptive_step(bouncing, bouncing_ws, t, y, yd, dt, 1.0, pd, mk::AdaptiveOptions{}, rejected,
+                                    taken);
+            }),
+            0)
+      << "an adaptive step with an impact";
   mk::DerivativeWorkspace<Arm> dws(dyn);
   typename mk::DynamicsWorkspace<Arm>::MassMatrix dq = M, dv = M, dtau = M;
   EXPECT_EQ(mk::test::count_allocations([&] {
